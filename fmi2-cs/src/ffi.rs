@@ -1,0 +1,762 @@
+//! The C boundary. **Every `unsafe` block of the project is in this file.**
+//!
+//! Rules every entry point here follows (and the reason each `unsafe`
+//! block is sound rests on them):
+//!
+//! 1. *Panic boundary.* The body runs inside [`std::panic::catch_unwind`];
+//!    a panic is logged, puts the instance into the `Fatal` state and
+//!    returns `fmi2Fatal`. Nothing unwinds into the C caller (the profiles
+//!    keep `panic = "unwind"` so that this catch is possible).
+//! 2. *Null checks.* Every pointer argument is checked before use by the
+//!    [`non_null!`] rule; an array pointer may be NULL only when its length
+//!    is 0. A NULL component is answered with `fmi2Error` (there is no
+//!    logger to tell).
+//! 3. *Handles.* An `fmi2Component` is a `Box<Handle<M>>` leaked by
+//!    `fmi2Instantiate` and reclaimed exactly once by `fmi2FreeInstance`;
+//!    an `fmi2FMUstate` is a `Box<Snapshot<M>>` leaked by
+//!    `fmi2GetFMUstate`/`fmi2DeSerializeFMUstate` and reclaimed by
+//!    `fmi2FreeFMUstate` (or leaked if the master never frees it, as the
+//!    standard allows). Both start with a per-model tag that is checked
+//!    before anything else is read, so a handle of another FMU of this
+//!    project, or a stale handle that was freed (its tag is wiped before the
+//!    memory is released), is refused instead of misread.
+//!    The standard makes the master responsible for passing only handles it
+//!    got from this FMU and for not calling one instance from two threads
+//!    at once; the tag check is a best effort beyond that contract.
+//! 4. *Strings.* Incoming `fmi2String`s must be NUL-terminated (FMI
+//!    contract); they are read with [`CStr::from_ptr`] only after the null
+//!    check. Outgoing strings are `'static`.
+
+// These are the C ABI entry points: their pointer arguments are checked
+// here and the caller's obligations are the FMI standard's, so they are not
+// `unsafe fn` (the exported symbols must be plain `extern "C" fn`).
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
+use std::ffi::{CStr, CString, c_char, c_int, c_uint, c_void};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use crate::Model;
+use crate::codec::{self, fnv1a64};
+pub use crate::instance::Func;
+use crate::instance::{CallState, Core, Incoming, Instance};
+use crate::log::{ALL_CATEGORIES, CATEGORIES, Log};
+use crate::vars::VarType;
+
+pub type Fmi2Component = *mut c_void;
+pub type Fmi2FmuState = *mut c_void;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Fmi2Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+    Pending = 5,
+}
+
+/// `fmi2CallbackLogger`: `(env, instanceName, status, category, message, ...)`.
+pub type Fmi2CallbackLogger = Option<
+    unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...),
+>;
+
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct Fmi2CallbackFunctions {
+    pub logger: Fmi2CallbackLogger,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, Fmi2Status)>,
+    pub component_environment: *mut c_void,
+}
+
+const FMI2_COSIMULATION: c_int = 1;
+
+/// The master's logger and environment pointer, copied at instantiation
+/// (the standard lets the master free its callback struct afterwards).
+#[derive(Clone, Copy)]
+pub struct LoggerSink {
+    logger: unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...),
+    env: *mut c_void,
+}
+
+impl LoggerSink {
+    pub fn emit(&self, instance_name: &CStr, status: Fmi2Status, category: &CStr, message: &CStr) {
+        // SAFETY: `logger` is the non-null function pointer the master gave
+        // to fmi2Instantiate with `env`, called with the signature FMI
+        // defines. Every string is a valid NUL-terminated CStr borrowed for
+        // the duration of the call, and the message travels as the argument
+        // of a literal "%s" format, so '%' in it is never interpreted.
+        unsafe {
+            (self.logger)(
+                self.env,
+                instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
+}
+
+fn tag<M: Model>() -> u64 {
+    fnv1a64(M::GUID.as_bytes())
+}
+
+fn snapshot_tag<M: Model>() -> u64 {
+    tag::<M>() ^ 0x5354_4154_4553_4e50
+}
+
+/// What an `fmi2Component` points to.
+struct Handle<M: Model> {
+    tag: u64,
+    instance: Instance<M>,
+}
+
+/// What an `fmi2FMUstate` points to.
+struct Snapshot<M: Model> {
+    tag: u64,
+    core: Core<M>,
+}
+
+/// Rule 2: leave the function with `fmi2Error` and a logged message if a
+/// pointer is NULL (`$n` > 0 for arrays).
+macro_rules! non_null {
+    ($inst:expr, $func:expr, $ptr:ident) => {
+        if $ptr.is_null() {
+            $inst.log.error(format_args!("{}: argument {} is NULL", $func.name(), stringify!($ptr)));
+            return Fmi2Status::Error;
+        }
+    };
+    ($inst:expr, $func:expr, $ptr:ident, $n:expr) => {
+        if $n > 0 && $ptr.is_null() {
+            $inst.log.error(format_args!(
+                "{}: argument {} is NULL but its length is {}",
+                $func.name(),
+                stringify!($ptr),
+                $n
+            ));
+            return Fmi2Status::Error;
+        }
+    };
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s
+    } else {
+        "(non-string panic payload)"
+    }
+}
+
+/// Rules 1 and 3 for every function that takes a component: tag check,
+/// call-sequence check, panic boundary.
+fn with_instance<M: Model>(
+    c: Fmi2Component,
+    func: Func,
+    body: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
+) -> Fmi2Status {
+    if c.is_null() {
+        return Fmi2Status::Error;
+    }
+    let handle = c.cast::<Handle<M>>();
+    // SAFETY: `c` is non-null and, by the FMI contract, a component this
+    // library returned from fmi2Instantiate and has not freed, so it points
+    // to a live, aligned Handle<M>; `tag` is its first field. The master
+    // does not call one instance concurrently, so no other reference exists.
+    if unsafe { (*handle).tag } != tag::<M>() {
+        return Fmi2Status::Error;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: as above; the reference lives only for this call.
+        let inst = unsafe { &mut (*handle).instance };
+        inst.log.call(format_args!("{}", func.name()));
+        if let Err(status) = inst.check_state(func) {
+            return status;
+        }
+        body(inst)
+    }));
+    match result {
+        Ok(status) => status,
+        Err(payload) => {
+            // SAFETY: the closure's borrow ended when it unwound; the
+            // handle itself is still live (nothing frees it but
+            // fmi2FreeInstance).
+            let inst = unsafe { &mut (*handle).instance };
+            inst.core.state = CallState::Fatal;
+            let message = panic_message(&*payload);
+            inst.log.fatal(format_args!("{}: internal error (panic): {message}", func.name()));
+            Fmi2Status::Fatal
+        }
+    }
+}
+
+/// Rule 2 for arrays: a slice from a pointer and length (NULL is allowed
+/// for an empty array).
+///
+/// # Safety
+/// `ptr` must be NULL with `n == 0`, or point to `n` initialised `T`.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> &'a [T] {
+    if n == 0 {
+        &[]
+    } else {
+        // SAFETY: the caller's contract, non-null checked by non_null!.
+        unsafe { std::slice::from_raw_parts(ptr, n) }
+    }
+}
+
+/// # Safety
+/// `ptr` must be NULL with `n == 0`, or point to `n` writable `T`.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> &'a mut [T] {
+    if n == 0 {
+        &mut []
+    } else {
+        // SAFETY: the caller's contract, non-null checked by non_null!.
+        unsafe { std::slice::from_raw_parts_mut(ptr, n) }
+    }
+}
+
+/// # Safety
+/// `ptr` must be NULL or a NUL-terminated string.
+unsafe fn string<'a>(ptr: *const c_char) -> Option<&'a str> {
+    if ptr.is_null() {
+        return None;
+    }
+    // SAFETY: non-null, NUL-terminated by the FMI contract.
+    unsafe { CStr::from_ptr(ptr) }.to_str().ok()
+}
+
+pub fn get_types_platform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+pub fn get_version() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+pub fn instantiate<M: Model>(
+    instance_name: *const c_char,
+    fmu_type: c_int,
+    guid: *const c_char,
+    resource_location: *const c_char,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: c_int,
+    logging_on: c_int,
+) -> Fmi2Component {
+    let result = catch_unwind(|| {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-null; the master passes a valid fmi2CallbackFunctions
+        // that lives for this call. It is copied, not kept.
+        let functions = unsafe { *functions };
+        let Some(logger) = functions.logger else {
+            return std::ptr::null_mut();
+        };
+        let sink = LoggerSink { logger, env: functions.component_environment };
+        // SAFETY: NULL or NUL-terminated strings by the FMI contract.
+        let name = unsafe { string(instance_name) };
+        let mut log = Log::new(
+            Some(sink),
+            CString::new(name.unwrap_or("?")).unwrap_or_default(),
+            logging_on != 0,
+        );
+        let Some(_) = name else {
+            log.error(format_args!("fmi2Instantiate: instanceName is NULL (or not UTF-8)"));
+            return std::ptr::null_mut();
+        };
+        if fmu_type != FMI2_COSIMULATION {
+            log.error(format_args!(
+                "fmi2Instantiate: {} is a Co-Simulation FMU; fmuType {fmu_type} (Model Exchange) is not supported",
+                M::MODEL_IDENTIFIER
+            ));
+            return std::ptr::null_mut();
+        }
+        // SAFETY: as above.
+        match unsafe { string(guid) } {
+            Some(g) if g == M::GUID => {}
+            other => {
+                log.error(format_args!(
+                    "fmi2Instantiate: GUID {other:?} does not match {} of {}; the modelDescription.xml and the binary are from different builds",
+                    M::GUID,
+                    M::MODEL_IDENTIFIER
+                ));
+                return std::ptr::null_mut();
+            }
+        }
+        // SAFETY: as above.
+        let resource_dir = match unsafe { string(resource_location) } {
+            None => None,
+            Some(uri) => match crate::parse_file_uri(uri) {
+                Some(path) => Some(path),
+                None => {
+                    log.warning(format_args!(
+                        "fmi2Instantiate: resource location {uri:?} is not a file URI; resources are unavailable"
+                    ));
+                    None
+                }
+            },
+        };
+        log.event(format_args!("fmi2Instantiate: {} {}", M::MODEL_IDENTIFIER, M::GUID));
+        let handle = Box::new(Handle { tag: tag::<M>(), instance: Instance::<M>::new(log, resource_dir) });
+        Box::into_raw(handle).cast::<c_void>()
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+pub fn free_instance<M: Model>(c: Fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    let handle = c.cast::<Handle<M>>();
+    // SAFETY: rule 3; the tag is read before anything else.
+    if unsafe { (*handle).tag } != tag::<M>() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: rule 3: this pointer came from Box::into_raw in
+        // fmi2Instantiate and the tag shows it is not freed yet. The tag is
+        // wiped first so a second free of the same pointer is refused (best
+        // effort: the master must not use a freed component).
+        unsafe {
+            (*handle).tag = 0;
+            drop(Box::from_raw(handle));
+        }
+    }));
+}
+
+pub fn set_debug_logging<M: Model>(
+    c: Fmi2Component,
+    logging_on: c_int,
+    n: usize,
+    categories: *const *const c_char,
+) -> Fmi2Status {
+    let func = Func::SetDebugLogging;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, categories, n);
+        let on = logging_on != 0;
+        // SAFETY: non-null (or n = 0); n category strings by FMI contract.
+        let names = unsafe { slice(categories, n) };
+        let mut chosen = [false; CATEGORIES.len()];
+        let mut all = n == 0;
+        for &p in names {
+            // SAFETY: each entry is NULL or a NUL-terminated string.
+            let name = unsafe { string(p) };
+            match name {
+                Some(ALL_CATEGORIES) => all = true,
+                Some(name) => match CATEGORIES.iter().position(|(_, c, _)| c.to_str() == Ok(name)) {
+                    Some(i) => chosen[i] = true,
+                    None => {
+                        inst.log.error(format_args!(
+                            "fmi2SetDebugLogging: unknown log category {name:?}; known: logEvents, logStatusWarning, logStatusError, logStatusFatal, logCalls, logAll"
+                        ));
+                        return Fmi2Status::Error;
+                    }
+                },
+                None => {
+                    inst.log.error(format_args!("fmi2SetDebugLogging: a category name is NULL"));
+                    return Fmi2Status::Error;
+                }
+            }
+        }
+        if all {
+            inst.log.set_all(on);
+        } else {
+            for (i, (category, _, _)) in CATEGORIES.iter().enumerate() {
+                if chosen[i] {
+                    inst.log.set_enabled(*category, on);
+                }
+            }
+        }
+        Fmi2Status::Ok
+    })
+}
+
+pub fn setup_experiment<M: Model>(
+    c: Fmi2Component,
+    _tolerance_defined: c_int,
+    _tolerance: f64,
+    start_time: f64,
+    stop_time_defined: c_int,
+    stop_time: f64,
+) -> Fmi2Status {
+    with_instance::<M>(c, Func::SetupExperiment, |inst| {
+        inst.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+    })
+}
+
+pub fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    with_instance::<M>(c, Func::EnterInitializationMode, |inst| inst.enter_initialization_mode())
+}
+
+pub fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    with_instance::<M>(c, Func::ExitInitializationMode, |inst| inst.exit_initialization_mode())
+}
+
+pub fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    with_instance::<M>(c, Func::Terminate, |inst| inst.terminate())
+}
+
+pub fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    with_instance::<M>(c, Func::Reset, |inst| inst.reset())
+}
+
+fn get_values<M: Model, T>(
+    c: Fmi2Component,
+    func: Func,
+    ty: VarType,
+    vr: *const c_uint,
+    n: usize,
+    value: *mut T,
+    convert: impl Fn(f64) -> T,
+) -> Fmi2Status {
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, vr, n);
+        non_null!(inst, func, value, n);
+        // SAFETY: non-null (or n = 0); the master provides n value
+        // references and room for n values (FMI contract).
+        let (vrs, out) = unsafe { (slice(vr, n), slice_mut(value, n)) };
+        inst.get(func, ty, vrs, out, convert)
+    })
+}
+
+fn set_values<M: Model, T: Copy>(
+    c: Fmi2Component,
+    func: Func,
+    vr: *const c_uint,
+    n: usize,
+    value: *const T,
+    convert: impl Fn(T) -> Incoming,
+) -> Fmi2Status {
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, vr, n);
+        non_null!(inst, func, value, n);
+        // SAFETY: non-null (or n = 0); n value references and n values.
+        let (vrs, values) = unsafe { (slice(vr, n), slice(value, n)) };
+        inst.set(func, vrs, |i| convert(values[i]))
+    })
+}
+
+pub fn get_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status {
+    get_values::<M, f64>(c, Func::GetReal, VarType::Real, vr, n, value, |x| x)
+}
+
+pub fn get_integer<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+    get_values::<M, c_int>(c, Func::GetInteger, VarType::Integer, vr, n, value, |x| x as c_int)
+}
+
+pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+    get_values::<M, c_int>(c, Func::GetBoolean, VarType::Boolean, vr, n, value, |x| c_int::from(x != 0.0))
+}
+
+/// The models have no String variables: every value reference is unknown.
+pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {
+    let func = Func::GetString;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, vr, n);
+        non_null!(inst, func, value, n);
+        // SAFETY: non-null (or n = 0); n value references.
+        match unsafe { slice(vr, n) }.first() {
+            None => Fmi2Status::Ok,
+            Some(vr) => {
+                inst.log.error(format_args!("fmi2GetString: unknown value reference {vr} (this FMU has no String variables)"));
+                Fmi2Status::Error
+            }
+        }
+    })
+}
+
+pub fn set_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
+    set_values::<M, f64>(c, Func::SetReal, vr, n, value, Incoming::Real)
+}
+
+pub fn set_integer<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status {
+    set_values::<M, c_int>(c, Func::SetInteger, vr, n, value, Incoming::Integer)
+}
+
+pub fn set_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status {
+    set_values::<M, c_int>(c, Func::SetBoolean, vr, n, value, |b| Incoming::Boolean(b != 0))
+}
+
+pub fn set_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const *const c_char) -> Fmi2Status {
+    let func = Func::SetString;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, vr, n);
+        non_null!(inst, func, value, n);
+        // SAFETY: non-null (or n = 0); n value references.
+        match unsafe { slice(vr, n) }.first() {
+            None => Fmi2Status::Ok,
+            Some(vr) => {
+                inst.log.error(format_args!("fmi2SetString: unknown value reference {vr} (this FMU has no String variables)"));
+                Fmi2Status::Error
+            }
+        }
+    })
+}
+
+/// Rule 3 for FMU states: the snapshot behind a handle, if its tag fits.
+///
+/// # Safety
+/// `state` must be non-null and a handle this library returned and has not
+/// freed (FMI contract); only the tag is read before it is trusted.
+unsafe fn snapshot<'a, M: Model>(state: Fmi2FmuState) -> Option<&'a mut Snapshot<M>> {
+    let snap = state.cast::<Snapshot<M>>();
+    // SAFETY: the caller's contract; the tag is the first field.
+    unsafe { ((*snap).tag == snapshot_tag::<M>()).then(|| &mut *snap) }
+}
+
+fn bad_state(inst: &mut Instance<impl Model>, func: Func) -> Fmi2Status {
+    inst.log.error(format_args!("{}: the FMUstate is not one of this FMU's (or was freed)", func.name()));
+    Fmi2Status::Error
+}
+
+pub fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    let func = Func::GetFmuState;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, state);
+        // SAFETY: `state` is non-null and points to the master's
+        // fmi2FMUstate variable (FMI contract).
+        let existing = unsafe { *state };
+        if existing.is_null() {
+            let snap = Box::new(Snapshot { tag: snapshot_tag::<M>(), core: inst.core.clone() });
+            // SAFETY: as above; the new handle is owned by the master until
+            // fmi2FreeFMUstate.
+            unsafe { *state = Box::into_raw(snap).cast() };
+            return Fmi2Status::Ok;
+        }
+        // SAFETY: a non-null *state is a previously returned FMU state
+        // (FMI 2.0 §2.1.8), to be overwritten in place.
+        match unsafe { snapshot::<M>(existing) } {
+            Some(snap) => {
+                snap.core.copy_from(&inst.core);
+                Fmi2Status::Ok
+            }
+            None => bad_state(inst, func),
+        }
+    })
+}
+
+pub fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+    let func = Func::SetFmuState;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, state);
+        // SAFETY: non-null; a handle from this library (FMI contract).
+        match unsafe { snapshot::<M>(state) } {
+            Some(snap) => {
+                inst.core.copy_from(&snap.core);
+                Fmi2Status::Ok
+            }
+            None => bad_state(inst, func),
+        }
+    })
+}
+
+pub fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    let func = Func::FreeFmuState;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, state);
+        // SAFETY: non-null, points to the master's fmi2FMUstate variable.
+        let handle = unsafe { *state };
+        if handle.is_null() {
+            return Fmi2Status::Ok;
+        }
+        // SAFETY: a handle from this library; checked by tag.
+        match unsafe { snapshot::<M>(handle) } {
+            Some(snap) => {
+                snap.tag = 0;
+                // SAFETY: created by Box::into_raw in get/deserialize and
+                // not freed (tag intact); the master's variable is cleared
+                // so it cannot be freed twice through it.
+                unsafe {
+                    drop(Box::from_raw(std::ptr::from_mut(snap)));
+                    *state = std::ptr::null_mut();
+                }
+                Fmi2Status::Ok
+            }
+            None => bad_state(inst, func),
+        }
+    })
+}
+
+fn serialize_snapshot<M: Model>(inst: &mut Instance<M>, func: Func, state: Fmi2FmuState) -> Result<Vec<u8>, Fmi2Status> {
+    if state.is_null() {
+        inst.log.error(format_args!("{}: argument FMUstate is NULL", func.name()));
+        return Err(Fmi2Status::Error);
+    }
+    // SAFETY: non-null; a handle from this library (FMI contract).
+    let Some(snap) = (unsafe { snapshot::<M>(state) }) else {
+        return Err(bad_state(inst, func));
+    };
+    codec::serialize(&snap.core).map_err(|e| {
+        inst.log.error(format_args!("{}: {e}", func.name()));
+        Fmi2Status::Error
+    })
+}
+
+pub fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+    let func = Func::SerializedFmuStateSize;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, size);
+        match serialize_snapshot(inst, func, state) {
+            Ok(bytes) => {
+                // SAFETY: non-null, points to the master's size_t.
+                unsafe { *size = bytes.len() };
+                Fmi2Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
+}
+
+pub fn serialize_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status {
+    let func = Func::SerializeFmuState;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, bytes, size);
+        let data = match serialize_snapshot(inst, func, state) {
+            Ok(data) => data,
+            Err(s) => return s,
+        };
+        if data.len() != size {
+            inst.log.error(format_args!(
+                "fmi2SerializeFMUstate: buffer is {size} bytes, the state needs {} (ask fmi2SerializedFMUstateSize)",
+                data.len()
+            ));
+            return Fmi2Status::Error;
+        }
+        // SAFETY: non-null, the master provides `size` writable bytes.
+        let out = unsafe { slice_mut(bytes.cast::<u8>(), size) };
+        out.copy_from_slice(&data);
+        Fmi2Status::Ok
+    })
+}
+
+pub fn deserialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
+    let func = Func::DeSerializeFmuState;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, bytes, size);
+        non_null!(inst, func, state);
+        // SAFETY: non-null (or size = 0); `size` readable bytes.
+        let data = unsafe { slice(bytes.cast::<u8>(), size) };
+        let core = match codec::deserialize::<M>(data) {
+            Ok(core) => core,
+            Err(e) => {
+                inst.log.error(format_args!("fmi2DeSerializeFMUstate: rejected: {e}"));
+                return Fmi2Status::Error;
+            }
+        };
+        let snap = Box::new(Snapshot { tag: snapshot_tag::<M>(), core });
+        // SAFETY: non-null, points to the master's fmi2FMUstate variable;
+        // the new handle is owned by the master until fmi2FreeFMUstate.
+        unsafe { *state = Box::into_raw(snap).cast() };
+        Fmi2Status::Ok
+    })
+}
+
+pub fn unsupported<M: Model>(c: Fmi2Component, func: Func) -> Fmi2Status {
+    with_instance::<M>(c, func, |inst| {
+        inst.log.error(format_args!("{}: not supported by {}", func.name(), M::MODEL_IDENTIFIER));
+        Fmi2Status::Error
+    })
+}
+
+pub fn do_step<M: Model>(c: Fmi2Component, current: f64, step: f64, _no_set_prior: c_int) -> Fmi2Status {
+    with_instance::<M>(c, Func::DoStep, |inst| inst.do_step(current, step))
+}
+
+// fmi2StatusKind
+const DO_STEP_STATUS: c_int = 0;
+const PENDING_STATUS: c_int = 1;
+const LAST_SUCCESSFUL_TIME: c_int = 2;
+const TERMINATED: c_int = 3;
+
+fn status_kind_ok(inst: &mut Instance<impl Model>, func: Func, kind: c_int) -> bool {
+    if (DO_STEP_STATUS..=TERMINATED).contains(&kind) {
+        return true;
+    }
+    inst.log.error(format_args!("{}: unknown fmi2StatusKind {kind}", func.name()));
+    false
+}
+
+fn not_available(inst: &mut Instance<impl Model>, func: Func, kind: c_int) -> Fmi2Status {
+    let what = match kind {
+        DO_STEP_STATUS | PENDING_STATUS => "only meaningful after fmi2DoStep returned fmi2Pending, which this FMU never does",
+        _ => "not provided for this status kind",
+    };
+    inst.log.warning(format_args!("{}: status kind {kind} is {what}", func.name()));
+    Fmi2Status::Discard
+}
+
+pub fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
+    let func = Func::GetStatus;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, value);
+        if !status_kind_ok(inst, func, kind) {
+            return Fmi2Status::Error;
+        }
+        not_available(inst, func, kind)
+    })
+}
+
+pub fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+    let func = Func::GetRealStatus;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, value);
+        if !status_kind_ok(inst, func, kind) {
+            return Fmi2Status::Error;
+        }
+        if kind == LAST_SUCCESSFUL_TIME {
+            // SAFETY: non-null, points to the master's fmi2Real.
+            unsafe { *value = inst.core.time };
+            return Fmi2Status::Ok;
+        }
+        not_available(inst, func, kind)
+    })
+}
+
+pub fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+    let func = Func::GetIntegerStatus;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, value);
+        if !status_kind_ok(inst, func, kind) {
+            return Fmi2Status::Error;
+        }
+        not_available(inst, func, kind)
+    })
+}
+
+pub fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+    let func = Func::GetBooleanStatus;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, value);
+        if !status_kind_ok(inst, func, kind) {
+            return Fmi2Status::Error;
+        }
+        if kind == TERMINATED {
+            // The models never ask the master to end the simulation.
+            // SAFETY: non-null, points to the master's fmi2Boolean.
+            unsafe { *value = 0 };
+            return Fmi2Status::Ok;
+        }
+        not_available(inst, func, kind)
+    })
+}
+
+pub fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut *const c_char) -> Fmi2Status {
+    let func = Func::GetStringStatus;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, value);
+        if !status_kind_ok(inst, func, kind) {
+            return Fmi2Status::Error;
+        }
+        not_available(inst, func, kind)
+    })
+}

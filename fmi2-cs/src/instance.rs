@@ -1,0 +1,421 @@
+//! One FMU instance: the call-sequence state machine, value-reference loops
+//! and `doStep`, in safe Rust. [`crate::ffi`] turns C arguments into the
+//! slices and values these methods take.
+
+use std::path::PathBuf;
+
+use crate::Model;
+use crate::ffi::Fmi2Status as Status;
+use crate::log::Log;
+use crate::vars::{Causality, OutOfRange, VarType, Variability, Vars};
+
+/// The FMI 2.0 Co-Simulation states (FMI 2.0.4 §4.2.4), as bits so that
+/// each function's allowed states are one mask.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[repr(u16)]
+pub enum CallState {
+    Instantiated = 1 << 1,
+    InitializationMode = 1 << 2,
+    StepComplete = 1 << 3,
+    StepFailed = 1 << 5,
+    Terminated = 1 << 7,
+    Error = 1 << 8,
+    Fatal = 1 << 9,
+}
+
+impl CallState {
+    pub fn from_bits(bits: u16) -> Option<Self> {
+        use CallState::*;
+        [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal]
+            .into_iter()
+            .find(|s| *s as u16 == bits)
+    }
+}
+
+const INSTANTIATED: u16 = CallState::Instantiated as u16;
+const INIT: u16 = CallState::InitializationMode as u16;
+const STEP_COMPLETE: u16 = CallState::StepComplete as u16;
+const STEP_FAILED: u16 = CallState::StepFailed as u16;
+const TERMINATED: u16 = CallState::Terminated as u16;
+const ERROR: u16 = CallState::Error as u16;
+const FATAL: u16 = CallState::Fatal as u16;
+const ANY_BUT_FATAL: u16 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+const AFTER_INIT: u16 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+
+/// Every function that takes an instance, with the states it may be called
+/// in (the per-function table of modelica/Reference-FMUs `fmi2Functions.c`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeSerializeFmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Func {
+    pub fn allowed_states(self) -> u16 {
+        use Func::*;
+        match self {
+            SetDebugLogging => ANY_BUT_FATAL,
+            FreeInstance => ANY_BUT_FATAL | FATAL,
+            SetupExperiment | EnterInitializationMode => INSTANTIATED,
+            ExitInitializationMode => INIT,
+            Terminate => STEP_COMPLETE | STEP_FAILED,
+            Reset => ANY_BUT_FATAL,
+            GetReal | GetInteger | GetBoolean | GetString => AFTER_INIT,
+            SetReal | SetInteger | SetBoolean | SetString => INSTANTIATED | INIT | STEP_COMPLETE,
+            GetFmuState | SerializedFmuStateSize | SerializeFmuState => ANY_BUT_FATAL,
+            SetFmuState | DeSerializeFmuState => ANY_BUT_FATAL,
+            FreeFmuState => ANY_BUT_FATAL,
+            GetDirectionalDerivative => AFTER_INIT,
+            SetRealInputDerivatives => INSTANTIATED | INIT | STEP_COMPLETE,
+            GetRealOutputDerivatives => STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR,
+            DoStep => STEP_COMPLETE,
+            // No step is ever in progress: doStep is synchronous.
+            CancelStep => 0,
+            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => {
+                STEP_COMPLETE | STEP_FAILED | TERMINATED
+            }
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        use Func::*;
+        match self {
+            SetDebugLogging => "fmi2SetDebugLogging",
+            FreeInstance => "fmi2FreeInstance",
+            SetupExperiment => "fmi2SetupExperiment",
+            EnterInitializationMode => "fmi2EnterInitializationMode",
+            ExitInitializationMode => "fmi2ExitInitializationMode",
+            Terminate => "fmi2Terminate",
+            Reset => "fmi2Reset",
+            GetReal => "fmi2GetReal",
+            GetInteger => "fmi2GetInteger",
+            GetBoolean => "fmi2GetBoolean",
+            GetString => "fmi2GetString",
+            SetReal => "fmi2SetReal",
+            SetInteger => "fmi2SetInteger",
+            SetBoolean => "fmi2SetBoolean",
+            SetString => "fmi2SetString",
+            GetFmuState => "fmi2GetFMUstate",
+            SetFmuState => "fmi2SetFMUstate",
+            FreeFmuState => "fmi2FreeFMUstate",
+            SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
+            SerializeFmuState => "fmi2SerializeFMUstate",
+            DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            DoStep => "fmi2DoStep",
+            CancelStep => "fmi2CancelStep",
+            GetStatus => "fmi2GetStatus",
+            GetRealStatus => "fmi2GetRealStatus",
+            GetIntegerStatus => "fmi2GetIntegerStatus",
+            GetBooleanStatus => "fmi2GetBooleanStatus",
+            GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+}
+
+/// Everything an FMU state snapshot holds: the whole simulation state,
+/// without the logger and the instance's identity.
+#[derive(Clone, Debug)]
+pub struct Core<M: Model> {
+    pub state: CallState,
+    pub vars: Vars,
+    pub model: M,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+}
+
+impl<M: Model> Core<M> {
+    pub fn new() -> Self {
+        Core {
+            state: CallState::Instantiated,
+            vars: Vars::new(M::VARIABLES),
+            model: M::new(),
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+        }
+    }
+
+    /// Copies `other` into `self` reusing `self`'s buffers.
+    pub fn copy_from(&mut self, other: &Self) {
+        self.state = other.state;
+        self.vars.copy_from(&other.vars);
+        self.model.clone_from(&other.model);
+        self.time = other.time;
+        self.start_time = other.start_time;
+        self.stop_time = other.stop_time;
+    }
+}
+
+impl<M: Model> Default for Core<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Tolerance on the communication point: the master's `t + h` and ours are
+/// the same floating-point sum when it steps as FMI intends; masters that
+/// compute `t = n h` differ by rounding only.
+fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// A value handed to `fmi2Set*`, before it is checked against its variable.
+#[derive(Clone, Copy)]
+pub enum Incoming {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+pub struct Instance<M: Model> {
+    pub log: Log,
+    pub core: Core<M>,
+    pub resource_dir: Option<PathBuf>,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(log: Log, resource_dir: Option<PathBuf>) -> Self {
+        Instance { log, core: Core::new(), resource_dir }
+    }
+
+    /// The call-sequence check every function runs first.
+    pub fn check_state(&mut self, func: Func) -> Result<(), Status> {
+        if func.allowed_states() & self.core.state as u16 != 0 {
+            return Ok(());
+        }
+        let state = self.core.state;
+        self.log.error(format_args!("{}: not allowed in state {:?}", func.name(), state));
+        Err(Status::Error)
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
+        if !start.is_finite() || stop.is_some_and(|s| !s.is_finite() || s < start) {
+            self.log.error(format_args!(
+                "fmi2SetupExperiment: start time {start} and stop time {stop:?} are not a valid interval"
+            ));
+            return Status::Error;
+        }
+        self.core.start_time = start;
+        self.core.time = start;
+        self.core.stop_time = stop;
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.core.state = CallState::InitializationMode;
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        let core = &mut self.core;
+        core.time = core.start_time;
+        match core.model.initialize(&mut core.vars, core.start_time, &mut self.log) {
+            Ok(()) => {}
+            Err(message) => {
+                self.log.error(format_args!("fmi2ExitInitializationMode: {message}"));
+                return Status::Error;
+            }
+        }
+        if let Err(s) = self.check_outputs_finite("fmi2ExitInitializationMode") {
+            return s;
+        }
+        self.core.state = CallState::StepComplete;
+        Status::Ok
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.core.state = CallState::Terminated;
+        Status::Ok
+    }
+
+    /// Back to the just-instantiated state; the logger settings stay.
+    pub fn reset(&mut self) -> Status {
+        self.core = Core::new();
+        Status::Ok
+    }
+
+    fn unknown_vr(&mut self, func: Func, vr: u32) -> Status {
+        self.log.error(format_args!("{}: unknown value reference {vr}", func.name()));
+        Status::Error
+    }
+
+    /// Reads values; `convert` maps the stored `f64` into the C type.
+    pub fn get<T>(&mut self, func: Func, ty: VarType, vrs: &[u32], out: &mut [T], convert: impl Fn(f64) -> T) -> Status {
+        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let Some((row, _)) = self.core.vars.locate(vr) else {
+                return self.unknown_vr(func, vr);
+            };
+            let var = &self.core.vars.table()[row];
+            if var.ty != ty {
+                let name = self.core.vars.name_of(vr);
+                self.log.error(format_args!(
+                    "{}: {name} (value reference {vr}) is a {:?} variable, not {ty:?}",
+                    func.name(),
+                    var.ty
+                ));
+                return Status::Error;
+            }
+            *slot = convert(self.core.vars.raw(vr as usize));
+        }
+        Status::Ok
+    }
+
+    /// Checks one incoming value against its variable: type, causality,
+    /// variability in the current state, finiteness, range. Returns the
+    /// value to store (clamped where the variable says so).
+    fn check_set(&mut self, func: Func, vr: u32, value: Incoming) -> Result<f64, Status> {
+        let Some((row, _)) = self.core.vars.locate(vr) else {
+            return Err(self.unknown_vr(func, vr));
+        };
+        let var = self.core.vars.table()[row];
+        let fail = |this: &mut Self, why: std::fmt::Arguments| {
+            let name = this.core.vars.name_of(vr);
+            this.log.error(format_args!("{}: {name} (value reference {vr}): {why}", func.name()));
+            Err(Status::Error)
+        };
+        let x = match (var.ty, value) {
+            (VarType::Real, Incoming::Real(x)) => x,
+            (VarType::Integer, Incoming::Integer(i)) => f64::from(i),
+            (VarType::Boolean, Incoming::Boolean(b)) => f64::from(u8::from(b)),
+            (ty, _) => return fail(self, format_args!("is a {ty:?} variable; use the matching fmi2Set function")),
+        };
+        match var.causality {
+            Causality::Output => return fail(self, format_args!("is an output and cannot be set")),
+            Causality::Parameter => {
+                let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
+                if !before_run && var.variability != Variability::Tunable {
+                    return fail(self, format_args!("is a fixed parameter; set it before fmi2ExitInitializationMode"));
+                }
+            }
+            Causality::Input => {}
+        }
+        if !x.is_finite() {
+            return fail(self, format_args!("value {x} is not finite"));
+        }
+        let below = var.min.is_some_and(|m| x < m);
+        let above = var.max.is_some_and(|m| x > m);
+        if below || above {
+            match var.out_of_range {
+                OutOfRange::Clamp => {
+                    return Ok(x.clamp(var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY)));
+                }
+                OutOfRange::Reject => {
+                    return fail(self, format_args!(
+                        "value {x} is outside [{}, {}]",
+                        var.min.unwrap_or(f64::NEG_INFINITY),
+                        var.max.unwrap_or(f64::INFINITY)
+                    ));
+                }
+            }
+        }
+        Ok(x)
+    }
+
+    /// Sets values atomically: every value is checked before any is stored,
+    /// so a refused call changes nothing.
+    pub fn set(&mut self, func: Func, vrs: &[u32], values: impl Fn(usize) -> Incoming) -> Status {
+        for (i, &vr) in vrs.iter().enumerate() {
+            if let Err(s) = self.check_set(func, vr, values(i)) {
+                return s;
+            }
+        }
+        let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
+        for (i, &vr) in vrs.iter().enumerate() {
+            // Checked above: cannot fail now.
+            let Ok(x) = self.check_set(func, vr, values(i)) else { return Status::Error };
+            self.core.vars.set_raw(vr as usize, x, true);
+            if before_run {
+                let (row, _) = self.core.vars.locate(vr).unwrap_or((0, 0));
+                let core = &mut self.core;
+                if let Err(message) = core.model.on_set(&mut core.vars, row) {
+                    let name = core.vars.name_of(vr);
+                    self.log.error(format_args!("{}: {name}: {message}", func.name()));
+                    return Status::Error;
+                }
+            }
+        }
+        Status::Ok
+    }
+
+    pub fn do_step(&mut self, current: f64, step: f64) -> Status {
+        let expected = self.core.time;
+        if !current.is_finite() || (current - expected).abs() > time_tolerance(expected) {
+            self.log.error(format_args!(
+                "fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"
+            ));
+            return Status::Error;
+        }
+        if !(step > 0.0 && step.is_finite()) {
+            self.log.error(format_args!("fmi2DoStep: communicationStepSize {step} must be positive"));
+            return Status::Error;
+        }
+        let end = expected + step;
+        if let Some(stop) = self.core.stop_time
+            && end > stop + time_tolerance(stop)
+        {
+            self.log.error(format_args!("fmi2DoStep: step to {end} passes the stop time {stop}"));
+            return Status::Error;
+        }
+        let core = &mut self.core;
+        if let Err(message) = core.model.do_step(&mut core.vars, expected, step, &mut self.log) {
+            self.log.error(format_args!("fmi2DoStep at t = {expected}: {message}"));
+            self.core.state = CallState::Error;
+            return Status::Error;
+        }
+        if let Err(s) = self.check_outputs_finite("fmi2DoStep") {
+            self.core.state = CallState::Error;
+            return s;
+        }
+        self.core.time = end;
+        Status::Ok
+    }
+
+    /// Nothing non-finite ever reaches an output.
+    fn check_outputs_finite(&mut self, func: &str) -> Result<(), Status> {
+        let vars = &self.core.vars;
+        let bad = (0..vars.len()).find(|&vr| {
+            let (row, _) = vars.locate(vr as u32).unwrap_or((0, 0));
+            vars.table()[row].causality == Causality::Output && !vars.raw(vr).is_finite()
+        });
+        if let Some(vr) = bad {
+            let name = vars.name_of(vr as u32);
+            let value = vars.raw(vr);
+            self.log.error(format_args!("{func}: output {name} became {value}; the model state is invalid"));
+            return Err(Status::Error);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,415 @@
+//! The one FMI 2.0 Co-Simulation layer shared by every FMU of this project.
+//!
+//! A model implements [`Model`] — plain safe Rust that never sees an
+//! `fmi2*` type — and its `cdylib` crate calls [`export_fmi2!`] once. This
+//! crate supplies everything between the C caller and the model:
+//!
+//! * [`ffi`] — the `#[repr(C)]` types and the generic entry points behind
+//!   every exported `fmi2*` symbol: pointer checks, the panic boundary
+//!   (`catch_unwind` → `fmi2Fatal`), string conversion, the logger call.
+//!   **All `unsafe` code of the project lives in that module.**
+//! * [`instance`] — one FMU instance: the call-sequence state machine (a
+//!   table of allowed states per function, as in modelica/Reference-FMUs),
+//!   value-reference loops with type, causality and range checks, `doStep`
+//!   time checks, FMU state snapshots.
+//! * [`vars`] — the variable table (single source of truth for the model
+//!   description) and the flat value store.
+//! * [`xml`] — `modelDescription.xml` and the HTML variable table generated
+//!   from the variable table.
+//! * [`codec`] — the versioned, checksummed serialized FMU state.
+
+pub mod codec;
+pub mod ffi;
+pub mod instance;
+pub mod log;
+pub mod units;
+pub mod vars;
+pub mod xml;
+
+pub use log::Log;
+pub use vars::{Causality, OutOfRange, VarType, Variability, Variable, Vars};
+
+/// What a model tells the master about a failed step or initialization.
+pub type ModelResult = Result<(), String>;
+
+/// The default experiment written into the model description.
+#[derive(Clone, Copy, Debug)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// A co-simulation model, in the domain's own terms.
+///
+/// The FMI layer owns a [`Vars`] store holding every parameter, input and
+/// output; the model reads parameters and inputs from it and writes its
+/// outputs into it. Internal state (integrator state, controller memory,
+/// random generators) lives in the model struct itself, which must be
+/// `Clone` (FMU state snapshots) and serde-serializable (serialized FMU
+/// state).
+pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
+    const MODEL_IDENTIFIER: &'static str;
+    const MODEL_NAME: &'static str;
+    /// Changes whenever the variable table changes.
+    const GUID: &'static str;
+    const DESCRIPTION: &'static str;
+    const VARIABLES: &'static [Variable];
+    const DEFAULT_EXPERIMENT: DefaultExperiment;
+
+    /// The model as just instantiated (before any parameter is set).
+    fn new() -> Self;
+
+    /// Called after the master set element `element` of row `row`, before
+    /// initialization ends; lets a preset parameter fill in the defaults of
+    /// others ([`Vars::set_default`]). Errors are reported as `fmi2Error`.
+    fn on_set(&mut self, _vars: &mut Vars, _row: usize) -> ModelResult {
+        Ok(())
+    }
+
+    /// Called by `fmi2ExitInitializationMode`: validate parameters, set up
+    /// the internal state at `start_time`, and write every output (masters
+    /// read outputs before the first step).
+    fn initialize(&mut self, vars: &mut Vars, start_time: f64, log: &mut Log) -> ModelResult;
+
+    /// Advances from `time` by `step` (> 0) and writes the outputs at
+    /// `time + step`. Must not allocate.
+    fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult;
+}
+
+/// Declares a model's variable table and the plain enum that names its
+/// rows, from one list:
+///
+/// ```ignore
+/// fmi2_cs::variables! {
+///     pub enum PlantVar;
+///     MotorCmd => Variable::input("motor_cmd", 4, &[0.0], "…").range(0.0, 1.0).clamped(),
+///     Mass => Variable::parameter("mass", 1, &[1.776], "…").unit("kg"),
+/// }
+/// ```
+///
+/// `PlantVar::TABLE` is the table; `PlantVar::MotorCmd` indexes its row in
+/// [`Vars`] accessors.
+#[macro_export]
+macro_rules! variables {
+    ($vis:vis enum $name:ident; $($row:ident => $def:expr),+ $(,)?) => {
+        /// Rows of the variable table, in value-reference order.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        #[repr(usize)]
+        $vis enum $name { $($row),+ }
+
+        impl $name {
+            pub const TABLE: &'static [$crate::Variable] = &[$($def),+];
+        }
+
+        impl ::core::convert::From<$name> for usize {
+            fn from(row: $name) -> usize {
+                row as usize
+            }
+        }
+    };
+}
+
+/// Exports every FMI 2.0 common and Co-Simulation function for one model
+/// type. Call it once, at the root of the model's `cdylib` crate.
+///
+/// Each generated symbol is a one-line forward to the generic entry point
+/// in [`ffi`], which does the pointer checks, catches panics and runs the
+/// call-sequence table. The only `unsafe` token the expansion carries is
+/// `#[unsafe(no_mangle)]`: the names are the FMI standard's and are unique
+/// in the library because the macro is called once per `cdylib`.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        #[allow(non_snake_case, clippy::missing_safety_doc)]
+        pub mod fmi2_exports {
+            use super::*;
+            use $crate::ffi::*;
+            use ::core::ffi::{c_char, c_int, c_uint};
+            type M = $model;
+
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                get_types_platform()
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                get_version()
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetDebugLogging(
+                c: Fmi2Component,
+                logging_on: c_int,
+                n: usize,
+                categories: *const *const c_char,
+            ) -> Fmi2Status {
+                set_debug_logging::<M>(c, logging_on, n, categories)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2Instantiate(
+                instance_name: *const c_char,
+                fmu_type: c_int,
+                guid: *const c_char,
+                resource_location: *const c_char,
+                functions: *const Fmi2CallbackFunctions,
+                visible: c_int,
+                logging_on: c_int,
+            ) -> Fmi2Component {
+                instantiate::<M>(
+                    instance_name,
+                    fmu_type,
+                    guid,
+                    resource_location,
+                    functions,
+                    visible,
+                    logging_on,
+                )
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+                free_instance::<M>(c)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetupExperiment(
+                c: Fmi2Component,
+                tolerance_defined: c_int,
+                tolerance: f64,
+                start_time: f64,
+                stop_time_defined: c_int,
+                stop_time: f64,
+            ) -> Fmi2Status {
+                setup_experiment::<M>(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                enter_initialization_mode::<M>(c)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+                exit_initialization_mode::<M>(c)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+                terminate::<M>(c)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+                reset::<M>(c)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status {
+                get_real::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+                get_integer::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+                get_boolean::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {
+                get_string::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
+                set_real::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status {
+                set_integer::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status {
+                set_boolean::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const *const c_char) -> Fmi2Status {
+                set_string::<M>(c, vr, n, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+                get_fmu_state::<M>(c, state)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+                set_fmu_state::<M>(c, state)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+                free_fmu_state::<M>(c, state)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+                serialized_fmu_state_size::<M>(c, state, size)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status {
+                serialize_fmu_state::<M>(c, state, bytes, size)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const c_char, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+                deserialize_fmu_state::<M>(c, bytes, size, state)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetDirectionalDerivative(
+                c: Fmi2Component,
+                unknown: *const c_uint,
+                n_unknown: usize,
+                known: *const c_uint,
+                n_known: usize,
+                dv_known: *const f64,
+                dv_unknown: *mut f64,
+            ) -> Fmi2Status {
+                let _ = (unknown, n_unknown, known, n_known, dv_known, dv_unknown);
+                unsupported::<M>(c, Func::GetDirectionalDerivative)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2SetRealInputDerivatives(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                order: *const c_int,
+                value: *const f64,
+            ) -> Fmi2Status {
+                let _ = (vr, n, order, value);
+                unsupported::<M>(c, Func::SetRealInputDerivatives)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                order: *const c_int,
+                value: *mut f64,
+            ) -> Fmi2Status {
+                let _ = (vr, n, order, value);
+                unsupported::<M>(c, Func::GetRealOutputDerivatives)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2DoStep(c: Fmi2Component, current: f64, step: f64, no_set_prior: c_int) -> Fmi2Status {
+                do_step::<M>(c, current, step, no_set_prior)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+                unsupported::<M>(c, Func::CancelStep)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
+                get_status::<M>(c, kind, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+                get_real_status::<M>(c, kind, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+                get_integer_status::<M>(c, kind, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+                get_boolean_status::<M>(c, kind, value)
+            }
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut *const c_char) -> Fmi2Status {
+                get_string_status::<M>(c, kind, value)
+            }
+        }
+    };
+}
+
+/// Every function a Co-Simulation FMU must export; packaging checks the
+/// built library's dynamic symbols against this list.
+pub const FMI2_CS_FUNCTIONS: &[&str] = &[
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Turns an FMI resource location (`file:///C:/x`, `file:///home/a%20b/`,
+/// `file:/home/x`, `file://localhost/home/x`) into a path, percent-decoded.
+/// Returns `None` for other schemes or hosts.
+pub fn parse_file_uri(uri: &str) -> Option<std::path::PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let path = if let Some(after) = rest.strip_prefix("//") {
+        // An authority follows: only empty or localhost refer to this machine.
+        let slash = after.find('/')?;
+        let host = &after[..slash];
+        if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
+            return None;
+        }
+        &after[slash..]
+    } else if rest.starts_with('/') {
+        rest
+    } else {
+        return None;
+    };
+    let bytes = path.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    let mut decoded = String::from_utf8(out).ok()?;
+    // file:///C:/dir -> C:/dir on Windows-style paths.
+    if decoded.len() >= 3 && decoded.as_bytes()[0] == b'/' && decoded.as_bytes()[2] == b':' {
+        decoded.remove(0);
+    }
+    Some(std::path::PathBuf::from(decoded))
+}
+
+#[cfg(test)]
+mod uri_tests {
+    use super::parse_file_uri;
+    use std::path::PathBuf;
+
+    #[test]
+    fn file_uris_in_the_forms_masters_send() {
+        assert_eq!(parse_file_uri("file:///tmp/a%20b/resources/"), Some(PathBuf::from("/tmp/a b/resources/")));
+        assert_eq!(parse_file_uri("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));
+        assert_eq!(parse_file_uri("file://localhost/tmp/x"), Some(PathBuf::from("/tmp/x")));
+        assert_eq!(parse_file_uri("file:///C:/fmu/res"), Some(PathBuf::from("C:/fmu/res")));
+        assert_eq!(parse_file_uri("file://server/share"), None);
+        assert_eq!(parse_file_uri("http://x/y"), None);
+        assert_eq!(parse_file_uri("file:///bad%zz"), None);
+    }
+}

@@ -1,0 +1,41 @@
+//! The units the models may name, with their SI base-unit exponents for
+//! `<UnitDefinitions>`. A variable naming a unit not listed here is refused
+//! by [`crate::vars::check_table`].
+
+/// A unit and its exponents of kg, m, s, rad (FMI 2.0 `BaseUnit`).
+#[derive(Clone, Copy, Debug)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+}
+
+const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
+    Unit { name, kg, m, s, rad }
+}
+
+pub const UNITS: &[Unit] = &[
+    u("s", 0, 0, 1, 0),
+    u("kg", 1, 0, 0, 0),
+    u("m", 0, 1, 0, 0),
+    u("m/s", 0, 1, -1, 0),
+    u("m/s2", 0, 1, -2, 0),
+    u("rad", 0, 0, 0, 1),
+    u("rad/s", 0, 0, -1, 1),
+    u("rad/s2", 0, 0, -2, 1),
+    u("1/s", 0, 0, -1, 0),
+    u("1/s2", 0, 0, -2, 0),
+    u("1/s3", 0, 0, -3, 0),
+    u("N", 1, 1, -2, 0),
+    u("N.m", 1, 2, -2, 0),
+    u("kg.m2", 1, 2, 0, 0),
+    u("N.s/m", 1, 0, -1, 0),
+    // N m s / rad: rotational damping torque per angular rate.
+    u("N.m.s/rad", 1, 2, -1, -1),
+];
+
+pub fn find(name: &str) -> Option<&'static Unit> {
+    UNITS.iter().find(|u| u.name == name)
+}

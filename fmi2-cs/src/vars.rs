@@ -1,0 +1,437 @@
+//! Variable metadata (the single source of truth for `modelDescription.xml`)
+//! and the flat value store that the FMI layer reads and writes.
+//!
+//! A model declares its variables once, as a table of [`Variable`] rows
+//! (through [`variables!`](crate::variables)). An array row `motor_cmd` with
+//! `len = 4` becomes the scalar variables `motor_cmd[1]` … `motor_cmd[4]`
+//! (FMI structured naming, 1-based). Value references are assigned in table
+//! order, one per scalar, starting at 0, so the value reference of element
+//! `k` of row `g` is `offset(g) + k`. The XML generator and the store both
+//! derive from the same table, so they cannot disagree.
+
+/// FMI base type of a variable. Every value is stored as `f64`; Integer and
+/// Boolean values are exact in `f64` (|i| < 2^53, 0/1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    /// Set only before `fmi2ExitInitializationMode`.
+    Fixed,
+    /// May also be changed between steps.
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// What happens to a value outside `[min, max]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutOfRange {
+    /// `fmi2Set*` fails with `fmi2Error` naming the variable and its range.
+    Reject,
+    /// The value is clamped into range (documented in the description).
+    Clamp,
+}
+
+/// One row of a model's variable table: a scalar (`len == 1`) or an array.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub name: &'static str,
+    pub len: usize,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// Start values: empty for outputs, one value (broadcast to every
+    /// element) or exactly `len` values.
+    pub start: &'static [f64],
+    /// Unit name from [`crate::units::UNITS`]; `None` for dimensionless.
+    pub unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub out_of_range: OutOfRange,
+    pub description: &'static str,
+}
+
+impl Variable {
+    const fn base(
+        name: &'static str,
+        len: usize,
+        ty: VarType,
+        causality: Causality,
+        variability: Variability,
+        start: &'static [f64],
+        description: &'static str,
+    ) -> Self {
+        Variable {
+            name,
+            len,
+            ty,
+            causality,
+            variability,
+            start,
+            unit: None,
+            min: None,
+            max: None,
+            out_of_range: OutOfRange::Reject,
+            description,
+        }
+    }
+
+    /// A fixed Real parameter.
+    pub const fn parameter(
+        name: &'static str,
+        len: usize,
+        start: &'static [f64],
+        description: &'static str,
+    ) -> Self {
+        Self::base(
+            name,
+            len,
+            VarType::Real,
+            Causality::Parameter,
+            Variability::Fixed,
+            start,
+            description,
+        )
+    }
+
+    /// A fixed Integer parameter.
+    pub const fn integer_parameter(name: &'static str, start: i32, description: &'static str) -> Self {
+        let start: &'static [f64] = match start {
+            // `&[start as f64]` is not promotable to 'static in a const fn,
+            // so small integers are looked up in a static table.
+            0..=15 => std::slice::from_ref(&SMALL_INTEGERS[start as usize]),
+            _ => panic!("integer_parameter start must be in 0..=15"),
+        };
+        Self::base(
+            name,
+            1,
+            VarType::Integer,
+            Causality::Parameter,
+            Variability::Fixed,
+            start,
+            description,
+        )
+    }
+
+    /// A continuous Real input.
+    pub const fn input(
+        name: &'static str,
+        len: usize,
+        start: &'static [f64],
+        description: &'static str,
+    ) -> Self {
+        Self::base(
+            name,
+            len,
+            VarType::Real,
+            Causality::Input,
+            Variability::Continuous,
+            start,
+            description,
+        )
+    }
+
+    /// A continuous Real output.
+    pub const fn output(name: &'static str, len: usize, description: &'static str) -> Self {
+        Self::base(
+            name,
+            len,
+            VarType::Real,
+            Causality::Output,
+            Variability::Continuous,
+            &[],
+            description,
+        )
+    }
+
+    /// A discrete Boolean output.
+    pub const fn boolean_output(name: &'static str, description: &'static str) -> Self {
+        Self::base(
+            name,
+            1,
+            VarType::Boolean,
+            Causality::Output,
+            Variability::Discrete,
+            &[],
+            description,
+        )
+    }
+
+    pub const fn unit(mut self, unit: &'static str) -> Self {
+        self.unit = Some(unit);
+        self
+    }
+
+    pub const fn range(mut self, min: f64, max: f64) -> Self {
+        self.min = Some(min);
+        self.max = Some(max);
+        self
+    }
+
+    pub const fn min(mut self, min: f64) -> Self {
+        self.min = Some(min);
+        self
+    }
+
+    /// Out-of-range values are clamped instead of rejected.
+    pub const fn clamped(mut self) -> Self {
+        self.out_of_range = OutOfRange::Clamp;
+        self
+    }
+
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    pub const fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self
+    }
+
+    /// Start value of element `k` (0-based), if the variable has one.
+    pub fn start_of(&self, k: usize) -> Option<f64> {
+        match self.start.len() {
+            0 => None,
+            1 => Some(self.start[0]),
+            _ => Some(self.start[k]),
+        }
+    }
+
+    /// FMI name of element `k` (0-based): `name` or `name[k+1]`.
+    pub fn element_name(&self, k: usize) -> String {
+        if self.len == 1 {
+            self.name.to_string()
+        } else {
+            format!("{}[{}]", self.name, k + 1)
+        }
+    }
+}
+
+static SMALL_INTEGERS: [f64; 16] = [
+    0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0,
+];
+
+/// Checks a variable table for the mistakes that would make a broken
+/// model description: duplicate names, wrong start-value counts, start
+/// values missing on inputs/parameters or present on outputs, unknown
+/// units, start values outside their own range.
+pub fn check_table(table: &[Variable]) -> Result<(), String> {
+    for (i, v) in table.iter().enumerate() {
+        if v.len == 0 {
+            return Err(format!("{}: len must be at least 1", v.name));
+        }
+        if table[..i].iter().any(|w| w.name == v.name) {
+            return Err(format!("{}: declared twice", v.name));
+        }
+        let needs_start = v.causality != Causality::Output;
+        match (needs_start, v.start.len()) {
+            (true, 0) => return Err(format!("{}: inputs and parameters need a start value", v.name)),
+            (false, n) if n > 0 => return Err(format!("{}: outputs have no start value", v.name)),
+            (_, n) if n > 1 && n != v.len => {
+                return Err(format!("{}: {} start values for {} elements", v.name, n, v.len));
+            }
+            _ => {}
+        }
+        if let Some(unit) = v.unit
+            && crate::units::find(unit).is_none()
+        {
+            return Err(format!("{}: unit {unit:?} is not in units::UNITS", v.name));
+        }
+        for k in 0..v.len {
+            if let Some(s) = v.start_of(k) {
+                if !s.is_finite()
+                    || v.min.is_some_and(|m| s < m)
+                    || v.max.is_some_and(|m| s > m)
+                {
+                    return Err(format!("{}: start value {s} outside its range", v.element_name(k)));
+                }
+                if v.ty != VarType::Real && s.fract() != 0.0 {
+                    return Err(format!("{}: start value {s} is not an integer", v.name));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The flat value store of one instance: one `f64` per scalar variable,
+/// indexed by value reference. Allocated once at instantiation; nothing on
+/// the step/get/set path allocates.
+#[derive(Clone, Debug)]
+pub struct Vars {
+    table: &'static [Variable],
+    /// `offsets[g]` is the value reference of element 0 of row `g`.
+    offsets: Box<[usize]>,
+    /// Row index of each value reference.
+    row_of: Box<[u16]>,
+    values: Box<[f64]>,
+    /// Whether the master has set this value reference since instantiation
+    /// (used by presets, which fill only what the user did not set).
+    explicit: Box<[bool]>,
+}
+
+impl Vars {
+    pub fn new(table: &'static [Variable]) -> Self {
+        let mut offsets = Vec::with_capacity(table.len());
+        let mut row_of = Vec::new();
+        for (g, v) in table.iter().enumerate() {
+            offsets.push(row_of.len());
+            row_of.extend(std::iter::repeat_n(g as u16, v.len));
+        }
+        let n = row_of.len();
+        let mut vars = Vars {
+            table,
+            offsets: offsets.into_boxed_slice(),
+            row_of: row_of.into_boxed_slice(),
+            values: vec![0.0; n].into_boxed_slice(),
+            explicit: vec![false; n].into_boxed_slice(),
+        };
+        vars.reset();
+        vars
+    }
+
+    /// Back to start values; forgets which values the master set.
+    pub fn reset(&mut self) {
+        for (g, v) in self.table.iter().enumerate() {
+            for k in 0..v.len {
+                self.values[self.offsets[g] + k] = v.start_of(k).unwrap_or(0.0);
+            }
+        }
+        self.explicit.fill(false);
+    }
+
+    pub fn table(&self) -> &'static [Variable] {
+        self.table
+    }
+
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// Row and element of a value reference, or `None` if unknown.
+    pub fn locate(&self, vr: u32) -> Option<(usize, usize)> {
+        let vr = vr as usize;
+        let g = *self.row_of.get(vr)? as usize;
+        Some((g, vr - self.offsets[g]))
+    }
+
+    pub fn vr_of(&self, row: impl Into<usize>) -> usize {
+        self.offsets[row.into()]
+    }
+
+    /// FMI name of a known value reference.
+    pub fn name_of(&self, vr: u32) -> String {
+        match self.locate(vr) {
+            Some((g, k)) => self.table[g].element_name(k),
+            None => format!("<unknown value reference {vr}>"),
+        }
+    }
+
+    pub fn raw(&self, vr: usize) -> f64 {
+        self.values[vr]
+    }
+
+    pub fn set_raw(&mut self, vr: usize, value: f64, by_master: bool) {
+        self.values[vr] = value;
+        if by_master {
+            self.explicit[vr] = true;
+        }
+    }
+
+    pub fn is_explicit(&self, vr: usize) -> bool {
+        self.explicit[vr]
+    }
+
+    /// All values of a row.
+    pub fn get(&self, row: impl Into<usize>) -> &[f64] {
+        let g = row.into();
+        let o = self.offsets[g];
+        &self.values[o..o + self.table[g].len]
+    }
+
+    /// Element 0 of a row (the value of a scalar).
+    pub fn scalar(&self, row: impl Into<usize>) -> f64 {
+        self.values[self.offsets[row.into()]]
+    }
+
+    /// A row as a fixed-size array; panics (caught at the C boundary) on a
+    /// length mismatch, which is a programming error in the model.
+    pub fn array<const N: usize>(&self, row: impl Into<usize>) -> [f64; N] {
+        let s = self.get(row);
+        let mut a = [0.0; N];
+        a.copy_from_slice(s);
+        a
+    }
+
+    pub fn flag(&self, row: impl Into<usize>) -> bool {
+        self.scalar(row) != 0.0
+    }
+
+    pub fn integer(&self, row: impl Into<usize>) -> i32 {
+        self.scalar(row) as i32
+    }
+
+    /// Writes a whole row (model side; outputs and presets).
+    pub fn set(&mut self, row: impl Into<usize>, values: &[f64]) {
+        let g = row.into();
+        let o = self.offsets[g];
+        self.values[o..o + self.table[g].len].copy_from_slice(values);
+    }
+
+    pub fn set_scalar(&mut self, row: impl Into<usize>, value: f64) {
+        let o = self.offsets[row.into()];
+        self.values[o] = value;
+    }
+
+    /// Writes a row unless the master has set any of its elements: how a
+    /// preset (airframe choice) fills in defaults without overriding what
+    /// the user chose.
+    pub fn set_default(&mut self, row: impl Into<usize>, values: &[f64]) {
+        let g = row.into();
+        let o = self.offsets[g];
+        for (k, &v) in values.iter().enumerate() {
+            if !self.explicit[o + k] {
+                self.values[o + k] = v;
+            }
+        }
+    }
+
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    pub fn explicit_flags(&self) -> &[bool] {
+        &self.explicit
+    }
+
+    /// Restores values and flags saved by [`Vars::values`] /
+    /// [`Vars::explicit_flags`]; lengths are checked by the caller.
+    pub fn restore(&mut self, values: &[f64], explicit: &[bool]) {
+        self.values.copy_from_slice(values);
+        self.explicit.copy_from_slice(explicit);
+    }
+
+    /// Copies values and flags from another store of the same table
+    /// without allocating.
+    pub fn copy_from(&mut self, other: &Vars) {
+        self.values.copy_from_slice(&other.values);
+        self.explicit.copy_from_slice(&other.explicit);
+    }
+}

@@ -1,0 +1,335 @@
+//! Cascaded PID flight controller: position → attitude → body rate →
+//! mixer. Pure Rust, no FMI.
+//!
+//! Gains (paper 000, Table 1, where they apply):
+//! * altitude: Kp 1.5, Ki 1, Kd 1.8 — read here as a PID whose output is a
+//!   vertical **acceleration** command in m/s² (the paper's `u_z = K Σuᵢ`
+//!   is thrust; dividing by the mass and adding gravity feed-forward gives
+//!   the same loop with these gains, stable: s³ + 1.8 s² + 1.5 s + 1 has
+//!   all roots in the left half plane).
+//! * roll, pitch: Kp 10, Ki 0.05, Kd 0. With Kd = 0 an angle loop acting
+//!   on torque has no damping on the rigid body (J θ̈ = τ), so the angle
+//!   PI here outputs a **body-rate reference** (1/s) and an inner
+//!   proportional rate loop (`rate_kp`, 1/s) closes on the gyro — the inner
+//!   loop this project adds to make Table 1 usable.
+//! * Position (x, y) and yaw gains are not in the papers: chosen for a
+//!   ≈1.5 rad/s, ζ ≈ 0.8 horizontal loop and a gentle yaw loop; all are
+//!   parameters.
+//!
+//! Anti-windup: every integrator is clamped to `integral_limit` and stops
+//! integrating while its loop's output is saturated in the same direction.
+
+use airframe::{Params, Vec3, invert4};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Gains {
+    pub xy_kp: f64,
+    pub xy_ki: f64,
+    pub xy_kd: f64,
+    pub z_kp: f64,
+    pub z_ki: f64,
+    pub z_kd: f64,
+    /// Roll and pitch angle loop (outputs a rate reference).
+    pub tilt_kp: f64,
+    pub tilt_ki: f64,
+    pub yaw_kp: f64,
+    /// Inner rate loops (roll/pitch, yaw): angular-acceleration command per
+    /// rate error.
+    pub rate_kp: f64,
+    pub yaw_rate_kp: f64,
+    pub max_tilt: f64,
+    pub max_tilt_rate: f64,
+    pub max_yaw_rate: f64,
+    /// Largest vertical acceleration command magnitude.
+    pub max_vertical_accel: f64,
+    pub integral_limit: f64,
+}
+
+impl Gains {
+    pub const DEFAULT: Gains = Gains {
+            xy_kp: 2.25,
+            xy_ki: 0.05,
+            xy_kd: 2.4,
+            z_kp: 1.5,
+            z_ki: 1.0,
+            z_kd: 1.8,
+            tilt_kp: 10.0,
+            tilt_ki: 0.05,
+            yaw_kp: 3.0,
+            rate_kp: 25.0,
+            yaw_rate_kp: 8.0,
+            max_tilt: 0.5,
+            max_tilt_rate: 4.0,
+            max_yaw_rate: 2.0,
+            max_vertical_accel: 5.0,
+            integral_limit: 2.0,
+    };
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Gains::DEFAULT
+    }
+}
+
+/// What the controller measures (the plant's measured outputs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measurement {
+    pub position: Vec3,
+    pub velocity: Vec3,
+    /// roll, pitch, yaw (z up; positive pitch nose down).
+    pub attitude: Vec3,
+    pub gyro: Vec3,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reference {
+    pub position: Vec3,
+    pub yaw: f64,
+}
+
+/// Everything the controller decided in one update, for plotting and
+/// tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    pub motor_cmd: [f64; 4],
+    /// Total thrust demanded (N).
+    pub thrust: f64,
+    /// Body torque demanded (N m).
+    pub torque: Vec3,
+    /// roll, pitch, yaw references (rad).
+    pub attitude_ref: Vec3,
+    pub rate_ref: Vec3,
+    /// Whether the mixer had to clip a rotor.
+    pub saturated: bool,
+}
+
+/// Wraps an angle difference into (−π, π].
+pub fn wrap(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let w = a - tau * ((a + std::f64::consts::PI) / tau).floor();
+    if w <= -std::f64::consts::PI { w + tau } else { w }
+}
+
+/// Thrust and torque to rotor commands, through the inverse allocation
+/// matrix of the assumed airframe. When a rotor would leave [0, T_max],
+/// the yaw torque is given up first (scaled down), then thrusts are
+/// clipped — roll, pitch and altitude matter more than heading.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mixer {
+    pub airframe: Params,
+    inverse: [[f64; 4]; 4],
+}
+
+impl Mixer {
+    pub fn new(airframe: Params) -> Result<Self, String> {
+        let b = airframe.layout.allocation(airframe.arm_length, airframe.yaw_moment_coefficient);
+        let inverse = invert4(b).ok_or("the assumed airframe's allocation matrix is singular")?;
+        Ok(Mixer { airframe, inverse })
+    }
+
+    fn thrusts(&self, wrench: [f64; 4]) -> [f64; 4] {
+        let mut t = [0.0; 4];
+        for (i, ti) in t.iter_mut().enumerate() {
+            *ti = (0..4).map(|r| self.inverse[i][r] * wrench[r]).sum();
+        }
+        t
+    }
+
+    /// Returns rotor commands and whether anything saturated.
+    pub fn mix(&self, thrust: f64, torque: Vec3) -> ([f64; 4], bool) {
+        let t_max = self.airframe.max_rotor_thrust;
+        let base = self.thrusts([thrust, torque[0], torque[1], 0.0]);
+        let yaw = self.thrusts([0.0, 0.0, 0.0, torque[2]]);
+        // Largest share of the yaw torque that keeps every rotor in range.
+        let mut share: f64 = 1.0;
+        for i in 0..4 {
+            let t = base[i] + yaw[i];
+            if t > t_max && yaw[i] > 0.0 {
+                share = share.min(((t_max - base[i]) / yaw[i]).max(0.0));
+            } else if t < 0.0 && yaw[i] < 0.0 {
+                share = share.min((base[i] / -yaw[i]).max(0.0));
+            }
+        }
+        let mut saturated = share < 1.0;
+        let mut cmd = [0.0; 4];
+        for i in 0..4 {
+            let t = base[i] + share * yaw[i];
+            saturated |= !(0.0..=t_max).contains(&t);
+            cmd[i] = self.airframe.command_for_thrust(t.clamp(0.0, t_max));
+        }
+        (cmd, saturated)
+    }
+}
+
+/// Integrator with clamping and conditional integration.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Integrator {
+    pub value: f64,
+}
+
+impl Integrator {
+    /// Integrates `error·dt` unless the loop output is saturated in the
+    /// direction the error would push it.
+    pub fn update(&mut self, error: f64, dt: f64, limit: f64, saturated_high: bool, saturated_low: bool) {
+        if (saturated_high && error > 0.0) || (saturated_low && error < 0.0) {
+            return;
+        }
+        self.value = (self.value + error * dt).clamp(-limit, limit);
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CascadedPid {
+    pub gains: Gains,
+    pub mixer: Mixer,
+    pub integral_xy: [Integrator; 2],
+    pub integral_z: Integrator,
+    pub integral_tilt: [Integrator; 2],
+    pub last: Diagnostics,
+}
+
+impl CascadedPid {
+    pub fn new(gains: Gains, airframe: Params) -> Result<Self, String> {
+        Ok(CascadedPid {
+            gains,
+            mixer: Mixer::new(airframe)?,
+            integral_xy: [Integrator::default(); 2],
+            integral_z: Integrator::default(),
+            integral_tilt: [Integrator::default(); 2],
+            last: Diagnostics::default(),
+        })
+    }
+
+    /// One controller update with sample time `dt`.
+    pub fn update(&mut self, m: &Measurement, r: &Reference, dt: f64) -> Diagnostics {
+        let g = &self.gains;
+        let p = &self.mixer.airframe;
+        let last = self.last;
+
+        // --- position loop: world acceleration command
+        let e = [r.position[0] - m.position[0], r.position[1] - m.position[1], r.position[2] - m.position[2]];
+        let tilt_saturated = last.attitude_ref[0].abs() >= g.max_tilt || last.attitude_ref[1].abs() >= g.max_tilt;
+        for k in 0..2 {
+            self.integral_xy[k].update(e[k], dt, g.integral_limit, tilt_saturated, tilt_saturated);
+        }
+        let ax = g.xy_kp * e[0] + g.xy_ki * self.integral_xy[0].value - g.xy_kd * m.velocity[0];
+        let ay = g.xy_kp * e[1] + g.xy_ki * self.integral_xy[1].value - g.xy_kd * m.velocity[1];
+
+        // --- altitude loop (Table 1 gains), derivative on the measurement
+        let thrust_high = last.thrust >= 4.0 * p.max_rotor_thrust * 0.999;
+        let thrust_low = last.thrust <= 0.0;
+        self.integral_z.update(e[2], dt, g.integral_limit, thrust_high, thrust_low);
+        let az = (g.z_kp * e[2] + g.z_ki * self.integral_z.value - g.z_kd * m.velocity[2])
+            .clamp(-g.max_vertical_accel, g.max_vertical_accel);
+
+        // --- attitude references from the horizontal acceleration, in the
+        // heading frame. +pitch (nose down) accelerates toward +x_heading;
+        // +roll accelerates toward −y_heading.
+        let yaw = m.attitude[2];
+        let (sy, cy) = yaw.sin_cos();
+        let ax_h = cy * ax + sy * ay;
+        let ay_h = -sy * ax + cy * ay;
+        let vertical = (p.gravity + az).max(0.1 * p.gravity);
+        let pitch_ref = (ax_h / vertical).atan().clamp(-g.max_tilt, g.max_tilt);
+        let roll_ref = (-ay_h * pitch_ref.cos() / vertical).atan().clamp(-g.max_tilt, g.max_tilt);
+
+        // --- thrust with tilt compensation
+        let tilt_cos = (m.attitude[0].cos() * m.attitude[1].cos()).max(0.5);
+        let thrust = (p.mass * (p.gravity + az) / tilt_cos).clamp(0.0, 4.0 * p.max_rotor_thrust);
+
+        // --- angle loops → rate references (Table 1 roll/pitch Kp, Ki)
+        let angle_ref = [roll_ref, pitch_ref];
+        let mut rate_ref = [0.0; 3];
+        for k in 0..2 {
+            let err = angle_ref[k] - m.attitude[k];
+            let rate_sat = last.rate_ref[k].abs() >= g.max_tilt_rate;
+            self.integral_tilt[k].update(err, dt, g.integral_limit, rate_sat, rate_sat);
+            rate_ref[k] = (g.tilt_kp * err + g.tilt_ki * self.integral_tilt[k].value)
+                .clamp(-g.max_tilt_rate, g.max_tilt_rate);
+        }
+        rate_ref[2] = (g.yaw_kp * wrap(r.yaw - yaw)).clamp(-g.max_yaw_rate, g.max_yaw_rate);
+
+        // --- rate loops → torque (J · angular-acceleration command)
+        let torque = [
+            p.inertia[0] * g.rate_kp * (rate_ref[0] - m.gyro[0]),
+            p.inertia[1] * g.rate_kp * (rate_ref[1] - m.gyro[1]),
+            p.inertia[2] * g.yaw_rate_kp * (rate_ref[2] - m.gyro[2]),
+        ];
+
+        let (motor_cmd, saturated) = self.mixer.mix(thrust, torque);
+        self.last = Diagnostics {
+            motor_cmd,
+            thrust,
+            torque,
+            attitude_ref: [roll_ref, pitch_ref, r.yaw],
+            rate_ref,
+            saturated,
+        };
+        self.last
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pid() -> CascadedPid {
+        CascadedPid::new(Gains::default(), Params::paper_002()).unwrap()
+    }
+
+    #[test]
+    fn hover_at_the_reference_commands_hover_thrust() {
+        let mut c = pid();
+        let m = Measurement { position: [0.0, 0.0, 1.0], ..Default::default() };
+        let d = c.update(&m, &Reference { position: [0.0, 0.0, 1.0], yaw: 0.0 }, 0.01);
+        let p = Params::paper_002();
+        let hover = p.command_for_thrust(p.hover_thrust_per_rotor());
+        for u in d.motor_cmd {
+            assert!((u - hover).abs() < 1e-12, "{u} vs {hover}");
+        }
+        assert!((d.thrust - p.mass * p.gravity).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_forward_error_pitches_nose_down_and_a_left_error_rolls_negative() {
+        let mut c = pid();
+        let m = Measurement { position: [0.0, 0.0, 1.0], ..Default::default() };
+        let d = c.update(&m, &Reference { position: [1.0, 1.0, 1.0], yaw: 0.0 }, 0.01);
+        assert!(d.attitude_ref[1] > 0.0, "pitch ref {}", d.attitude_ref[1]);
+        assert!(d.attitude_ref[0] < 0.0, "roll ref {}", d.attitude_ref[0]);
+        // Positive pitch torque needs rear rotor (3) above front (1).
+        assert!(d.motor_cmd[2] > d.motor_cmd[0]);
+        // Negative roll torque needs right rotor (2) above left (4).
+        assert!(d.motor_cmd[1] > d.motor_cmd[3]);
+    }
+
+    #[test]
+    fn mixer_gives_up_yaw_before_tilt() {
+        let c = pid();
+        let p = Params::paper_002();
+        // A huge yaw demand on top of hover must not change roll/pitch
+        // torque or total thrust, only be scaled down.
+        let (cmd, saturated) = c.mixer.mix(p.mass * p.gravity, [0.0, 0.0, 100.0]);
+        assert!(saturated);
+        let t: Vec<f64> = cmd.iter().map(|&u| p.thrust_curve(u)).collect();
+        let total: f64 = t.iter().sum();
+        assert!((total - p.mass * p.gravity).abs() < 1e-9, "{total}");
+        assert!((t[3] - t[1]).abs() < 1e-9 && (t[2] - t[0]).abs() < 1e-9);
+        assert!(t[0] > t[1], "clockwise rotors 1, 3 speed up for +yaw");
+    }
+
+    #[test]
+    fn integrator_stops_when_saturated_in_the_error_direction() {
+        let mut i = Integrator::default();
+        i.update(1.0, 0.1, 10.0, true, false);
+        assert_eq!(i.value, 0.0);
+        i.update(-1.0, 0.1, 10.0, true, false);
+        assert!((i.value + 0.1).abs() < 1e-15);
+        for _ in 0..1000 {
+            i.update(-1.0, 0.1, 2.0, false, false);
+        }
+        assert_eq!(i.value, -2.0);
+    }
+}

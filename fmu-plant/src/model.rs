@@ -1,0 +1,408 @@
+//! The plant as an FMI model: its variable table (the single source of
+//! truth for `modelDescription.xml`) and the glue between the value store
+//! and the physics.
+
+use serde::{Deserialize, Serialize};
+
+use fmi2_cs::{DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
+
+use crate::physics::{self, Input, Layout, Params, State, Vec3};
+use crate::sensors::{self, GyroFault, Rng};
+
+
+fmi2_cs::variables! {
+    pub enum PlantVar;
+    // ---- inputs
+    MotorCmd => V::input("motor_cmd", 4, &[0.0],
+        "Normalized throttle of motor i (plus layout: 1 front, 2 right, 3 rear, 4 left; 1 and 3 clockwise seen from above); values outside [0, 1] are clamped")
+        .range(0.0, 1.0).clamped(),
+    RotorEffectiveness => V::input("rotor_effectiveness", 4, &[1.0],
+        "Rotor effectiveness l_i (paper 000 eq. 5-6): 1 healthy, 0 complete rotor loss; scales the rotor's demanded thrust before the motor lag")
+        .range(0.0, 1.0),
+    GyroBias => V::input("gyro_bias", 3, &[0.0],
+        "Gyro bias fault d_h per body axis (paper 001), added to the gyro reading from gyro_fault_time on").unit("rad/s"),
+    GyroDrift => V::input("gyro_drift", 3, &[0.0],
+        "Gyro drift rate lambda per body axis (paper 001): the reading drifts by gyro_drift*(t - gyro_fault_time)").unit("rad/s2"),
+    GyroScale => V::input("gyro_scale", 3, &[1.0],
+        "Gyro scale factor K_h per body axis (paper 001): 1 healthy, 0 dead axis; applied from gyro_fault_time on"),
+    ForceDisturbance => V::input("force_disturbance", 3, &[0.0],
+        "External force on the vehicle, world frame (z up)").unit("N"),
+    TorqueDisturbance => V::input("torque_disturbance", 3, &[0.0],
+        "External torque on the vehicle, body frame (x forward, y left, z up)").unit("N.m"),
+    Wind => V::input("wind", 3, &[0.0],
+        "Wind velocity, world frame (z up); drag acts on the velocity relative to it").unit("m/s"),
+    // ---- outputs
+    Position => V::output("position", 3, "True position, world frame (z up, altitude above the ground plane)").unit("m"),
+    Velocity => V::output("velocity", 3, "True velocity, world frame (z up)").unit("m/s"),
+    Attitude => V::output("attitude", 3,
+        "True attitude as ZYX Euler angles [roll, pitch, yaw]. Positive roll lifts the left side (accelerates toward -y); positive pitch is nose DOWN (accelerates toward +x); positive yaw turns the nose left (counter-clockwise seen from above)")
+        .unit("rad"),
+    BodyRate => V::output("body_rate", 3, "True body angular rates p, q, r about body x (forward), y (left), z (up)").unit("rad/s"),
+    PositionMeasured => V::output("position_measured", 3, "Measured position, world frame: truth plus Gaussian noise (position_noise_std)").unit("m"),
+    VelocityMeasured => V::output("velocity_measured", 3, "Measured velocity, world frame: truth plus Gaussian noise (velocity_noise_std)").unit("m/s"),
+    AttitudeMeasured => V::output("attitude_measured", 3, "Measured roll, pitch, yaw (same signs as attitude) plus Gaussian noise (attitude_noise_std); yaw wrapped to (-pi, pi]").unit("rad"),
+    Gyro => V::output("gyro", 3, "Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)").unit("rad/s"),
+    Accelerometer => V::output("accelerometer", 3, "Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise").unit("m/s2"),
+    RotorThrust => V::output("rotor_thrust", 4, "Actual thrust of each rotor after the motor lag, saturation and effectiveness").unit("N"),
+    TouchdownSpeed => V::output("touchdown_speed", 1, "Speed at the last touch-down on the ground plane (0 before any)").unit("m/s"),
+    Crashed => V::boolean_output("crashed", "Latched: touched down faster than crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground"),
+    // ---- parameters: airframe
+    Airframe => V::integer_parameter("airframe", 1,
+        "Airframe preset: 1 = paper 002 (1.776 kg), 2 = paper 001 (1.2 kg). Sets the defaults of mass, inertia, arm_length, max_rotor_thrust, translational_drag, rotational_damping and rotor_inertia; parameters set explicitly keep their value")
+        .range(1.0, 2.0),
+    RotorLayout => V::integer_parameter("rotor_layout", 1,
+        "1 = plus (1 front, 2 right, 3 rear, 4 left), 2 = X (the plus cross turned 45 deg clockwise: 1 front-right, 2 rear-right, 3 rear-left, 4 front-left)")
+        .range(1.0, 2.0),
+    Mass => V::parameter("mass", 1, &[1.776], "Flying mass").unit("kg").min(1e-3),
+    Gravity => V::parameter("gravity", 1, &[9.81], "Gravitational acceleration (acts along world -z)").unit("m/s2").min(0.0),
+    Inertia => V::parameter("inertia", 3, &[0.0296, 0.0296, 0.0566], "Principal moments of inertia Jx, Jy, Jz (body axes)").unit("kg.m2").min(1e-6),
+    ArmLength => V::parameter("arm_length", 1, &[0.30], "Distance from the centre to each rotor axis").unit("m").min(1e-3),
+    MaxRotorThrust => V::parameter("max_rotor_thrust", 1, &[9.5], "Thrust of one rotor at motor_cmd = 1 (saturation)").unit("N").min(1e-3),
+    RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[0.02], "Motor lag time constant 1/w (paper 000 eq. 2)").unit("s").min(1e-4),
+    ThrustCurveQuadratic => V::parameter("thrust_curve_quadratic", 1, &[0.0],
+        "Thrust curve shape a: thrust = max_rotor_thrust*((1-a)*cmd + a*cmd^2); 0 linear (paper 000), 1 quadratic")
+        .range(0.0, 1.0),
+    YawMomentCoefficient => V::parameter("yaw_moment_coefficient", 1, &[0.016],
+        "Rotor reaction torque per newton of thrust; a clockwise rotor pushes the body counter-clockwise (+z)").unit("m").min(0.0),
+    TranslationalDrag => V::parameter("translational_drag", 3, &[0.25],
+        "Linear translational drag coefficients per world axis, on the velocity relative to the wind").unit("N.s/m").min(0.0),
+    RotationalDamping => V::parameter("rotational_damping", 3, &[0.005, 0.005, 0.014],
+        "Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)")
+        .unit("N.m.s/rad").min(0.0),
+    RotorInertia => V::parameter("rotor_inertia", 1, &[6.0e-5], "Moment of inertia of one rotor about its axis (gyroscopic torque)").unit("kg.m2").min(0.0),
+    MaxRotorSpeed => V::parameter("max_rotor_speed", 1, &[1000.0], "Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)").unit("rad/s").min(0.0),
+    // ---- parameters: initial conditions
+    InitialPosition => V::parameter("initial_position", 3, &[0.0, 0.0, 1.0],
+        "Initial position, world frame (z up). z <= 0 starts on the ground with rotors stopped; z > 0 starts in the air at hover thrust").unit("m"),
+    InitialVelocity => V::parameter("initial_velocity", 3, &[0.0], "Initial velocity, world frame").unit("m/s"),
+    InitialAttitude => V::parameter("initial_attitude", 3, &[0.0], "Initial roll, pitch, yaw (ZYX; signs as attitude)").unit("rad"),
+    InitialBodyRate => V::parameter("initial_body_rate", 3, &[0.0], "Initial body rates p, q, r").unit("rad/s"),
+    InitialRotorThrust => V::parameter("initial_rotor_thrust", 1, &[-1.0],
+        "Initial thrust of each rotor; -1 = automatic (mass*gravity/4 in the air, 0 on the ground)").unit("N").min(-1.0),
+    // ---- parameters: ground, integration
+    CrashSpeed => V::parameter("crash_speed", 1, &[1.0], "Touch-down speed above which crashed latches").unit("m/s").min(0.0),
+    CrashTilt => V::parameter("crash_tilt", 1, &[std::f64::consts::FRAC_PI_3], "Tilt at touch-down above which crashed latches (default 60 deg)").unit("rad").range(0.0, std::f64::consts::PI),
+    IntegrationStep => V::parameter("integration_step", 1, &[0.001],
+        "Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point").unit("s").range(1e-6, 0.1),
+    // ---- parameters: sensors
+    NoiseSeed => V::integer_parameter("noise_seed", 0, "Seed of the sensor-noise generator (same seed, same noise)"),
+    PositionNoiseStd => V::parameter("position_noise_std", 1, &[0.0], "Standard deviation of position_measured noise").unit("m").min(0.0),
+    VelocityNoiseStd => V::parameter("velocity_noise_std", 1, &[0.0], "Standard deviation of velocity_measured noise").unit("m/s").min(0.0),
+    AttitudeNoiseStd => V::parameter("attitude_noise_std", 1, &[0.0], "Standard deviation of attitude_measured noise").unit("rad").min(0.0),
+    GyroNoiseStd => V::parameter("gyro_noise_std", 1, &[0.0], "Standard deviation of gyro noise").unit("rad/s").min(0.0),
+    AccelerometerNoiseStd => V::parameter("accelerometer_noise_std", 1, &[0.0], "Standard deviation of accelerometer noise").unit("m/s2").min(0.0),
+    // ---- parameters: fault schedule (so simulate_fmu alone can inject faults)
+    FaultRotor => V::integer_parameter("fault_rotor", 0, "Rotor whose effectiveness drops to fault_effectiveness at fault_time (0 = no scheduled fault)").range(0.0, 4.0),
+    FaultTime => V::parameter("fault_time", 1, &[12.0], "Time of the scheduled rotor fault (paper 000: 12 s)").unit("s"),
+    FaultEffectiveness => V::parameter("fault_effectiveness", 1, &[0.0], "Effectiveness of fault_rotor after fault_time (multiplies rotor_effectiveness); 0 = complete loss").range(0.0, 1.0),
+    GyroFaultTime => V::parameter("gyro_fault_time", 1, &[0.0], "Time from which gyro_bias, gyro_drift and gyro_scale act").unit("s"),
+}
+
+use PlantVar as P;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct NoiseStd {
+    position: f64,
+    velocity: f64,
+    attitude: f64,
+    gyro: f64,
+    accelerometer: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QuadrotorPlant {
+    pub params: Params,
+    pub state: State,
+    pub on_ground: bool,
+    pub crashed: bool,
+    pub touchdown_speed: f64,
+    rng: Rng,
+    noise: NoiseStd,
+    integration_step: f64,
+    crash_speed: f64,
+    crash_tilt: f64,
+    fault_rotor: usize,
+    fault_time: f64,
+    fault_effectiveness: f64,
+    gyro_fault_time: f64,
+    rotor_fault_announced: bool,
+    gyro_fault_announced: bool,
+    /// Input of the last sub-step (for the accelerometer at the step end).
+    last_input: Input,
+}
+
+fn v3(vars: &Vars, row: PlantVar) -> Vec3 {
+    vars.array::<3>(row)
+}
+
+fn v4(vars: &Vars, row: PlantVar) -> [f64; 4] {
+    vars.array::<4>(row)
+}
+
+/// Reads the physical parameters from the store.
+pub fn params_from(vars: &Vars) -> Params {
+    Params {
+        mass: vars.scalar(P::Mass),
+        gravity: vars.scalar(P::Gravity),
+        inertia: v3(vars, P::Inertia),
+        arm_length: vars.scalar(P::ArmLength),
+        layout: Layout::from_code(vars.integer(P::RotorLayout)).unwrap_or(Layout::Plus),
+        max_rotor_thrust: vars.scalar(P::MaxRotorThrust),
+        rotor_time_constant: vars.scalar(P::RotorTimeConstant),
+        thrust_curve_quadratic: vars.scalar(P::ThrustCurveQuadratic),
+        yaw_moment_coefficient: vars.scalar(P::YawMomentCoefficient),
+        translational_drag: v3(vars, P::TranslationalDrag),
+        rotational_damping: v3(vars, P::RotationalDamping),
+        rotor_inertia: vars.scalar(P::RotorInertia),
+        max_rotor_speed: vars.scalar(P::MaxRotorSpeed),
+    }
+}
+
+/// Fills the airframe parameters of a preset, leaving alone what the
+/// master set explicitly.
+pub fn apply_airframe(vars: &mut Vars, p: &Params) {
+    vars.set_default(P::Mass, &[p.mass]);
+    vars.set_default(P::Inertia, &p.inertia);
+    vars.set_default(P::ArmLength, &[p.arm_length]);
+    vars.set_default(P::MaxRotorThrust, &[p.max_rotor_thrust]);
+    vars.set_default(P::TranslationalDrag, &p.translational_drag);
+    vars.set_default(P::RotationalDamping, &p.rotational_damping);
+    vars.set_default(P::RotorInertia, &[p.rotor_inertia]);
+}
+
+impl QuadrotorPlant {
+    fn input_from(vars: &Vars) -> Input {
+        Input {
+            motor_cmd: v4(vars, P::MotorCmd),
+            rotor_effectiveness: v4(vars, P::RotorEffectiveness),
+            force_disturbance: v3(vars, P::ForceDisturbance),
+            torque_disturbance: v3(vars, P::TorqueDisturbance),
+            wind: v3(vars, P::Wind),
+        }
+    }
+
+    /// Advances one sub-step of length `dt`, with the ground plane.
+    fn advance(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
+        let p = &self.params;
+        let next = physics::rk4_step(p, &self.state, u, dt);
+        if self.on_ground {
+            // Resting on the ground with friction: the body does not move
+            // or turn; only the motors spin up or down.
+            let r = physics::rotation(next.attitude);
+            let (thrust, _) = physics::rotor_wrench(p, &next.rotor_thrust);
+            let lift = r[2][2] * thrust + u.force_disturbance[2] - p.mass * p.gravity;
+            if lift > 0.0 && !self.crashed {
+                self.on_ground = false;
+                self.state = next;
+                log.event(format_args!("lift-off at t = {:.4} s", time + dt));
+            } else {
+                self.state.rotor_thrust = next.rotor_thrust;
+            }
+            return;
+        }
+        if next.position[2] > 0.0 {
+            self.state = next;
+            return;
+        }
+        // Touch-down inside this sub-step. The vertical speed at the
+        // crossing, with the sub-step's mean vertical acceleration a:
+        // v_end² = v_c² + 2 a z_end.
+        let az = (next.velocity[2] - self.state.velocity[2]) / dt;
+        let vz_c2 = (next.velocity[2].powi(2) - 2.0 * az * next.position[2]).max(0.0);
+        let vh2 = next.velocity[0].powi(2) + next.velocity[1].powi(2);
+        let speed = (vh2 + vz_c2).sqrt();
+        let r = physics::rotation(next.attitude);
+        let tilt = r[2][2].clamp(-1.0, 1.0).acos();
+        self.touchdown_speed = speed;
+        let crash = speed > self.crash_speed || tilt > self.crash_tilt;
+        self.state = next;
+        self.state.position[2] = 0.0;
+        self.state.velocity = [0.0; 3];
+        self.state.body_rate = [0.0; 3];
+        self.on_ground = true;
+        if crash {
+            self.crashed = true;
+            log.event(format_args!(
+                "CRASH at t = {:.4} s: touch-down speed {speed:.3} m/s (crash_speed {}), tilt {:.1} deg",
+                time + dt,
+                self.crash_speed,
+                tilt.to_degrees()
+            ));
+        } else {
+            // Settles level on its legs, keeping its heading.
+            let yaw = physics::euler_from_quat(self.state.attitude)[2];
+            self.state.attitude = physics::quat_from_euler([0.0, 0.0, yaw]);
+            log.event(format_args!("touch-down at t = {:.4} s, {speed:.3} m/s", time + dt));
+        }
+    }
+
+    /// Writes every output for the state at `time`.
+    fn write_outputs(&mut self, vars: &mut Vars, time: f64) {
+        let s = self.state;
+        let p = &self.params;
+        let attitude = physics::euler_from_quat(s.attitude);
+        vars.set(P::Position, &s.position);
+        vars.set(P::Velocity, &s.velocity);
+        vars.set(P::Attitude, &attitude);
+        vars.set(P::BodyRate, &s.body_rate);
+        vars.set(P::RotorThrust, &s.rotor_thrust);
+        vars.set_scalar(P::TouchdownSpeed, self.touchdown_speed);
+        vars.set_scalar(P::Crashed, f64::from(u8::from(self.crashed)));
+
+        let fault = GyroFault { bias: v3(vars, P::GyroBias), drift: v3(vars, P::GyroDrift), scale: v3(vars, P::GyroScale) };
+        let gyro_true = sensors::gyro_reading(s.body_rate, &fault, time, self.gyro_fault_time);
+        let accel_world = if self.on_ground { [0.0; 3] } else { physics::acceleration(p, &s, &self.last_input) };
+        let specific_force = sensors::specific_force(&physics::rotation(s.attitude), accel_world, p.gravity);
+
+        let n = self.noise;
+        let position = self.rng.perturb(s.position, n.position);
+        let velocity = self.rng.perturb(s.velocity, n.velocity);
+        let mut attitude_m = self.rng.perturb(attitude, n.attitude);
+        attitude_m[2] = sensors::wrap_angle(attitude_m[2]);
+        let gyro = self.rng.perturb(gyro_true, n.gyro);
+        let accel = self.rng.perturb(specific_force, n.accelerometer);
+        vars.set(P::PositionMeasured, &position);
+        vars.set(P::VelocityMeasured, &velocity);
+        vars.set(P::AttitudeMeasured, &attitude_m);
+        vars.set(P::Gyro, &gyro);
+        vars.set(P::Accelerometer, &accel);
+    }
+}
+
+impl Model for QuadrotorPlant {
+    const MODEL_IDENTIFIER: &'static str = "QuadrotorPlant";
+    const MODEL_NAME: &'static str = "QuadrotorPlant";
+    const GUID: &'static str = "{b6f4d08e-7c3b-4d20-1d4b-651d18c3dc19}";
+    const DESCRIPTION: &'static str = "6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down.";
+    const VARIABLES: &'static [fmi2_cs::Variable] = PlantVar::TABLE;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
+
+    fn new() -> Self {
+        QuadrotorPlant {
+            params: Params::paper_002(),
+            state: State { attitude: [1.0, 0.0, 0.0, 0.0], ..State::default() },
+            on_ground: false,
+            crashed: false,
+            touchdown_speed: 0.0,
+            rng: Rng::new(0),
+            noise: NoiseStd::default(),
+            integration_step: 0.001,
+            crash_speed: 1.0,
+            crash_tilt: std::f64::consts::FRAC_PI_3,
+            fault_rotor: 0,
+            fault_time: 12.0,
+            fault_effectiveness: 0.0,
+            gyro_fault_time: 0.0,
+            rotor_fault_announced: false,
+            gyro_fault_announced: false,
+            last_input: Input::default(),
+        }
+    }
+
+    fn on_set(&mut self, vars: &mut Vars, row: usize) -> ModelResult {
+        if row == P::Airframe as usize {
+            let preset = match vars.integer(P::Airframe) {
+                1 => Params::paper_002(),
+                2 => Params::paper_001(),
+                other => return Err(format!("unknown airframe {other}")),
+            };
+            apply_airframe(vars, &preset);
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self, vars: &mut Vars, start_time: f64, log: &mut Log) -> ModelResult {
+        *self = Self::new();
+        self.params = params_from(vars);
+        let p = &self.params;
+        let hover = p.hover_thrust_per_rotor();
+        if 4.0 * p.max_rotor_thrust < p.mass * p.gravity {
+            log.warning(format_args!(
+                "4 x max_rotor_thrust = {} N cannot lift mass*gravity = {} N",
+                4.0 * p.max_rotor_thrust,
+                p.mass * p.gravity
+            ));
+        }
+        let mut position = v3(vars, P::InitialPosition);
+        self.on_ground = position[2] <= 0.0;
+        if self.on_ground {
+            position[2] = 0.0;
+        }
+        let initial_thrust = match vars.scalar(P::InitialRotorThrust) {
+            t if t < 0.0 => {
+                if self.on_ground {
+                    0.0
+                } else {
+                    hover
+                }
+            }
+            t => t.min(p.max_rotor_thrust),
+        };
+        self.state = State {
+            position,
+            velocity: if self.on_ground { [0.0; 3] } else { v3(vars, P::InitialVelocity) },
+            attitude: physics::quat_from_euler(v3(vars, P::InitialAttitude)),
+            body_rate: if self.on_ground { [0.0; 3] } else { v3(vars, P::InitialBodyRate) },
+            rotor_thrust: [initial_thrust; 4],
+        };
+        self.rng = Rng::new(vars.integer(P::NoiseSeed) as i64 as u64);
+        self.noise = NoiseStd {
+            position: vars.scalar(P::PositionNoiseStd),
+            velocity: vars.scalar(P::VelocityNoiseStd),
+            attitude: vars.scalar(P::AttitudeNoiseStd),
+            gyro: vars.scalar(P::GyroNoiseStd),
+            accelerometer: vars.scalar(P::AccelerometerNoiseStd),
+        };
+        self.integration_step = vars.scalar(P::IntegrationStep);
+        self.crash_speed = vars.scalar(P::CrashSpeed);
+        self.crash_tilt = vars.scalar(P::CrashTilt);
+        self.fault_rotor = vars.integer(P::FaultRotor) as usize;
+        self.fault_time = vars.scalar(P::FaultTime);
+        self.fault_effectiveness = vars.scalar(P::FaultEffectiveness);
+        self.gyro_fault_time = vars.scalar(P::GyroFaultTime);
+        self.last_input = Self::input_from(vars);
+        log.event(format_args!(
+            "initialized at t = {start_time}: {} kg, {} layout, {}, rotor thrust {initial_thrust} N",
+            self.params.mass,
+            if self.params.layout == Layout::Plus { "plus" } else { "X" },
+            if self.on_ground { "on the ground" } else { "in the air" }
+        ));
+        self.write_outputs(vars, start_time);
+        Ok(())
+    }
+
+    fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult {
+        let base = Self::input_from(vars);
+        let n = physics::substeps(step, self.integration_step);
+        let dt = step / n as f64;
+        for k in 0..n {
+            let t = time + k as f64 * dt;
+            let mut u = base;
+            if self.fault_rotor > 0 && t >= self.fault_time {
+                u.rotor_effectiveness[self.fault_rotor - 1] *= self.fault_effectiveness;
+                if !self.rotor_fault_announced {
+                    self.rotor_fault_announced = true;
+                    log.event(format_args!(
+                        "scheduled fault: rotor {} effectiveness x {} from t = {t:.4} s",
+                        self.fault_rotor, self.fault_effectiveness
+                    ));
+                }
+            }
+            self.advance(&u, dt, t, log);
+            self.last_input = u;
+        }
+        let end = time + step;
+        if !self.gyro_fault_announced && end >= self.gyro_fault_time && self.gyro_fault_time > 0.0 {
+            self.gyro_fault_announced = true;
+            log.event(format_args!("gyro fault inputs active from t = {} s", self.gyro_fault_time));
+        }
+        if !self.state.is_finite() {
+            return Err(format!(
+                "the vehicle state became non-finite (position {:?}); check the parameters",
+                self.state.position
+            ));
+        }
+        self.write_outputs(vars, end);
+        Ok(())
+    }
+}

@@ -1,0 +1,96 @@
+//! Sensor models and the deterministic noise generator.
+
+use serde::{Deserialize, Serialize};
+
+use crate::physics::{Vec3, add, mul, scale};
+
+/// xoshiro256++ seeded through splitmix64: small, fast, and its whole
+/// state is four words, so it is part of the FMU state (get/set/serialize
+/// reproduce the same noise).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rng {
+    s: [u64; 4],
+}
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        let mut x = seed;
+        let mut next = || {
+            x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = x;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        };
+        Rng { s: [next(), next(), next(), next()] }
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        let s = &mut self.s;
+        let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
+        let t = s[1] << 17;
+        s[2] ^= s[0];
+        s[3] ^= s[1];
+        s[1] ^= s[2];
+        s[0] ^= s[3];
+        s[2] ^= t;
+        s[3] = s[3].rotate_left(45);
+        result
+    }
+
+    /// Uniform in (0, 1].
+    fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Standard normal (Box–Muller, one value per call).
+    pub fn gaussian(&mut self) -> f64 {
+        let u1 = self.uniform();
+        let u2 = self.uniform();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// `v + σ ⊙ n` with n standard normal; draws nothing when σ = 0, so a
+    /// noise-free run is exactly the truth.
+    pub fn perturb(&mut self, v: Vec3, std: f64) -> Vec3 {
+        if std == 0.0 {
+            return v;
+        }
+        [v[0] + std * self.gaussian(), v[1] + std * self.gaussian(), v[2] + std * self.gaussian()]
+    }
+}
+
+/// Gyro fault inputs (paper 001 §II: Ω_h = K_h Ω + d_h, drift |d_h| = λ t).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroFault {
+    pub bias: Vec3,
+    pub drift: Vec3,
+    pub scale: Vec3,
+}
+
+impl GyroFault {
+    pub const NONE: GyroFault = GyroFault { bias: [0.0; 3], drift: [0.0; 3], scale: [1.0; 3] };
+}
+
+/// `gyro = scale ⊙ ω + bias + drift · (t − t_fault)` once `t ≥ t_fault`,
+/// the true rate before; noise is added by the caller.
+pub fn gyro_reading(body_rate: Vec3, fault: &GyroFault, time: f64, fault_time: f64) -> Vec3 {
+    if time < fault_time {
+        return body_rate;
+    }
+    add(add(mul(fault.scale, body_rate), fault.bias), scale(fault.drift, time - fault_time))
+}
+
+/// Specific force in body axes: `Rᵀ (a − g)`, with g = [0 0 −g] world, so
+/// an accelerometer at rest (or in hover) reads +g on body z and 0 in free
+/// fall.
+pub fn specific_force(r: &[[f64; 3]; 3], accel_world: Vec3, gravity: f64) -> Vec3 {
+    crate::physics::rotate_inv(r, add(accel_world, [0.0, 0.0, gravity]))
+}
+
+/// Wraps an angle into (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let w = a - tau * ((a + std::f64::consts::PI) / tau).floor();
+    if w <= -std::f64::consts::PI { w + tau } else { w }
+}

@@ -1,0 +1,291 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="QuadPID" guid="{f30b1743-d12d-b984-2992-2f3c70b276c5}" description="Cascaded PID quadrotor controller (position -&gt; attitude -&gt; body rate -&gt; mixer) with paper 000 Table 1 gains, an inner rate loop, anti-windup and output saturation. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+  <CoSimulation modelIdentifier="QuadPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
+    <Unit name="1/s3"><BaseUnit s="-3"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events: fault injection, touch-down, crash, presets"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that return fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that return fmi2Fatal (caught panics)"/>
+    <Category name="logCalls" description="Every FMI function call (verbose)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="position_ref[1]" valueReference="0" description="Position reference, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="position_ref[2]" valueReference="1" description="Position reference, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="position_ref[3]" valueReference="2" description="Position reference, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="m" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="yaw_ref" valueReference="3" description="Yaw (heading) reference; positive turns the nose left (counter-clockwise seen from above)" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="position_measured[1]" valueReference="4" description="Measured position, world frame (z up): connect to the plant&apos;s position_measured" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="position_measured[2]" valueReference="5" description="Measured position, world frame (z up): connect to the plant&apos;s position_measured" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="position_measured[3]" valueReference="6" description="Measured position, world frame (z up): connect to the plant&apos;s position_measured" causality="input" variability="continuous">
+      <Real unit="m" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="velocity_measured[1]" valueReference="7" description="Measured velocity, world frame: connect to the plant&apos;s velocity_measured" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="velocity_measured[2]" valueReference="8" description="Measured velocity, world frame: connect to the plant&apos;s velocity_measured" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="velocity_measured[3]" valueReference="9" description="Measured velocity, world frame: connect to the plant&apos;s velocity_measured" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="attitude_measured[1]" valueReference="10" description="Measured roll, pitch, yaw (ZYX, z up; positive pitch nose down): connect to the plant&apos;s attitude_measured" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="attitude_measured[2]" valueReference="11" description="Measured roll, pitch, yaw (ZYX, z up; positive pitch nose down): connect to the plant&apos;s attitude_measured" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="attitude_measured[3]" valueReference="12" description="Measured roll, pitch, yaw (ZYX, z up; positive pitch nose down): connect to the plant&apos;s attitude_measured" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="gyro[1]" valueReference="13" description="Gyro reading (body rates p, q, r): connect to the plant&apos;s gyro" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="gyro[2]" valueReference="14" description="Gyro reading (body rates p, q, r): connect to the plant&apos;s gyro" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="gyro[3]" valueReference="15" description="Gyro reading (body rates p, q, r): connect to the plant&apos;s gyro" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="accelerometer[1]" valueReference="16" description="Specific force, body frame: connect to the plant&apos;s accelerometer (unused by the PID, part of the common interface)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="accelerometer[2]" valueReference="17" description="Specific force, body frame: connect to the plant&apos;s accelerometer (unused by the PID, part of the common interface)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="accelerometer[3]" valueReference="18" description="Specific force, body frame: connect to the plant&apos;s accelerometer (unused by the PID, part of the common interface)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="motor_cmd[1]" valueReference="19" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="motor_cmd[2]" valueReference="20" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="motor_cmd[3]" valueReference="21" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="motor_cmd[4]" valueReference="22" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="thrust_cmd" valueReference="23" description="Total thrust the controller demands" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="torque_cmd[1]" valueReference="24" description="Body torque the controller demands (x forward, y left, z up)" causality="output" variability="discrete">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="torque_cmd[2]" valueReference="25" description="Body torque the controller demands (x forward, y left, z up)" causality="output" variability="discrete">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="torque_cmd[3]" valueReference="26" description="Body torque the controller demands (x forward, y left, z up)" causality="output" variability="discrete">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="attitude_ref[1]" valueReference="27" description="Roll and pitch references from the position loop, and yaw_ref" causality="output" variability="discrete">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="attitude_ref[2]" valueReference="28" description="Roll and pitch references from the position loop, and yaw_ref" causality="output" variability="discrete">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="attitude_ref[3]" valueReference="29" description="Roll and pitch references from the position loop, and yaw_ref" causality="output" variability="discrete">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="mixer_saturated" valueReference="30" description="A rotor command hit 0 or 1 (yaw authority was reduced first)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="sample_period" valueReference="31" description="Controller sample period. Updates happen at start_time + k*sample_period inside each fmi2DoStep; outputs hold between updates; any communication step size works" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0001" max="1.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="mass" valueReference="32" description="Assumed vehicle mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.001" start="1.776"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="gravity" valueReference="33" description="Assumed gravitational acceleration" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="inertia[1]" valueReference="34" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="inertia[2]" valueReference="35" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="inertia[3]" valueReference="36" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" start="0.0566"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="arm_length" valueReference="37" description="Assumed arm length" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="max_rotor_thrust" valueReference="38" description="Assumed thrust of one rotor at motor_cmd = 1" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.001" start="9.5"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="thrust_curve_quadratic" valueReference="39" description="Assumed thrust curve shape a (thrust = max*((1-a) cmd + a cmd^2)); the mixer inverts it" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="yaw_moment_coefficient" valueReference="40" description="Assumed reaction torque per newton of thrust" causality="parameter" variability="fixed">
+      <Real unit="m" min="1e-6" start="0.016"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="rotor_layout" valueReference="41" description="Assumed layout: 1 = plus, 2 = X (as the plant)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="position_kp" valueReference="42" description="Horizontal position loop P gain (acceleration per metre)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" start="2.25"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="position_ki" valueReference="43" description="Horizontal position loop I gain" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="position_kd" valueReference="44" description="Horizontal position loop D gain (on measured velocity)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="2.4"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="altitude_kp" valueReference="45" description="Altitude P gain (paper 000 Table 1: 1.5); output is vertical acceleration" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" start="1.5"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="altitude_ki" valueReference="46" description="Altitude I gain (paper 000 Table 1: 1)" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="altitude_kd" valueReference="47" description="Altitude D gain on measured vertical velocity (paper 000 Table 1: 1.8)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="1.8"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="tilt_kp" valueReference="48" description="Roll/pitch angle P gain (paper 000 Table 1: 10); output is a body-rate reference" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="tilt_ki" valueReference="49" description="Roll/pitch angle I gain (paper 000 Table 1: 0.05)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="yaw_kp" valueReference="50" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="3.0"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="rate_kp" valueReference="51" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="25.0"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="yaw_rate_kp" valueReference="52" description="Yaw rate loop gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="8.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="max_tilt" valueReference="53" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="max_tilt_rate" valueReference="54" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="4.0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="max_yaw_rate" valueReference="55" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="max_vertical_accel" valueReference="56" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="integral_limit" valueReference="57" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
+      <Real min="0.0" start="2.0"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,521 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{b6f4d08e-7c3b-4d20-1d4b-651d18c3dc19}" description="6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+  <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
+    <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
+    <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events: fault injection, touch-down, crash, presets"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that return fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that return fmi2Fatal (caught panics)"/>
+    <Category name="logCalls" description="Every FMI function call (verbose)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="motor_cmd[1]" valueReference="0" description="Normalized throttle of motor i (plus layout: 1 front, 2 right, 3 rear, 4 left; 1 and 3 clockwise seen from above); values outside [0, 1] are clamped" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="motor_cmd[2]" valueReference="1" description="Normalized throttle of motor i (plus layout: 1 front, 2 right, 3 rear, 4 left; 1 and 3 clockwise seen from above); values outside [0, 1] are clamped" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="motor_cmd[3]" valueReference="2" description="Normalized throttle of motor i (plus layout: 1 front, 2 right, 3 rear, 4 left; 1 and 3 clockwise seen from above); values outside [0, 1] are clamped" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="motor_cmd[4]" valueReference="3" description="Normalized throttle of motor i (plus layout: 1 front, 2 right, 3 rear, 4 left; 1 and 3 clockwise seen from above); values outside [0, 1] are clamped" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="rotor_effectiveness[1]" valueReference="4" description="Rotor effectiveness l_i (paper 000 eq. 5-6): 1 healthy, 0 complete rotor loss; scales the rotor&apos;s demanded thrust before the motor lag" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="rotor_effectiveness[2]" valueReference="5" description="Rotor effectiveness l_i (paper 000 eq. 5-6): 1 healthy, 0 complete rotor loss; scales the rotor&apos;s demanded thrust before the motor lag" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="rotor_effectiveness[3]" valueReference="6" description="Rotor effectiveness l_i (paper 000 eq. 5-6): 1 healthy, 0 complete rotor loss; scales the rotor&apos;s demanded thrust before the motor lag" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="rotor_effectiveness[4]" valueReference="7" description="Rotor effectiveness l_i (paper 000 eq. 5-6): 1 healthy, 0 complete rotor loss; scales the rotor&apos;s demanded thrust before the motor lag" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="gyro_bias[1]" valueReference="8" description="Gyro bias fault d_h per body axis (paper 001), added to the gyro reading from gyro_fault_time on" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="gyro_bias[2]" valueReference="9" description="Gyro bias fault d_h per body axis (paper 001), added to the gyro reading from gyro_fault_time on" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="gyro_bias[3]" valueReference="10" description="Gyro bias fault d_h per body axis (paper 001), added to the gyro reading from gyro_fault_time on" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="gyro_drift[1]" valueReference="11" description="Gyro drift rate lambda per body axis (paper 001): the reading drifts by gyro_drift*(t - gyro_fault_time)" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="gyro_drift[2]" valueReference="12" description="Gyro drift rate lambda per body axis (paper 001): the reading drifts by gyro_drift*(t - gyro_fault_time)" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="gyro_drift[3]" valueReference="13" description="Gyro drift rate lambda per body axis (paper 001): the reading drifts by gyro_drift*(t - gyro_fault_time)" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="gyro_scale[1]" valueReference="14" description="Gyro scale factor K_h per body axis (paper 001): 1 healthy, 0 dead axis; applied from gyro_fault_time on" causality="input" variability="continuous">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="gyro_scale[2]" valueReference="15" description="Gyro scale factor K_h per body axis (paper 001): 1 healthy, 0 dead axis; applied from gyro_fault_time on" causality="input" variability="continuous">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="gyro_scale[3]" valueReference="16" description="Gyro scale factor K_h per body axis (paper 001): 1 healthy, 0 dead axis; applied from gyro_fault_time on" causality="input" variability="continuous">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="force_disturbance[1]" valueReference="17" description="External force on the vehicle, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="force_disturbance[2]" valueReference="18" description="External force on the vehicle, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="force_disturbance[3]" valueReference="19" description="External force on the vehicle, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="torque_disturbance[1]" valueReference="20" description="External torque on the vehicle, body frame (x forward, y left, z up)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="torque_disturbance[2]" valueReference="21" description="External torque on the vehicle, body frame (x forward, y left, z up)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="torque_disturbance[3]" valueReference="22" description="External torque on the vehicle, body frame (x forward, y left, z up)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="wind[1]" valueReference="23" description="Wind velocity, world frame (z up); drag acts on the velocity relative to it" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="wind[2]" valueReference="24" description="Wind velocity, world frame (z up); drag acts on the velocity relative to it" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="wind[3]" valueReference="25" description="Wind velocity, world frame (z up); drag acts on the velocity relative to it" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="position[1]" valueReference="26" description="True position, world frame (z up, altitude above the ground plane)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="position[2]" valueReference="27" description="True position, world frame (z up, altitude above the ground plane)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="position[3]" valueReference="28" description="True position, world frame (z up, altitude above the ground plane)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="velocity[1]" valueReference="29" description="True velocity, world frame (z up)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="velocity[2]" valueReference="30" description="True velocity, world frame (z up)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="velocity[3]" valueReference="31" description="True velocity, world frame (z up)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="attitude[1]" valueReference="32" description="True attitude as ZYX Euler angles [roll, pitch, yaw]. Positive roll lifts the left side (accelerates toward -y); positive pitch is nose DOWN (accelerates toward +x); positive yaw turns the nose left (counter-clockwise seen from above)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="attitude[2]" valueReference="33" description="True attitude as ZYX Euler angles [roll, pitch, yaw]. Positive roll lifts the left side (accelerates toward -y); positive pitch is nose DOWN (accelerates toward +x); positive yaw turns the nose left (counter-clockwise seen from above)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="attitude[3]" valueReference="34" description="True attitude as ZYX Euler angles [roll, pitch, yaw]. Positive roll lifts the left side (accelerates toward -y); positive pitch is nose DOWN (accelerates toward +x); positive yaw turns the nose left (counter-clockwise seen from above)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="body_rate[1]" valueReference="35" description="True body angular rates p, q, r about body x (forward), y (left), z (up)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="body_rate[2]" valueReference="36" description="True body angular rates p, q, r about body x (forward), y (left), z (up)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="body_rate[3]" valueReference="37" description="True body angular rates p, q, r about body x (forward), y (left), z (up)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="position_measured[1]" valueReference="38" description="Measured position, world frame: truth plus Gaussian noise (position_noise_std)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="position_measured[2]" valueReference="39" description="Measured position, world frame: truth plus Gaussian noise (position_noise_std)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="position_measured[3]" valueReference="40" description="Measured position, world frame: truth plus Gaussian noise (position_noise_std)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="velocity_measured[1]" valueReference="41" description="Measured velocity, world frame: truth plus Gaussian noise (velocity_noise_std)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="velocity_measured[2]" valueReference="42" description="Measured velocity, world frame: truth plus Gaussian noise (velocity_noise_std)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="velocity_measured[3]" valueReference="43" description="Measured velocity, world frame: truth plus Gaussian noise (velocity_noise_std)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="attitude_measured[1]" valueReference="44" description="Measured roll, pitch, yaw (same signs as attitude) plus Gaussian noise (attitude_noise_std); yaw wrapped to (-pi, pi]" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="attitude_measured[2]" valueReference="45" description="Measured roll, pitch, yaw (same signs as attitude) plus Gaussian noise (attitude_noise_std); yaw wrapped to (-pi, pi]" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="attitude_measured[3]" valueReference="46" description="Measured roll, pitch, yaw (same signs as attitude) plus Gaussian noise (attitude_noise_std); yaw wrapped to (-pi, pi]" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="gyro[1]" valueReference="47" description="Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="gyro[2]" valueReference="48" description="Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="gyro[3]" valueReference="49" description="Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="accelerometer[1]" valueReference="50" description="Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="accelerometer[2]" valueReference="51" description="Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="accelerometer[3]" valueReference="52" description="Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="rotor_thrust[1]" valueReference="53" description="Actual thrust of each rotor after the motor lag, saturation and effectiveness" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="rotor_thrust[2]" valueReference="54" description="Actual thrust of each rotor after the motor lag, saturation and effectiveness" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="rotor_thrust[3]" valueReference="55" description="Actual thrust of each rotor after the motor lag, saturation and effectiveness" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="rotor_thrust[4]" valueReference="56" description="Actual thrust of each rotor after the motor lag, saturation and effectiveness" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="touchdown_speed" valueReference="57" description="Speed at the last touch-down on the ground plane (0 before any)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="crashed" valueReference="58" description="Latched: touched down faster than crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="airframe" valueReference="59" description="Airframe preset: 1 = paper 002 (1.776 kg), 2 = paper 001 (1.2 kg). Sets the defaults of mass, inertia, arm_length, max_rotor_thrust, translational_drag, rotational_damping and rotor_inertia; parameters set explicitly keep their value" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="rotor_layout" valueReference="60" description="1 = plus (1 front, 2 right, 3 rear, 4 left), 2 = X (the plus cross turned 45 deg clockwise: 1 front-right, 2 rear-right, 3 rear-left, 4 front-left)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="mass" valueReference="61" description="Flying mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.001" start="1.776"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="gravity" valueReference="62" description="Gravitational acceleration (acts along world -z)" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="inertia[1]" valueReference="63" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="inertia[2]" valueReference="64" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="inertia[3]" valueReference="65" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" start="0.0566"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="arm_length" valueReference="66" description="Distance from the centre to each rotor axis" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="max_rotor_thrust" valueReference="67" description="Thrust of one rotor at motor_cmd = 1 (saturation)" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.001" start="9.5"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="rotor_time_constant" valueReference="68" description="Motor lag time constant 1/w (paper 000 eq. 2)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0001" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="thrust_curve_quadratic" valueReference="69" description="Thrust curve shape a: thrust = max_rotor_thrust*((1-a)*cmd + a*cmd^2); 0 linear (paper 000), 1 quadratic" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="yaw_moment_coefficient" valueReference="70" description="Rotor reaction torque per newton of thrust; a clockwise rotor pushes the body counter-clockwise (+z)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.016"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="translational_drag[1]" valueReference="71" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="translational_drag[2]" valueReference="72" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="translational_drag[3]" valueReference="73" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="rotational_damping[1]" valueReference="74" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="rotational_damping[2]" valueReference="75" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="rotational_damping[3]" valueReference="76" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" start="0.014"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="rotor_inertia" valueReference="77" description="Moment of inertia of one rotor about its axis (gyroscopic torque)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="6e-5"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="max_rotor_speed" valueReference="78" description="Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="1000.0"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="initial_position[1]" valueReference="79" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="initial_position[2]" valueReference="80" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="initial_position[3]" valueReference="81" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
+      <Real unit="m" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="initial_velocity[1]" valueReference="82" description="Initial velocity, world frame" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="initial_velocity[2]" valueReference="83" description="Initial velocity, world frame" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="initial_velocity[3]" valueReference="84" description="Initial velocity, world frame" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="initial_attitude[1]" valueReference="85" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="initial_attitude[2]" valueReference="86" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="initial_attitude[3]" valueReference="87" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="initial_body_rate[1]" valueReference="88" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="initial_body_rate[2]" valueReference="89" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="initial_body_rate[3]" valueReference="90" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="initial_rotor_thrust" valueReference="91" description="Initial thrust of each rotor; -1 = automatic (mass*gravity/4 in the air, 0 on the ground)" causality="parameter" variability="fixed">
+      <Real unit="N" min="-1.0" start="-1.0"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="crash_speed" valueReference="92" description="Touch-down speed above which crashed latches" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="crash_tilt" valueReference="93" description="Tilt at touch-down above which crashed latches (default 60 deg)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="3.141592653589793" start="1.0471975511965979"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="integration_step" valueReference="94" description="Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="0.1" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="noise_seed" valueReference="95" description="Seed of the sensor-noise generator (same seed, same noise)" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="position_noise_std" valueReference="96" description="Standard deviation of position_measured noise" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="velocity_noise_std" valueReference="97" description="Standard deviation of velocity_measured noise" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="attitude_noise_std" valueReference="98" description="Standard deviation of attitude_measured noise" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="gyro_noise_std" valueReference="99" description="Standard deviation of gyro noise" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="accelerometer_noise_std" valueReference="100" description="Standard deviation of accelerometer noise" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="fault_rotor" valueReference="101" description="Rotor whose effectiveness drops to fault_effectiveness at fault_time (0 = no scheduled fault)" causality="parameter" variability="fixed">
+      <Integer min="0" max="4" start="0"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="fault_time" valueReference="102" description="Time of the scheduled rotor fault (paper 000: 12 s)" causality="parameter" variability="fixed">
+      <Real unit="s" start="12.0"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="fault_effectiveness" valueReference="103" description="Effectiveness of fault_rotor after fault_time (multiplies rotor_effectiveness); 0 = complete loss" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="gyro_fault_time" valueReference="104" description="Time from which gyro_bias, gyro_drift and gyro_scale act" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

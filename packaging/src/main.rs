@@ -1,0 +1,246 @@
+//! Builds the FMU libraries and zips every FMU into `dist/`.
+//!
+//! ```text
+//! cargo run --release -p packaging [-- OPTIONS]
+//!   --write-model-descriptions   regenerate modelDescription/*.xml from the variable tables
+//!   --extra-binaries DIR         also pack DIR/<platform>/<modelIdentifier>.<so|dll|dylib>
+//!                                (binaries built elsewhere, e.g. win64, darwin64)
+//!   --out DIR                    output folder (default: dist)
+//! ```
+//!
+//! Each FMU holds `modelDescription.xml` (generated from the model's
+//! variable table, and checked against the committed copy in
+//! `modelDescription/`), `binaries/linux64/<modelIdentifier>.so`,
+//! `documentation/index.html` and `resources/variables.json`. Zips are
+//! deterministic: entries sorted, fixed timestamps and permissions, so the
+//! same inputs give the same bytes.
+
+use std::collections::BTreeMap;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use fmi2_cs::Model;
+use object::{Object, ObjectSymbol};
+
+mod docs;
+
+/// One FMU to package: its model type's metadata, the cargo package that
+/// builds its library, and its documentation prose.
+struct Fmu {
+    identifier: &'static str,
+    package: &'static str,
+    guid: &'static str,
+    model_description: fn() -> String,
+    index_html: fn() -> String,
+    variables_json: fn() -> serde_json::Value,
+}
+
+fn fmu<M: Model>(package: &'static str) -> Fmu {
+    Fmu {
+        identifier: M::MODEL_IDENTIFIER,
+        package,
+        guid: M::GUID,
+        model_description: || fmi2_cs::xml::model_description::<M>(env!("CARGO_PKG_VERSION")),
+        index_html: docs::index_html::<M>,
+        variables_json: docs::variables_json::<M>,
+    }
+}
+
+fn fmus() -> Vec<Fmu> {
+    vec![
+        fmu::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"),
+        fmu::<QuadPID::QuadPid>("fmu-controller"),
+    ]
+}
+
+struct Options {
+    write_model_descriptions: bool,
+    extra_binaries: Option<PathBuf>,
+    out: PathBuf,
+}
+
+fn parse_args(root: &Path) -> Result<Options, String> {
+    let mut o = Options { write_model_descriptions: false, extra_binaries: None, out: root.join("dist") };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--write-model-descriptions" => o.write_model_descriptions = true,
+            "--extra-binaries" => o.extra_binaries = Some(args.next().ok_or("--extra-binaries needs a folder")?.into()),
+            "--out" => o.out = args.next().ok_or("--out needs a folder")?.into(),
+            "-h" | "--help" => {
+                return Err("usage: cargo run --release -p packaging [-- --write-model-descriptions] [--extra-binaries DIR] [--out DIR]".into());
+            }
+            other => return Err(format!("unknown argument {other:?} (try --help)")),
+        }
+    }
+    Ok(o)
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_default()
+}
+
+fn build_libraries(root: &Path, fmus: &[Fmu]) -> Result<PathBuf, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root).args(["build", "--release", "--lib"]);
+    for f in fmus {
+        cmd.args(["-p", f.package]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build of the FMU libraries failed ({status})"));
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
+    Ok(target.join("release"))
+}
+
+/// The library must export every FMI 2.0 Co-Simulation function and no
+/// other symbol.
+fn check_symbols(identifier: &str, library: &[u8]) -> Result<(), String> {
+    let file = object::File::parse(library).map_err(|e| format!("{identifier}: not a shared library: {e}"))?;
+    let exported: std::collections::BTreeSet<String> = file
+        .dynamic_symbols()
+        .filter(|s| s.is_definition() && s.is_global())
+        .filter_map(|s| s.name().ok().map(str::to_string))
+        .collect();
+    let required: std::collections::BTreeSet<String> = fmi2_cs::FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+    let missing: Vec<_> = required.difference(&exported).collect();
+    let extra: Vec<_> = exported.difference(&required).collect();
+    if !missing.is_empty() {
+        return Err(format!("{identifier}: library lacks FMI functions {missing:?}"));
+    }
+    if !extra.is_empty() {
+        return Err(format!("{identifier}: library exports symbols beyond the FMI API: {extra:?}"));
+    }
+    Ok(())
+}
+
+/// Zips `entries` (path in the archive → bytes) deterministically.
+fn write_zip(path: &Path, entries: &BTreeMap<String, Vec<u8>>) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    for (name, bytes) in entries {
+        let executable = name.starts_with("binaries/");
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated)
+            .compression_level(Some(6))
+            .last_modified_time(zip::DateTime::default())
+            .unix_permissions(if executable { 0o755 } else { 0o644 });
+        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
+        zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(())
+}
+
+/// Binaries for other platforms, built elsewhere: DIR/<platform>/<id>.<ext>.
+fn extra_binaries(dir: &Path, identifier: &str) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let mut found = Vec::new();
+    let platforms = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut platforms: Vec<_> = platforms.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.is_dir()).collect();
+    platforms.sort();
+    for p in platforms {
+        let platform = p.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+        for ext in ["so", "dll", "dylib"] {
+            let lib = p.join(format!("{identifier}.{ext}"));
+            if lib.is_file() {
+                let bytes = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+                found.push((format!("binaries/{platform}/{identifier}.{ext}"), bytes));
+            }
+        }
+    }
+    Ok(found)
+}
+
+fn run() -> Result<(), String> {
+    let root = workspace_root();
+    let options = parse_args(&root)?;
+    let fmus = fmus();
+
+    let md_dir = root.join("modelDescription");
+    for f in &fmus {
+        let xml = (f.model_description)();
+        let committed = md_dir.join(format!("{}.xml", f.identifier));
+        if options.write_model_descriptions {
+            std::fs::create_dir_all(&md_dir).map_err(|e| e.to_string())?;
+            std::fs::write(&committed, &xml).map_err(|e| format!("{}: {e}", committed.display()))?;
+            println!("wrote {}", committed.display());
+        } else if std::fs::read_to_string(&committed).ok().as_deref() != Some(xml.as_str()) {
+            return Err(format!(
+                "modelDescription/{}.xml differs from what the variable table generates; run `cargo run --release -p packaging -- --write-model-descriptions` and commit it",
+                f.identifier
+            ));
+        }
+    }
+
+    let release = build_libraries(&root, &fmus)?;
+    std::fs::create_dir_all(&options.out).map_err(|e| format!("{}: {e}", options.out.display()))?;
+    for f in &fmus {
+        let lib_path = release.join(format!("lib{}.so", f.identifier));
+        let library = std::fs::read(&lib_path).map_err(|e| format!("{}: {e}", lib_path.display()))?;
+        check_symbols(f.identifier, &library)?;
+        let xml = (f.model_description)();
+        if !xml.contains(&format!("modelIdentifier=\"{}\"", f.identifier)) || !xml.contains(f.guid) {
+            return Err(format!("{}: model description does not name its own modelIdentifier/GUID", f.identifier));
+        }
+
+        let mut entries = BTreeMap::new();
+        entries.insert("modelDescription.xml".to_string(), xml.into_bytes());
+        entries.insert(format!("binaries/linux64/{}.so", f.identifier), library);
+        if let Some(dir) = &options.extra_binaries {
+            for (name, bytes) in extra_binaries(dir, f.identifier)? {
+                entries.insert(name, bytes);
+            }
+        }
+        entries.insert("documentation/index.html".into(), (f.index_html)().into_bytes());
+        let json = serde_json::to_string_pretty(&(f.variables_json)()).map_err(|e| e.to_string())?;
+        entries.insert("resources/variables.json".into(), json.into_bytes());
+
+        let path = options.out.join(format!("{}.fmu", f.identifier));
+        write_zip(&path, &entries)?;
+        let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        println!("packaged {} ({} entries, {size} bytes)", path.display(), entries.len());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("packaging: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zips_are_deterministic() {
+        let dir = std::env::temp_dir().join(format!("packaging-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut entries = BTreeMap::new();
+        entries.insert("b.txt".to_string(), b"bbbb".to_vec());
+        entries.insert("a/x.bin".to_string(), vec![7u8; 1000]);
+        write_zip(&dir.join("1.zip"), &entries).unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1100));
+        write_zip(&dir.join("2.zip"), &entries).unwrap();
+        let one = std::fs::read(dir.join("1.zip")).unwrap();
+        let two = std::fs::read(dir.join("2.zip")).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!(one, two);
+    }
+
+    #[test]
+    fn symbol_check_refuses_a_library_without_fmi_functions() {
+        // This test binary itself is an ELF file with no fmi2 exports.
+        let me = std::fs::read(std::env::current_exe().unwrap()).unwrap();
+        let err = check_symbols("Self", &me).unwrap_err();
+        assert!(err.contains("lacks FMI functions"), "{err}");
+    }
+}
