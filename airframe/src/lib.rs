@@ -31,16 +31,18 @@ impl Layout {
         }
     }
 
-    /// Rotor positions in the body x-y plane for arm length `l`.
+    /// Rotor positions in the body x-y plane for arm length `l`. Written as
+    /// exact unit vectors (not cos/sin of 90°, which is 6e-17, not 0) so a
+    /// symmetric hover produces exactly zero torque.
     pub fn rotor_positions(self, l: f64) -> [[f64; 2]; 4] {
-        let offset = match self {
-            Layout::Plus => 0.0,
-            Layout::X => -std::f64::consts::FRAC_PI_4,
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        // Plus: front, right, rear, left (y is left). X: the cross turned
+        // 45° clockwise seen from above.
+        let unit = match self {
+            Layout::Plus => [[1.0, 0.0], [0.0, -1.0], [-1.0, 0.0], [0.0, 1.0]],
+            Layout::X => [[h, -h], [-h, -h], [-h, h], [h, h]],
         };
-        // Plus layout angles from +x (forward) toward +y (left): front 0,
-        // right −90°, rear 180°, left +90°.
-        let angles = [0.0, -90.0f64, 180.0, 90.0].map(|a| a.to_radians() + offset);
-        angles.map(|a| [l * a.cos(), l * a.sin()])
+        unit.map(|[x, y]| [l * x, l * y])
     }
 
     /// Allocation matrix: `[ΣT, τx, τy, τz]ᵀ = B T`, with

@@ -281,7 +281,8 @@ pub fn instantiate<M: Model>(
             Some(g) if g == M::GUID => {}
             other => {
                 log.error(format_args!(
-                    "fmi2Instantiate: GUID {other:?} does not match {} of {}; the modelDescription.xml and the binary are from different builds",
+                    "fmi2Instantiate: GUID {} does not match {} of {}; the modelDescription.xml and the binary are from different builds",
+                    other.map_or("NULL".to_string(), |g| format!("\"{g}\"")),
                     M::GUID,
                     M::MODEL_IDENTIFIER
                 ));

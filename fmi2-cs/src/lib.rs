@@ -22,6 +22,7 @@ pub mod codec;
 pub mod ffi;
 pub mod instance;
 pub mod log;
+pub mod testing;
 pub mod units;
 pub mod vars;
 pub mod xml;

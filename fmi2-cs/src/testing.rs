@@ -1,0 +1,119 @@
+//! Drives a model through the same [`Instance`] logic the C boundary uses,
+//! by variable name, without the C ABI: for model tests and Rust-side
+//! closed loops. Every call panics with the logged reason on failure.
+
+use crate::Model;
+use crate::ffi::Fmi2Status;
+use crate::instance::{Func, Incoming, Instance};
+use crate::log::Log;
+use crate::vars::VarType;
+
+pub struct Harness<M: Model> {
+    pub instance: Instance<M>,
+}
+
+impl<M: Model> Default for Harness<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<M: Model> Harness<M> {
+    pub fn new() -> Self {
+        Harness { instance: Instance::new(Log::capture(), None) }
+    }
+
+    /// Value reference of a scalar variable name such as `motor_cmd[2]`.
+    pub fn vr(&self, name: &str) -> u32 {
+        let vars = &self.instance.core.vars;
+        (0..vars.len() as u32)
+            .find(|&vr| vars.name_of(vr) == name)
+            .unwrap_or_else(|| panic!("{} has no variable {name}", M::MODEL_IDENTIFIER))
+    }
+
+    fn last_log(&self) -> String {
+        self.instance.log.captured().last().cloned().unwrap_or_default()
+    }
+
+    /// Sets a variable (Real, Integer or Boolean by its declared type);
+    /// returns the status instead of panicking, for tests of refusals.
+    pub fn try_set(&mut self, name: &str, value: f64) -> Fmi2Status {
+        let vr = self.vr(name);
+        let (row, _) = self.instance.core.vars.locate(vr).unwrap_or((0, 0));
+        let (func, incoming) = match self.instance.core.vars.table()[row].ty {
+            VarType::Real => (Func::SetReal, Incoming::Real(value)),
+            VarType::Integer => (Func::SetInteger, Incoming::Integer(value as i32)),
+            VarType::Boolean => (Func::SetBoolean, Incoming::Boolean(value != 0.0)),
+        };
+        if let Err(s) = self.instance.check_state(func) {
+            return s;
+        }
+        self.instance.set(func, &[vr], |_| incoming)
+    }
+
+    pub fn set(&mut self, name: &str, value: f64) -> &mut Self {
+        let status = self.try_set(name, value);
+        assert_eq!(status, Fmi2Status::Ok, "setting {name} = {value}: {}", self.last_log());
+        self
+    }
+
+    pub fn set_all(&mut self, names_values: &[(&str, f64)]) -> &mut Self {
+        for (n, v) in names_values {
+            self.set(n, *v);
+        }
+        self
+    }
+
+    pub fn get(&self, name: &str) -> f64 {
+        self.instance.core.vars.raw(self.vr(name) as usize)
+    }
+
+    /// `[name[1], …, name[N]]`.
+    pub fn get_array<const N: usize>(&self, name: &str) -> [f64; N] {
+        std::array::from_fn(|k| self.get(&format!("{name}[{}]", k + 1)))
+    }
+
+    pub fn set_array(&mut self, name: &str, values: &[f64]) -> &mut Self {
+        for (k, v) in values.iter().enumerate() {
+            self.set(&format!("{name}[{}]", k + 1), *v);
+        }
+        self
+    }
+
+    /// setupExperiment(start) → enter → exit initialization.
+    pub fn init(&mut self, start_time: f64) -> &mut Self {
+        let i = &mut self.instance;
+        assert_eq!(i.setup_experiment(start_time, None), Fmi2Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
+        let status = i.exit_initialization_mode();
+        assert_eq!(status, Fmi2Status::Ok, "initialization: {}", self.last_log());
+        self
+    }
+
+    pub fn time(&self) -> f64 {
+        self.instance.core.time
+    }
+
+    pub fn step(&mut self, h: f64) -> &mut Self {
+        let t = self.time();
+        let status = self.instance.do_step(t, h);
+        assert_eq!(status, Fmi2Status::Ok, "doStep({t}, {h}): {}", self.last_log());
+        self
+    }
+
+    /// Steps with `h` until `time() >= until` (within rounding).
+    pub fn run_until(&mut self, until: f64, h: f64) -> &mut Self {
+        while self.time() < until - 1e-9 {
+            self.step(h.min(until - self.time()));
+        }
+        self
+    }
+
+    pub fn model(&self) -> &M {
+        &self.instance.core.model
+    }
+
+    pub fn log(&self) -> &[String] {
+        self.instance.log.captured()
+    }
+}

@@ -1,0 +1,332 @@
+//! The plant against analytic results, through the same instance logic the
+//! FMU uses (no C ABI). Tolerances are stated per test; RK4 with 1 ms
+//! sub-steps integrates polynomials of degree ≤ 4 in time exactly, so the
+//! closed-form cases are held to round-off.
+
+use QuadrotorPlant::QuadrotorPlant as Plant;
+use QuadrotorPlant::physics::{self, rotation, rotor_wrench};
+use fmi2_cs::testing::Harness;
+
+const G: f64 = 9.81;
+const MASS: f64 = 1.776;
+const T_MAX: f64 = 9.5;
+
+fn hover_cmd() -> f64 {
+    MASS * G / (4.0 * T_MAX)
+}
+
+fn plant() -> Harness<Plant> {
+    Harness::new()
+}
+
+fn set_hover_cmds(h: &mut Harness<Plant>) {
+    h.set_array("motor_cmd", &[hover_cmd(); 4]);
+}
+
+fn no_aero(h: &mut Harness<Plant>) {
+    h.set_array("translational_drag", &[0.0; 3]).set_array("rotational_damping", &[0.0; 3]).set("rotor_inertia", 0.0);
+}
+
+#[test]
+fn free_fall_matches_z0_minus_half_g_t_squared() {
+    let mut h = plant();
+    no_aero(&mut h);
+    h.set("initial_position[3]", 100.0).set("initial_rotor_thrust", 0.0);
+    h.init(0.0);
+    let mut worst: f64 = 0.0;
+    for _ in 0..300 {
+        h.step(0.01);
+        let t = h.time();
+        let z = h.get("position[3]");
+        worst = worst.max((z - (100.0 - 0.5 * G * t * t)).abs());
+        // Free fall: the accelerometer reads no specific force.
+        assert!(h.get_array::<3>("accelerometer").iter().all(|a| a.abs() < 1e-9));
+    }
+    println!("free fall: max |z - (z0 - g t^2/2)| over 3 s = {worst:.3e} m");
+    assert!(worst < 1e-9, "{worst}");
+}
+
+#[test]
+fn hover_thrust_holds_the_vehicle_still() {
+    let mut h = plant();
+    set_hover_cmds(&mut h);
+    h.init(0.0);
+    h.run_until(10.0, 0.01);
+    let p = h.get_array::<3>("position");
+    let v = h.get_array::<3>("velocity");
+    println!("hover: after 10 s position {p:?}, velocity {v:?}");
+    assert!(h.get_array::<3>("attitude").iter().all(|a| a.abs() < 1e-12));
+    assert!((p[2] - 1.0).abs() < 1e-9 && p[0].abs() < 1e-12 && p[1].abs() < 1e-12);
+    assert!(v.iter().all(|x| x.abs() < 1e-9));
+    let acc = h.get_array::<3>("accelerometer");
+    assert!((acc[2] - G).abs() < 1e-9 && acc[0].abs() < 1e-12 && acc[1].abs() < 1e-12, "{acc:?}");
+    for t in h.get_array::<4>("rotor_thrust") {
+        assert!((t - MASS * G / 4.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn yaw_torque_step_gives_psi_ddot_tau_over_izz() {
+    let mut h = plant();
+    no_aero(&mut h);
+    set_hover_cmds(&mut h);
+    let tau = 0.01;
+    h.set("torque_disturbance[3]", tau);
+    h.init(0.0);
+    h.run_until(1.0, 0.01);
+    let izz = 0.0566;
+    let psi = h.get("attitude[3]");
+    let r = h.get("body_rate[3]");
+    let expected = tau / izz * 0.5;
+    println!("yaw step: psi(1 s) = {psi:.12}, expected {expected:.12}; r = {r:.12}, expected {:.12}", tau / izz);
+    assert!((psi - expected).abs() < 1e-9);
+    assert!((r - tau / izz).abs() < 1e-9);
+}
+
+fn angular_momentum_and_energy(plant: &Plant) -> ([f64; 3], f64) {
+    let s = plant.state;
+    let j = plant.params.inertia;
+    let jw = physics::mul(j, s.body_rate);
+    (physics::rotate(&rotation(s.attitude), jw), 0.5 * physics::dot(s.body_rate, jw))
+}
+
+#[test]
+fn torque_free_tumbling_conserves_angular_momentum_and_energy() {
+    let mut h = plant();
+    no_aero(&mut h);
+    h.set_array("inertia", &[0.02, 0.03, 0.05]);
+    h.set_array("initial_body_rate", &[1.0, 2.0, 3.0]).set("initial_rotor_thrust", 0.0);
+    h.set("initial_position[3]", 1000.0);
+    h.init(0.0);
+    let (l0, e0) = angular_momentum_and_energy(h.model());
+    h.run_until(10.0, 0.01);
+    let (l1, e1) = angular_momentum_and_energy(h.model());
+    let dl = physics::norm(physics::sub(l1, l0)) / physics::norm(l0);
+    let de = (e1 - e0).abs() / e0;
+    println!("tumbling 10 s: relative drift |dL|/|L| = {dl:.3e}, |dE|/E = {de:.3e}");
+    assert!(dl < 1e-8 && de < 1e-8, "dL {dl}, dE {de}");
+    // It really tumbled (the body rates changed, Euler's equations at work).
+    let w = h.get_array::<3>("body_rate");
+    assert!((w[0] - 1.0).abs() > 0.1, "{w:?}");
+}
+
+#[test]
+fn losing_rotor_1_pitches_nose_down_and_yaws_negative() {
+    // Analytic torques: thrusts [0, T, T, T] in the plus layout give
+    // τx = L (T4 − T2) = 0, τy = L (T3 − T1) = L T > 0 (nose down),
+    // τz = k (T1 − T2 + T3 − T4) = −k T < 0.
+    let params = airframe::PAPER_002;
+    let t = 4.0;
+    let (total, torque) = rotor_wrench(&params, &[0.0, t, t, t]);
+    assert!((total - 3.0 * t).abs() < 1e-12);
+    assert!(torque[0].abs() < 1e-12);
+    assert!((torque[1] - 0.30 * t).abs() < 1e-12);
+    assert!((torque[2] + 0.016 * t).abs() < 1e-12);
+
+    // Rotor gyroscopic torque off: it couples pitch into roll (ω × h_rotors,
+    // physically right but not part of this sign check).
+    let mut h = plant();
+    set_hover_cmds(&mut h);
+    h.set("rotor_effectiveness[1]", 0.0).set("rotor_inertia", 0.0);
+    h.init(0.0);
+    h.run_until(0.2, 0.01);
+    let w = h.get_array::<3>("body_rate");
+    println!("rotor 1 lost, 0.2 s: body rates {w:?}");
+    // Roll stays small: only the rigid-body coupling q r (Jz − Jy) feeds it.
+    assert!(w[1] > 0.1 && w[2] < 0.0 && w[0].abs() < 0.02 * w[1], "{w:?}");
+    assert!(h.get("rotor_thrust[1]") < 0.01 * MASS * G / 4.0);
+}
+
+#[test]
+fn raising_each_motor_alone_gives_the_documented_rate_signs() {
+    // (index, sign of p, sign of q, sign of r); 0 means "stays near zero".
+    let expected = [(1, 0.0, -1.0, 1.0), (2, -1.0, 0.0, -1.0), (3, 0.0, 1.0, 1.0), (4, 1.0, 0.0, -1.0)];
+    for (motor, sp, sq, sr) in expected {
+        let mut h = plant();
+        set_hover_cmds(&mut h);
+        // Without rotor gyroscopic coupling each motor moves only its axes.
+        h.set(&format!("motor_cmd[{motor}]"), hover_cmd() + 0.05).set("rotor_inertia", 0.0);
+        h.init(0.0);
+        h.run_until(0.1, 0.01);
+        let w = h.get_array::<3>("body_rate");
+        for (k, s) in [sp, sq, sr].into_iter().enumerate() {
+            let largest = w.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            if s == 0.0 {
+                // Only rigid-body coupling (ω × Jω) feeds the other axis.
+                assert!(w[k].abs() < 0.02 * largest, "motor {motor}: rate {k} = {}", w[k]);
+            } else {
+                assert!(w[k] * s > 1e-4, "motor {motor}: rate {k} = {} should have sign {s}", w[k]);
+            }
+        }
+    }
+}
+
+#[test]
+fn gyro_reads_scale_times_rate_plus_bias_plus_drift() {
+    let mut h = plant();
+    no_aero(&mut h);
+    let (bias, drift, scale, t_fault) = ([0.5, -0.2, 0.1], [0.01, 0.02, -0.03], [2.0, 1.0, 0.5], 1.0);
+    h.set_array("gyro_bias", &bias).set_array("gyro_drift", &drift).set_array("gyro_scale", &scale);
+    h.set("gyro_fault_time", t_fault);
+    h.set_array("initial_body_rate", &[0.3, -0.4, 0.5]).set("initial_position[3]", 100.0);
+    h.init(0.0);
+    h.run_until(0.5, 0.01);
+    // Before the fault time: the truth.
+    let (w, g) = (h.get_array::<3>("body_rate"), h.get_array::<3>("gyro"));
+    assert_eq!(w, g);
+    h.run_until(3.0, 0.01);
+    let (w, g) = (h.get_array::<3>("body_rate"), h.get_array::<3>("gyro"));
+    for k in 0..3 {
+        let model = scale[k] * w[k] + bias[k] + drift[k] * (3.0 - t_fault);
+        assert!((g[k] - model).abs() < 1e-12, "axis {k}: {} vs {model}", g[k]);
+    }
+}
+
+#[test]
+fn accelerometer_reads_plus_g_at_rest_on_the_ground() {
+    let mut h = plant();
+    h.set("initial_position[3]", 0.0);
+    h.init(0.0);
+    let acc = h.get_array::<3>("accelerometer");
+    assert_eq!(acc, [0.0, 0.0, G]);
+    h.run_until(1.0, 0.01);
+    assert_eq!(h.get_array::<3>("accelerometer"), [0.0, 0.0, G]);
+    assert_eq!(h.get("position[3]"), 0.0);
+    assert_eq!(h.get_array::<4>("rotor_thrust"), [0.0; 4]);
+}
+
+#[test]
+fn force_disturbance_gives_acceleration_f_over_m() {
+    let mut h = plant();
+    no_aero(&mut h);
+    set_hover_cmds(&mut h);
+    let f = [2.0, -1.0, 0.5];
+    h.set_array("force_disturbance", &f);
+    h.init(0.0);
+    h.run_until(2.0, 0.01);
+    let p = h.get_array::<3>("position");
+    let start = [0.0, 0.0, 1.0];
+    for k in 0..3 {
+        let expected = start[k] + f[k] / MASS * 0.5 * 4.0;
+        assert!((p[k] - expected).abs() < 1e-9, "axis {k}: {} vs {expected}", p[k]);
+    }
+    // The accelerometer sees F/m on top of gravity (specific force).
+    let acc = h.get_array::<3>("accelerometer");
+    assert!((acc[0] - f[0] / MASS).abs() < 1e-9 && (acc[2] - (G + f[2] / MASS)).abs() < 1e-9, "{acc:?}");
+}
+
+#[test]
+fn rotor_lag_is_first_order_with_the_rotor_time_constant() {
+    let mut h = plant();
+    h.set_array("motor_cmd", &[1.0; 4]).set("initial_position[3]", 100.0);
+    h.init(0.0);
+    let tau = 0.02;
+    h.run_until(tau, 0.001);
+    let t0 = MASS * G / 4.0;
+    let expected = T_MAX + (t0 - T_MAX) * (-1.0f64).exp();
+    let got = h.get("rotor_thrust[1]");
+    println!("rotor lag: T(tau) = {got:.9} N, analytic {expected:.9} N");
+    assert!((got - expected).abs() < 1e-6);
+}
+
+#[test]
+fn ground_contact_touchdown_speed_and_crash_flag() {
+    for (drop_height, should_crash) in [(1.0, true), (0.04, false)] {
+        let mut h = plant();
+        no_aero(&mut h);
+        h.set("initial_position[3]", drop_height).set("initial_rotor_thrust", 0.0);
+        h.init(0.0);
+        h.run_until(1.5, 0.01);
+        let expected = (2.0 * G * drop_height).sqrt();
+        let got = h.get("touchdown_speed");
+        println!("drop from {drop_height} m: touchdown {got:.6} m/s, analytic {expected:.6} m/s");
+        assert!((got - expected).abs() < 1e-3 * expected.max(1.0), "{got} vs {expected}");
+        assert_eq!(h.get("position[3]"), 0.0, "fell through the ground");
+        assert_eq!(h.get_array::<3>("velocity"), [0.0; 3]);
+        assert_eq!(h.get("crashed") != 0.0, should_crash);
+    }
+}
+
+#[test]
+fn vehicle_lifts_off_the_ground_when_thrust_exceeds_weight() {
+    let mut h = plant();
+    h.set("initial_position[3]", 0.0).set_array("motor_cmd", &[0.6; 4]);
+    h.init(0.0);
+    h.run_until(1.0, 0.01);
+    assert!(h.get("position[3]") > 0.1);
+    assert_eq!(h.get("crashed"), 0.0);
+}
+
+#[test]
+fn airframe_preset_fills_unset_parameters_only() {
+    let mut h = plant();
+    h.set("mass", 1.5).set("airframe", 2.0);
+    assert_eq!(h.get("mass"), 1.5, "explicit mass must win");
+    assert_eq!(h.get("inertia[1]"), 0.01);
+    assert_eq!(h.get("max_rotor_thrust"), 6.0);
+}
+
+#[test]
+fn sensor_noise_is_deterministic_per_seed_and_has_the_set_spread() {
+    let run = |seed: f64| {
+        let mut h = plant();
+        set_hover_cmds(&mut h);
+        h.set("noise_seed", seed).set("gyro_noise_std", 0.1).set("position_noise_std", 0.02);
+        h.init(0.0);
+        let mut samples = Vec::new();
+        for _ in 0..2000 {
+            h.step(0.01);
+            samples.push((h.get("gyro[1]"), h.get("position_measured[3]")));
+        }
+        samples
+    };
+    let a = run(7.0);
+    let b = run(7.0);
+    let c = run(8.0);
+    assert!(a.iter().zip(&b).all(|(x, y)| x.0.to_bits() == y.0.to_bits() && x.1.to_bits() == y.1.to_bits()));
+    assert!(a != c);
+    let n = a.len() as f64;
+    let mean = a.iter().map(|s| s.0).sum::<f64>() / n;
+    let std = (a.iter().map(|s| (s.0 - mean).powi(2)).sum::<f64>() / n).sqrt();
+    println!("gyro noise: sample mean {mean:.4}, std {std:.4} (set 0.1)");
+    // 2000 samples: the sample std is within 5 % of sigma with > 99.9 % probability.
+    assert!((std - 0.1).abs() < 0.005 && mean.abs() < 0.01);
+}
+
+#[test]
+fn non_finite_and_out_of_range_values_are_refused() {
+    use fmi2_cs::ffi::Fmi2Status;
+    let mut h = plant();
+    assert_eq!(h.try_set("wind[1]", f64::NAN), Fmi2Status::Error);
+    assert_eq!(h.try_set("mass", f64::INFINITY), Fmi2Status::Error);
+    assert_eq!(h.try_set("mass", -1.0), Fmi2Status::Error);
+    assert_eq!(h.try_set("rotor_effectiveness[2]", 1.5), Fmi2Status::Error);
+    assert_eq!(h.try_set("fault_rotor", 5.0), Fmi2Status::Error);
+    assert!(h.log().iter().any(|m| m.contains("wind[1]") && m.contains("not finite")), "{:?}", h.log());
+    // motor_cmd is documented as clamped.
+    assert_eq!(h.try_set("motor_cmd[1]", 1.7), Fmi2Status::Ok);
+    assert_eq!(h.get("motor_cmd[1]"), 1.0);
+    assert_eq!(h.get("mass"), MASS, "a refused set must change nothing");
+}
+
+#[test]
+fn complete_rotor_loss_settles_into_a_bounded_yaw_spin() {
+    // Rotor 1 lost; rotor 3 off to balance pitch; rotors 2 and 4 carry the
+    // weight (thrust-to-weight > 2 allows it). The unbalanced reaction
+    // torque is τz = k (T1 + T3 − T2 − T4) = −k m g, so the yaw rate settles
+    // at r = −k m g / D_ψ with time constant Jz / D_ψ ≈ 4 s.
+    let mut h = plant();
+    let two_rotor_cmd = MASS * G / (2.0 * T_MAX);
+    h.set_array("motor_cmd", &[0.0, two_rotor_cmd, 0.0, two_rotor_cmd]);
+    h.set("rotor_effectiveness[1]", 0.0).set("initial_rotor_thrust", 0.0);
+    h.set("initial_position[3]", 50.0);
+    h.init(0.0);
+    h.run_until(40.0, 0.01);
+    let expected = -0.016 * MASS * G / 0.014;
+    let r = h.get("body_rate[3]");
+    println!("rotor loss: steady yaw rate {r:.4} rad/s, analytic {expected:.4} rad/s, z = {:.3} m", h.get("position[3]"));
+    assert!((r - expected).abs() < 1e-3 * expected.abs(), "{r} vs {expected}");
+    // Altitude holds apart from the sag while the motors spin up from 0
+    // (≈ 0.2 m/s sink, then decaying through drag: about 1.4 m in all).
+    assert!((h.get("position[3]") - 50.0).abs() < 2.0);
+}
