@@ -57,9 +57,8 @@ pub enum Fmi2Status {
 }
 
 /// `fmi2CallbackLogger`: `(env, instanceName, status, category, message, ...)`.
-pub type Fmi2CallbackLogger = Option<
-    unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...),
->;
+pub type Fmi2CallbackLogger =
+    Option<unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...)>;
 
 #[repr(C)]
 #[derive(Clone, Copy)]
@@ -260,11 +259,7 @@ pub fn instantiate<M: Model>(
         let sink = LoggerSink { logger, env: functions.component_environment };
         // SAFETY: NULL or NUL-terminated strings by the FMI contract.
         let name = unsafe { string(instance_name) };
-        let mut log = Log::new(
-            Some(sink),
-            CString::new(name.unwrap_or("?")).unwrap_or_default(),
-            logging_on != 0,
-        );
+        let mut log = Log::new(Some(sink), CString::new(name.unwrap_or("?")).unwrap_or_default(), logging_on != 0);
         let Some(_) = name else {
             log.error(format_args!("fmi2Instantiate: instanceName is NULL (or not UTF-8)"));
             return std::ptr::null_mut();
@@ -464,7 +459,9 @@ pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value
         match unsafe { slice(vr, n) }.first() {
             None => Fmi2Status::Ok,
             Some(vr) => {
-                inst.log.error(format_args!("fmi2GetString: unknown value reference {vr} (this FMU has no String variables)"));
+                inst.log.error(format_args!(
+                    "fmi2GetString: unknown value reference {vr} (this FMU has no String variables)"
+                ));
                 Fmi2Status::Error
             }
         }
@@ -492,7 +489,9 @@ pub fn set_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value
         match unsafe { slice(vr, n) }.first() {
             None => Fmi2Status::Ok,
             Some(vr) => {
-                inst.log.error(format_args!("fmi2SetString: unknown value reference {vr} (this FMU has no String variables)"));
+                inst.log.error(format_args!(
+                    "fmi2SetString: unknown value reference {vr} (this FMU has no String variables)"
+                ));
                 Fmi2Status::Error
             }
         }
@@ -583,7 +582,11 @@ pub fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> F
     })
 }
 
-fn serialize_snapshot<M: Model>(inst: &mut Instance<M>, func: Func, state: Fmi2FmuState) -> Result<Vec<u8>, Fmi2Status> {
+fn serialize_snapshot<M: Model>(
+    inst: &mut Instance<M>,
+    func: Func,
+    state: Fmi2FmuState,
+) -> Result<Vec<u8>, Fmi2Status> {
     if state.is_null() {
         inst.log.error(format_args!("{}: argument FMUstate is NULL", func.name()));
         return Err(Fmi2Status::Error);
@@ -613,7 +616,12 @@ pub fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState
     })
 }
 
-pub fn serialize_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status {
+pub fn serialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut c_char,
+    size: usize,
+) -> Fmi2Status {
     let func = Func::SerializeFmuState;
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, bytes, size);
@@ -689,7 +697,9 @@ fn status_kind_ok(inst: &mut Instance<impl Model>, func: Func, kind: c_int) -> b
 
 fn not_available(inst: &mut Instance<impl Model>, func: Func, kind: c_int) -> Fmi2Status {
     let what = match kind {
-        DO_STEP_STATUS | PENDING_STATUS => "only meaningful after fmi2DoStep returned fmi2Pending, which this FMU never does",
+        DO_STEP_STATUS | PENDING_STATUS => {
+            "only meaningful after fmi2DoStep returned fmi2Pending, which this FMU never does"
+        }
         _ => "not provided for this status kind",
     };
     inst.log.warning(format_args!("{}: status kind {kind} is {what}", func.name()));
@@ -760,4 +770,48 @@ pub fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut *c
         }
         not_available(inst, func, kind)
     })
+}
+
+/// A global allocator that counts allocations per thread, for tests that
+/// prove the step/get/set path allocates nothing (other test threads of the
+/// same binary do not disturb the count). Install it in a test binary with
+/// `#[global_allocator] static A: CountingAllocator = CountingAllocator;`.
+pub struct CountingAllocator;
+
+thread_local! {
+    // Const-initialised and without destructor: reading it never allocates.
+    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+impl CountingAllocator {
+    /// Allocations (including reallocations) made by this thread so far.
+    pub fn allocations(&self) -> usize {
+        ALLOCATIONS.with(|c| c.get())
+    }
+
+    fn count() {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+    }
+}
+
+// SAFETY: every method forwards to the system allocator with the caller's
+// arguments unchanged, so System's guarantees carry over; the counter is a
+// thread-local Cell and has no effect on the memory handed out.
+unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        Self::count();
+        // SAFETY: forwarded unchanged (see the impl comment).
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: forwarded unchanged.
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        Self::count();
+        // SAFETY: forwarded unchanged.
+        unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
+    }
 }

@@ -273,7 +273,14 @@ impl<M: Model> Instance<M> {
     }
 
     /// Reads values; `convert` maps the stored `f64` into the C type.
-    pub fn get<T>(&mut self, func: Func, ty: VarType, vrs: &[u32], out: &mut [T], convert: impl Fn(f64) -> T) -> Status {
+    pub fn get<T>(
+        &mut self,
+        func: Func,
+        ty: VarType,
+        vrs: &[u32],
+        out: &mut [T],
+        convert: impl Fn(f64) -> T,
+    ) -> Status {
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let Some((row, _)) = self.core.vars.locate(vr) else {
                 return self.unknown_vr(func, vr);
@@ -333,11 +340,14 @@ impl<M: Model> Instance<M> {
                     return Ok(x.clamp(var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY)));
                 }
                 OutOfRange::Reject => {
-                    return fail(self, format_args!(
-                        "value {x} is outside [{}, {}]",
-                        var.min.unwrap_or(f64::NEG_INFINITY),
-                        var.max.unwrap_or(f64::INFINITY)
-                    ));
+                    return fail(
+                        self,
+                        format_args!(
+                            "value {x} is outside [{}, {}]",
+                            var.min.unwrap_or(f64::NEG_INFINITY),
+                            var.max.unwrap_or(f64::INFINITY)
+                        ),
+                    );
                 }
             }
         }
@@ -373,9 +383,8 @@ impl<M: Model> Instance<M> {
     pub fn do_step(&mut self, current: f64, step: f64) -> Status {
         let expected = self.core.time;
         if !current.is_finite() || (current - expected).abs() > time_tolerance(expected) {
-            self.log.error(format_args!(
-                "fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"
-            ));
+            self.log
+                .error(format_args!("fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"));
             return Status::Error;
         }
         if !(step > 0.0 && step.is_finite()) {

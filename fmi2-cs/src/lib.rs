@@ -125,8 +125,8 @@ macro_rules! export_fmi2 {
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         pub mod fmi2_exports {
             use super::*;
-            use $crate::ffi::*;
             use ::core::ffi::{c_char, c_int, c_uint};
+            use $crate::ffi::*;
             type M = $model;
 
             #[unsafe(no_mangle)]
@@ -156,15 +156,7 @@ macro_rules! export_fmi2 {
                 visible: c_int,
                 logging_on: c_int,
             ) -> Fmi2Component {
-                instantiate::<M>(
-                    instance_name,
-                    fmu_type,
-                    guid,
-                    resource_location,
-                    functions,
-                    visible,
-                    logging_on,
-                )
+                instantiate::<M>(instance_name, fmu_type, guid, resource_location, functions, visible, logging_on)
             }
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
@@ -198,35 +190,75 @@ macro_rules! export_fmi2 {
                 reset::<M>(c)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status {
+            pub extern "C" fn fmi2GetReal(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *mut f64,
+            ) -> Fmi2Status {
                 get_real::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+            pub extern "C" fn fmi2GetInteger(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *mut c_int,
+            ) -> Fmi2Status {
                 get_integer::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+            pub extern "C" fn fmi2GetBoolean(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *mut c_int,
+            ) -> Fmi2Status {
                 get_boolean::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {
+            pub extern "C" fn fmi2GetString(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *mut *const c_char,
+            ) -> Fmi2Status {
                 get_string::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
+            pub extern "C" fn fmi2SetReal(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *const f64,
+            ) -> Fmi2Status {
                 set_real::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status {
+            pub extern "C" fn fmi2SetInteger(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *const c_int,
+            ) -> Fmi2Status {
                 set_integer::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status {
+            pub extern "C" fn fmi2SetBoolean(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *const c_int,
+            ) -> Fmi2Status {
                 set_boolean::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const *const c_char) -> Fmi2Status {
+            pub extern "C" fn fmi2SetString(
+                c: Fmi2Component,
+                vr: *const c_uint,
+                n: usize,
+                value: *const *const c_char,
+            ) -> Fmi2Status {
                 set_string::<M>(c, vr, n, value)
             }
             #[unsafe(no_mangle)]
@@ -242,15 +274,29 @@ macro_rules! export_fmi2 {
                 free_fmu_state::<M>(c, state)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+            pub extern "C" fn fmi2SerializedFMUstateSize(
+                c: Fmi2Component,
+                state: Fmi2FmuState,
+                size: *mut usize,
+            ) -> Fmi2Status {
                 serialized_fmu_state_size::<M>(c, state, size)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status {
+            pub extern "C" fn fmi2SerializeFMUstate(
+                c: Fmi2Component,
+                state: Fmi2FmuState,
+                bytes: *mut c_char,
+                size: usize,
+            ) -> Fmi2Status {
                 serialize_fmu_state::<M>(c, state, bytes, size)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const c_char, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+            pub extern "C" fn fmi2DeSerializeFMUstate(
+                c: Fmi2Component,
+                bytes: *const c_char,
+                size: usize,
+                state: *mut Fmi2FmuState,
+            ) -> Fmi2Status {
                 deserialize_fmu_state::<M>(c, bytes, size, state)
             }
             #[unsafe(no_mangle)]
@@ -313,7 +359,11 @@ macro_rules! export_fmi2 {
                 get_boolean_status::<M>(c, kind, value)
             }
             #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut *const c_char) -> Fmi2Status {
+            pub extern "C" fn fmi2GetStringStatus(
+                c: Fmi2Component,
+                kind: c_int,
+                value: *mut *const c_char,
+            ) -> Fmi2Status {
                 get_string_status::<M>(c, kind, value)
             }
         }

@@ -89,21 +89,8 @@ impl Variable {
     }
 
     /// A fixed Real parameter.
-    pub const fn parameter(
-        name: &'static str,
-        len: usize,
-        start: &'static [f64],
-        description: &'static str,
-    ) -> Self {
-        Self::base(
-            name,
-            len,
-            VarType::Real,
-            Causality::Parameter,
-            Variability::Fixed,
-            start,
-            description,
-        )
+    pub const fn parameter(name: &'static str, len: usize, start: &'static [f64], description: &'static str) -> Self {
+        Self::base(name, len, VarType::Real, Causality::Parameter, Variability::Fixed, start, description)
     }
 
     /// A fixed Integer parameter.
@@ -114,59 +101,22 @@ impl Variable {
             0..=15 => std::slice::from_ref(&SMALL_INTEGERS[start as usize]),
             _ => panic!("integer_parameter start must be in 0..=15"),
         };
-        Self::base(
-            name,
-            1,
-            VarType::Integer,
-            Causality::Parameter,
-            Variability::Fixed,
-            start,
-            description,
-        )
+        Self::base(name, 1, VarType::Integer, Causality::Parameter, Variability::Fixed, start, description)
     }
 
     /// A continuous Real input.
-    pub const fn input(
-        name: &'static str,
-        len: usize,
-        start: &'static [f64],
-        description: &'static str,
-    ) -> Self {
-        Self::base(
-            name,
-            len,
-            VarType::Real,
-            Causality::Input,
-            Variability::Continuous,
-            start,
-            description,
-        )
+    pub const fn input(name: &'static str, len: usize, start: &'static [f64], description: &'static str) -> Self {
+        Self::base(name, len, VarType::Real, Causality::Input, Variability::Continuous, start, description)
     }
 
     /// A continuous Real output.
     pub const fn output(name: &'static str, len: usize, description: &'static str) -> Self {
-        Self::base(
-            name,
-            len,
-            VarType::Real,
-            Causality::Output,
-            Variability::Continuous,
-            &[],
-            description,
-        )
+        Self::base(name, len, VarType::Real, Causality::Output, Variability::Continuous, &[], description)
     }
 
     /// A discrete Boolean output.
     pub const fn boolean_output(name: &'static str, description: &'static str) -> Self {
-        Self::base(
-            name,
-            1,
-            VarType::Boolean,
-            Causality::Output,
-            Variability::Discrete,
-            &[],
-            description,
-        )
+        Self::base(name, 1, VarType::Boolean, Causality::Output, Variability::Discrete, &[], description)
     }
 
     pub const fn unit(mut self, unit: &'static str) -> Self {
@@ -212,17 +162,12 @@ impl Variable {
 
     /// FMI name of element `k` (0-based): `name` or `name[k+1]`.
     pub fn element_name(&self, k: usize) -> String {
-        if self.len == 1 {
-            self.name.to_string()
-        } else {
-            format!("{}[{}]", self.name, k + 1)
-        }
+        if self.len == 1 { self.name.to_string() } else { format!("{}[{}]", self.name, k + 1) }
     }
 }
 
-static SMALL_INTEGERS: [f64; 16] = [
-    0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0,
-];
+static SMALL_INTEGERS: [f64; 16] =
+    [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0];
 
 /// Checks a variable table for the mistakes that would make a broken
 /// model description: duplicate names, wrong start-value counts, start
@@ -252,10 +197,7 @@ pub fn check_table(table: &[Variable]) -> Result<(), String> {
         }
         for k in 0..v.len {
             if let Some(s) = v.start_of(k) {
-                if !s.is_finite()
-                    || v.min.is_some_and(|m| s < m)
-                    || v.max.is_some_and(|m| s > m)
-                {
+                if !s.is_finite() || v.min.is_some_and(|m| s < m) || v.max.is_some_and(|m| s > m) {
                     return Err(format!("{}: start value {s} outside its range", v.element_name(k)));
                 }
                 if v.ty != VarType::Real && s.fract() != 0.0 {

@@ -3,10 +3,10 @@
 
 use std::fmt::Write as _;
 
+use crate::Model;
 use crate::log::CATEGORIES;
 use crate::units::UNITS;
 use crate::vars::{Causality, VarType, Variability, Variable};
-use crate::Model;
 
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());

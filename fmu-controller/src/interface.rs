@@ -4,12 +4,29 @@
 
 use fmi2_cs::Variable as V;
 
-pub const POSITION_REF: V = V::input("position_ref", 3, &[0.0, 0.0, 1.0], "Position reference, world frame (z up)").unit("m");
-pub const YAW_REF: V = V::input("yaw_ref", 1, &[0.0], "Yaw (heading) reference; positive turns the nose left (counter-clockwise seen from above)").unit("rad");
-pub const POSITION_MEASURED: V =
-    V::input("position_measured", 3, &[0.0, 0.0, 1.0], "Measured position, world frame (z up): connect to the plant's position_measured").unit("m");
-pub const VELOCITY_MEASURED: V =
-    V::input("velocity_measured", 3, &[0.0], "Measured velocity, world frame: connect to the plant's velocity_measured").unit("m/s");
+pub const POSITION_REF: V =
+    V::input("position_ref", 3, &[0.0, 0.0, 1.0], "Position reference, world frame (z up)").unit("m");
+pub const YAW_REF: V = V::input(
+    "yaw_ref",
+    1,
+    &[0.0],
+    "Yaw (heading) reference; positive turns the nose left (counter-clockwise seen from above)",
+)
+.unit("rad");
+pub const POSITION_MEASURED: V = V::input(
+    "position_measured",
+    3,
+    &[0.0, 0.0, 1.0],
+    "Measured position, world frame (z up): connect to the plant's position_measured",
+)
+.unit("m");
+pub const VELOCITY_MEASURED: V = V::input(
+    "velocity_measured",
+    3,
+    &[0.0],
+    "Measured velocity, world frame: connect to the plant's velocity_measured",
+)
+.unit("m/s");
 pub const ATTITUDE_MEASURED: V = V::input(
     "attitude_measured",
     3,
@@ -17,7 +34,8 @@ pub const ATTITUDE_MEASURED: V = V::input(
     "Measured roll, pitch, yaw (ZYX, z up; positive pitch nose down): connect to the plant's attitude_measured",
 )
 .unit("rad");
-pub const GYRO: V = V::input("gyro", 3, &[0.0], "Gyro reading (body rates p, q, r): connect to the plant's gyro").unit("rad/s");
+pub const GYRO: V =
+    V::input("gyro", 3, &[0.0], "Gyro reading (body rates p, q, r): connect to the plant's gyro").unit("rad/s");
 pub const ACCELEROMETER: V = V::input(
     "accelerometer",
     3,

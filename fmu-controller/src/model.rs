@@ -130,7 +130,8 @@ impl Model for QuadPid {
     const GUID: &'static str = "{f30b1743-d12d-b984-2992-2f3c70b276c5}";
     const DESCRIPTION: &'static str = "Cascaded PID quadrotor controller (position -> attitude -> body rate -> mixer) with paper 000 Table 1 gains, an inner rate loop, anti-windup and output saturation. Shares the project's common controller interface.";
     const VARIABLES: &'static [fmi2_cs::Variable] = PidVar::TABLE;
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
+    const DEFAULT_EXPERIMENT: DefaultExperiment =
+        DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
 
     fn new() -> Self {
         QuadPid { pid: None, sample_period: 0.005, start_time: 0.0, next_sample: 0 }

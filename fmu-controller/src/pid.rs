@@ -48,22 +48,22 @@ pub struct Gains {
 
 impl Gains {
     pub const DEFAULT: Gains = Gains {
-            xy_kp: 2.25,
-            xy_ki: 0.05,
-            xy_kd: 2.4,
-            z_kp: 1.5,
-            z_ki: 1.0,
-            z_kd: 1.8,
-            tilt_kp: 10.0,
-            tilt_ki: 0.05,
-            yaw_kp: 3.0,
-            rate_kp: 25.0,
-            yaw_rate_kp: 8.0,
-            max_tilt: 0.5,
-            max_tilt_rate: 4.0,
-            max_yaw_rate: 2.0,
-            max_vertical_accel: 5.0,
-            integral_limit: 2.0,
+        xy_kp: 2.25,
+        xy_ki: 0.05,
+        xy_kd: 2.4,
+        z_kp: 1.5,
+        z_ki: 1.0,
+        z_kd: 1.8,
+        tilt_kp: 10.0,
+        tilt_ki: 0.05,
+        yaw_kp: 3.0,
+        rate_kp: 25.0,
+        yaw_rate_kp: 8.0,
+        max_tilt: 0.5,
+        max_tilt_rate: 4.0,
+        max_yaw_rate: 2.0,
+        max_vertical_accel: 5.0,
+        integral_limit: 2.0,
     };
 }
 
@@ -246,8 +246,8 @@ impl CascadedPid {
             let err = angle_ref[k] - m.attitude[k];
             let rate_sat = last.rate_ref[k].abs() >= g.max_tilt_rate;
             self.integral_tilt[k].update(err, dt, g.integral_limit, rate_sat, rate_sat);
-            rate_ref[k] = (g.tilt_kp * err + g.tilt_ki * self.integral_tilt[k].value)
-                .clamp(-g.max_tilt_rate, g.max_tilt_rate);
+            rate_ref[k] =
+                (g.tilt_kp * err + g.tilt_ki * self.integral_tilt[k].value).clamp(-g.max_tilt_rate, g.max_tilt_rate);
         }
         rate_ref[2] = (g.yaw_kp * wrap(r.yaw - yaw)).clamp(-g.max_yaw_rate, g.max_yaw_rate);
 
@@ -259,14 +259,8 @@ impl CascadedPid {
         ];
 
         let (motor_cmd, saturated) = self.mixer.mix(thrust, torque);
-        self.last = Diagnostics {
-            motor_cmd,
-            thrust,
-            torque,
-            attitude_ref: [roll_ref, pitch_ref, r.yaw],
-            rate_ref,
-            saturated,
-        };
+        self.last =
+            Diagnostics { motor_cmd, thrust, torque, attitude_ref: [roll_ref, pitch_ref, r.yaw], rate_ref, saturated };
         self.last
     }
 }

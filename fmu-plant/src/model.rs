@@ -9,7 +9,6 @@ use fmi2_cs::{DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
 use crate::physics::{self, Input, Layout, Params, State, Vec3};
 use crate::sensors::{self, GyroFault, Rng};
 
-
 fmi2_cs::variables! {
     pub enum PlantVar;
     // ---- inputs
@@ -249,7 +248,8 @@ impl QuadrotorPlant {
         vars.set_scalar(P::TouchdownSpeed, self.touchdown_speed);
         vars.set_scalar(P::Crashed, f64::from(u8::from(self.crashed)));
 
-        let fault = GyroFault { bias: v3(vars, P::GyroBias), drift: v3(vars, P::GyroDrift), scale: v3(vars, P::GyroScale) };
+        let fault =
+            GyroFault { bias: v3(vars, P::GyroBias), drift: v3(vars, P::GyroDrift), scale: v3(vars, P::GyroScale) };
         let gyro_true = sensors::gyro_reading(s.body_rate, &fault, time, self.gyro_fault_time);
         let accel_world = if self.on_ground { [0.0; 3] } else { physics::acceleration(p, &s, &self.last_input) };
         let specific_force = sensors::specific_force(&physics::rotation(s.attitude), accel_world, p.gravity);
@@ -275,7 +275,8 @@ impl Model for QuadrotorPlant {
     const GUID: &'static str = "{b6f4d08e-7c3b-4d20-1d4b-651d18c3dc19}";
     const DESCRIPTION: &'static str = "6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down.";
     const VARIABLES: &'static [fmi2_cs::Variable] = PlantVar::TABLE;
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
+    const DEFAULT_EXPERIMENT: DefaultExperiment =
+        DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
 
     fn new() -> Self {
         QuadrotorPlant {

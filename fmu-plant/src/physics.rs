@@ -82,12 +82,7 @@ pub fn quat_from_euler(e: Vec3) -> Quat {
     let (sr, cr) = (0.5 * e[0]).sin_cos();
     let (sp, cp) = (0.5 * e[1]).sin_cos();
     let (sy, cy) = (0.5 * e[2]).sin_cos();
-    [
-        cr * cp * cy + sr * sp * sy,
-        sr * cp * cy - cr * sp * sy,
-        cr * sp * cy + sr * cp * sy,
-        cr * cp * sy - sr * sp * cy,
-    ]
+    [cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy]
 }
 
 /// ZYX Euler angles `[roll, pitch, yaw]` of a unit quaternion; yaw and
@@ -216,11 +211,10 @@ pub fn derivatives(p: &Params, s: &State, u: &Input) -> State {
     let torque = sub(sub(sub(add(rotor_torque, u.torque_disturbance), damping), coriolis), rotor_gyro);
     let omega_dot = [torque[0] / j[0], torque[1] / j[1], torque[2] / j[2]];
 
-    let mut thrust_dot = [0.0; 4];
-    for i in 0..4 {
+    let thrust_dot: [f64; 4] = std::array::from_fn(|i| {
         let demanded = u.rotor_effectiveness[i].clamp(0.0, 1.0) * p.thrust_curve(u.motor_cmd[i]);
-        thrust_dot[i] = (demanded - s.rotor_thrust[i]) / p.rotor_time_constant;
-    }
+        (demanded - s.rotor_thrust[i]) / p.rotor_time_constant
+    });
 
     State { position: s.velocity, velocity: accel, attitude: q_dot, body_rate: omega_dot, rotor_thrust: thrust_dot }
 }

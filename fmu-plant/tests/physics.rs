@@ -324,7 +324,10 @@ fn complete_rotor_loss_settles_into_a_bounded_yaw_spin() {
     h.run_until(40.0, 0.01);
     let expected = -0.016 * MASS * G / 0.014;
     let r = h.get("body_rate[3]");
-    println!("rotor loss: steady yaw rate {r:.4} rad/s, analytic {expected:.4} rad/s, z = {:.3} m", h.get("position[3]"));
+    println!(
+        "rotor loss: steady yaw rate {r:.4} rad/s, analytic {expected:.4} rad/s, z = {:.3} m",
+        h.get("position[3]")
+    );
     assert!((r - expected).abs() < 1e-3 * expected.abs(), "{r} vs {expected}");
     // Altitude holds apart from the sag while the motors spin up from 0
     // (≈ 0.2 m/s sink, then decaying through drag: about 1.4 m in all).

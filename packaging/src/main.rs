@@ -48,10 +48,7 @@ fn fmu<M: Model>(package: &'static str) -> Fmu {
 }
 
 fn fmus() -> Vec<Fmu> {
-    vec![
-        fmu::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"),
-        fmu::<QuadPID::QuadPid>("fmu-controller"),
-    ]
+    vec![fmu::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"), fmu::<QuadPID::QuadPid>("fmu-controller")]
 }
 
 struct Options {
@@ -105,7 +102,8 @@ fn check_symbols(identifier: &str, library: &[u8]) -> Result<(), String> {
         .filter(|s| s.is_definition() && s.is_global())
         .filter_map(|s| s.name().ok().map(str::to_string))
         .collect();
-    let required: std::collections::BTreeSet<String> = fmi2_cs::FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+    let required: std::collections::BTreeSet<String> =
+        fmi2_cs::FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect();
     let missing: Vec<_> = required.difference(&exported).collect();
     let extra: Vec<_> = exported.difference(&required).collect();
     if !missing.is_empty() {

@@ -91,18 +91,11 @@ pub fn variables(import: &Fmi2Import) -> HashMap<String, VarInfo> {
             let (kind, start) = match &sv.elem {
                 ScalarVariableElement::Real(r) => (Kind::Real, r.start),
                 ScalarVariableElement::Integer(i) => (Kind::Integer, i.start.map(f64::from)),
-                ScalarVariableElement::Boolean(b) => {
-                    (Kind::Boolean, b.start.map(|b| f64::from(u8::from(b))))
-                }
+                ScalarVariableElement::Boolean(b) => (Kind::Boolean, b.start.map(|b| f64::from(u8::from(b)))),
                 ScalarVariableElement::String => (Kind::String, None),
                 ScalarVariableElement::Enumeration => (Kind::Enumeration, None),
             };
-            let info = VarInfo {
-                vr: sv.value_reference,
-                kind,
-                causality: sv.causality.clone(),
-                start,
-            };
+            let info = VarInfo { vr: sv.value_reference, kind, causality: sv.causality.clone(), start };
             (sv.name.clone(), info)
         })
         .collect()
@@ -127,12 +120,7 @@ impl Slave {
     fn instantiate_shared(import: Rc<Fmi2Import>, instance_name: &str) -> Result<Self, fmi::Error> {
         let instance = import.instantiate_cs(instance_name, false, false)?;
         let vars = variables(&import);
-        Ok(Self {
-            name: instance_name.to_owned(),
-            instance,
-            vars,
-            import,
-        })
+        Ok(Self { name: instance_name.to_owned(), instance, vars, import })
     }
 
     /// Another instance of the same unpacked FMU, i.e. of the same already-loaded shared library.
@@ -154,20 +142,12 @@ impl Slave {
 
     /// Looks a variable up by its (structured) name.
     pub fn var(&self, name: &str) -> Result<&VarInfo, fmi::Error> {
-        self.vars
-            .get(name)
-            .ok_or_else(|| fmi::Error::UnknownVariable {
-                name: format!("{}.{name}", self.name),
-            })
+        self.vars.get(name).ok_or_else(|| fmi::Error::UnknownVariable { name: format!("{}.{name}", self.name) })
     }
 
     fn vr_of(&self, name: &str, kind: Kind) -> Result<u32, fmi::Error> {
         let v = self.var(name)?;
-        assert_eq!(
-            v.kind, kind,
-            "{}.{name} is declared as {:?}, used as {kind:?}",
-            self.name, v.kind
-        );
+        assert_eq!(v.kind, kind, "{}.{name} is declared as {:?}, used as {kind:?}", self.name, v.kind);
         Ok(v.vr)
     }
 
@@ -184,11 +164,7 @@ impl Slave {
     }
 
     /// `fmi2SetupExperiment` + `fmi2EnterInitializationMode`.
-    pub fn setup_and_enter_init(
-        &mut self,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> Result<(), fmi::Error> {
+    pub fn setup_and_enter_init(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<(), fmi::Error> {
         Common::setup_experiment(&mut self.instance, None, start_time, stop_time)?;
         Common::enter_initialization_mode(&mut self.instance)?;
         Ok(())
@@ -246,11 +222,7 @@ impl Slave {
     }
 
     /// Writes the FMI structured array `base[1]..base[N]` in one `fmi2SetReal` call.
-    pub fn set_real_array<const N: usize>(
-        &mut self,
-        base: &str,
-        values: [f64; N],
-    ) -> Result<(), fmi::Error> {
+    pub fn set_real_array<const N: usize>(&mut self, base: &str, values: [f64; N]) -> Result<(), fmi::Error> {
         let mut vrs = [0u32; N];
         for (i, vr) in vrs.iter_mut().enumerate() {
             *vr = self.vr_of(&format!("{base}[{}]", i + 1), Kind::Real)?;
@@ -305,13 +277,7 @@ pub struct Master {
 
 impl Master {
     pub fn new(step_size: f64) -> Self {
-        Self {
-            slaves: Vec::new(),
-            connections: Vec::new(),
-            time: 0.0,
-            steps: 0,
-            step_size,
-        }
+        Self { slaves: Vec::new(), connections: Vec::new(), time: 0.0, steps: 0, step_size }
     }
 
     /// Adds a slave, returning its index (which is also its position in the stepping order).
@@ -349,11 +315,7 @@ impl Master {
         let mut to_vrs = Vec::new();
         let mut values = Vec::new();
         for from in 0..self.slaves.len() {
-            let conns: Vec<&Connection> = self
-                .connections
-                .iter()
-                .filter(|c| c.to == to && c.from == from)
-                .collect();
+            let conns: Vec<&Connection> = self.connections.iter().filter(|c| c.to == to && c.from == from).collect();
             if conns.is_empty() {
                 continue;
             }
@@ -375,10 +337,7 @@ impl Master {
         for i in 0..self.slaves.len() {
             self.propagate_into(i)?;
             self.slaves[i].do_step(t, h).map_err(|e| {
-                eprintln!(
-                    "fmi2DoStep({t}, {h}) failed on {}: {e}",
-                    self.slaves[i].name
-                );
+                eprintln!("fmi2DoStep({t}, {h}) failed on {}: {e}", self.slaves[i].name);
                 e
             })?;
         }
@@ -410,11 +369,7 @@ impl log::Log for CaptureLogger {
         }
         eprintln!("[{} {}] {}", record.level(), record.target(), record.args());
         if let Ok(mut log) = FMU_LOG.lock() {
-            log.push((
-                record.level(),
-                record.target().to_owned(),
-                record.args().to_string(),
-            ));
+            log.push((record.level(), record.target().to_owned(), record.args().to_string()));
         }
     }
 

@@ -93,10 +93,8 @@ fn assert_declared(slave: &Slave, names: &[String], causality: Causality, kind: 
     for n in names {
         match slave.vars().get(n) {
             None => problems.push(format!("{n}: missing")),
-            Some(v) if v.causality != causality || v.kind != kind => problems.push(format!(
-                "{n}: declared {:?} {:?}, contract says {causality:?} {kind:?}",
-                v.causality, v.kind
-            )),
+            Some(v) if v.causality != causality || v.kind != kind => problems
+                .push(format!("{n}: declared {:?} {:?}, contract says {causality:?} {kind:?}", v.causality, v.kind)),
             Some(_) => {}
         }
     }
@@ -113,24 +111,9 @@ fn interface_matches_contract() {
     let plant = instantiate(PLANT, "plant_contract");
     let ctrl = instantiate(CONTROLLER, "ctrl_contract");
 
-    assert_declared(
-        &plant,
-        &expand(PLANT_REAL_INPUTS),
-        Causality::Input,
-        Kind::Real,
-    );
-    assert_declared(
-        &plant,
-        &expand(PLANT_REAL_OUTPUTS),
-        Causality::Output,
-        Kind::Real,
-    );
-    assert_declared(
-        &plant,
-        &["crashed".to_owned()],
-        Causality::Output,
-        Kind::Boolean,
-    );
+    assert_declared(&plant, &expand(PLANT_REAL_INPUTS), Causality::Input, Kind::Real);
+    assert_declared(&plant, &expand(PLANT_REAL_OUTPUTS), Causality::Output, Kind::Real);
+    assert_declared(&plant, &["crashed".to_owned()], Causality::Output, Kind::Boolean);
     assert_declared(
         &plant,
         &[
@@ -143,30 +126,15 @@ fn interface_matches_contract() {
         Causality::Parameter,
         Kind::Real,
     );
-    assert_declared(
-        &ctrl,
-        &expand(CONTROLLER_REAL_INPUTS),
-        Causality::Input,
-        Kind::Real,
-    );
-    assert_declared(
-        &ctrl,
-        &expand(&[("motor_cmd", 4)]),
-        Causality::Output,
-        Kind::Real,
-    );
+    assert_declared(&ctrl, &expand(CONTROLLER_REAL_INPUTS), Causality::Input, Kind::Real);
+    assert_declared(&ctrl, &expand(&[("motor_cmd", 4)]), Causality::Output, Kind::Real);
 
     let mass = plant.var("mass").unwrap().start;
-    let init_pos: Vec<Option<f64>> = (1..=3)
-        .map(|i| plant.var(&format!("initial_position[{i}]")).unwrap().start)
-        .collect();
+    let init_pos: Vec<Option<f64>> =
+        (1..=3).map(|i| plant.var(&format!("initial_position[{i}]")).unwrap().start).collect();
     println!("plant: mass start = {mass:?}, initial_position start = {init_pos:?}");
     assert_eq!(mass, Some(1.776), "plant mass default");
-    assert_eq!(
-        init_pos,
-        vec![Some(0.0), Some(0.0), Some(1.0)],
-        "plant initial_position default"
-    );
+    assert_eq!(init_pos, vec![Some(0.0), Some(0.0), Some(1.0)], "plant initial_position default");
 
     // Value references must be unique per type within one FMU.
     for slave in [&plant, &ctrl] {
@@ -189,10 +157,7 @@ fn version_and_types_platform() {
         let import = load(name);
         let md = import.model_description();
         assert_eq!(md.fmi_version, "2.0", "{name}: fmiVersion attribute");
-        let cs = md
-            .co_simulation
-            .as_ref()
-            .unwrap_or_else(|| panic!("{name}: no <CoSimulation> element"));
+        let cs = md.co_simulation.as_ref().unwrap_or_else(|| panic!("{name}: no <CoSimulation> element"));
         println!(
             "{name}: modelName={} modelIdentifier={} guid={} variables={}",
             md.model_name,
@@ -200,14 +165,8 @@ fn version_and_types_platform() {
             md.guid,
             md.num_variables()
         );
-        let lib = import
-            .archive_path()
-            .join(import.shared_lib_path(&cs.model_identifier).unwrap());
-        assert!(
-            lib.is_file(),
-            "{name}: binary {} missing from the FMU",
-            lib.display()
-        );
+        let lib = import.archive_path().join(import.shared_lib_path(&cs.model_identifier).unwrap());
+        assert!(lib.is_file(), "{name}: binary {} missing from the FMU", lib.display());
 
         let mut inst = import
             .instantiate_cs(&format!("{name}_version"), false, false)
@@ -252,31 +211,17 @@ fn wrong_guid_is_rejected() {
     for name in [PLANT, CONTROLLER] {
         let good = load(name);
         let guid = good.model_description().guid.clone();
-        let xml =
-            std::fs::read_to_string(good.archive_path().join("modelDescription.xml")).unwrap();
-        let bad_xml = xml.replacen(
-            &format!("guid=\"{guid}\""),
-            &format!("guid=\"{BAD_GUID}\""),
-            1,
-        );
-        assert_ne!(
-            bad_xml, xml,
-            "{name}: could not find guid=\"{guid}\" in the XML"
-        );
+        let xml = std::fs::read_to_string(good.archive_path().join("modelDescription.xml")).unwrap();
+        let bad_xml = xml.replacen(&format!("guid=\"{guid}\""), &format!("guid=\"{BAD_GUID}\""), 1);
+        assert_ne!(bad_xml, xml, "{name}: could not find guid=\"{guid}\" in the XML");
 
-        let dir = tempfile::Builder::new()
-            .prefix("fmi-import-badguid")
-            .tempdir()
-            .unwrap();
+        let dir = tempfile::Builder::new().prefix("fmi-import-badguid").tempdir().unwrap();
         copy_dir(good.archive_path(), dir.path());
         let bad = <Fmi2Import as FmiImport>::new(dir, &bad_xml).unwrap();
         assert_eq!(bad.model_description().guid, BAD_GUID);
 
         // The genuine GUID still instantiates from the very same files ...
-        drop(
-            good.instantiate_cs(&format!("{name}_good_guid"), false, false)
-                .unwrap(),
-        );
+        drop(good.instantiate_cs(&format!("{name}_good_guid"), false, false).unwrap());
         // ... the tampered one must not.
         match bad.instantiate_cs(&format!("{name}_bad_guid"), false, false) {
             Err(fmi::Error::Instantiation) => {
@@ -296,12 +241,9 @@ fn wrong_guid_is_rejected() {
 #[test]
 fn instances_are_independent_and_reset_works() {
     let mut a = instantiate(PLANT, "plant_a");
-    let mut b = a
-        .sibling("plant_b")
-        .expect("second instance from the same shared library");
+    let mut b = a.sibling("plant_b").expect("second instance from the same shared library");
 
-    b.set_real_array("initial_position", [5.0, -3.0, 10.0])
-        .unwrap();
+    b.set_real_array("initial_position", [5.0, -3.0, 10.0]).unwrap();
     for s in [&mut a, &mut b] {
         s.setup_and_enter_init(0.0, None).unwrap();
         s.set_real_array("motor_cmd", [0.0; 4]).unwrap();
@@ -318,16 +260,8 @@ fn instances_are_independent_and_reset_works() {
     }
     let pb = b.real_array::<3>("position").unwrap();
     println!("plant_b after 0.2 s with motors off: position = {pb:?}");
-    assert!(
-        pb[2] < 10.0 - 0.1,
-        "plant_b should fall with motors off, z = {}",
-        pb[2]
-    );
-    assert_eq!(
-        a.real_array::<3>("position").unwrap(),
-        [0.0, 0.0, 1.0],
-        "stepping plant_b changed plant_a"
-    );
+    assert!(pb[2] < 10.0 - 0.1, "plant_b should fall with motors off, z = {}", pb[2]);
+    assert_eq!(a.real_array::<3>("position").unwrap(), [0.0, 0.0, 1.0], "stepping plant_b changed plant_a");
 
     // Reset b and re-initialize with defaults: back to the default initial position.
     Common::reset(b.instance()).expect("fmi2Reset");
@@ -335,11 +269,7 @@ fn instances_are_independent_and_reset_works() {
     b.exit_init().unwrap();
     let pb = b.real_array::<3>("position").unwrap();
     println!("plant_b after fmi2Reset: position = {pb:?}");
-    assert_eq!(
-        pb,
-        [0.0, 0.0, 1.0],
-        "fmi2Reset must restore default start values"
-    );
+    assert_eq!(pb, [0.0, 0.0, 1.0], "fmi2Reset must restore default start values");
 
     for s in [&mut a, &mut b] {
         s.terminate().unwrap();
@@ -353,16 +283,9 @@ fn instances_are_independent_and_reset_works() {
 fn fmu_state_roundtrip() {
     for name in [PLANT, CONTROLLER] {
         let mut a = instantiate(name, &format!("{name}_state_a"));
-        let cs = a
-            .import()
-            .model_description()
-            .co_simulation
-            .as_ref()
-            .unwrap();
-        let (can_get_set, can_serialize) = (
-            cs.can_get_and_set_fmu_state.unwrap_or(false),
-            cs.can_serialize_fmu_state.unwrap_or(false),
-        );
+        let cs = a.import().model_description().co_simulation.as_ref().unwrap();
+        let (can_get_set, can_serialize) =
+            (cs.can_get_and_set_fmu_state.unwrap_or(false), cs.can_serialize_fmu_state.unwrap_or(false));
         println!("{name}: canGetAndSetFMUstate={can_get_set} canSerializeFMUstate={can_serialize}");
         if !can_get_set {
             println!("{name}: FMU state not supported, nothing to test");
@@ -382,8 +305,7 @@ fn fmu_state_roundtrip() {
         };
 
         if name == PLANT {
-            a.set_real_array("initial_position", [0.0, 0.0, 10.0])
-                .unwrap();
+            a.set_real_array("initial_position", [0.0, 0.0, 10.0]).unwrap();
         }
         a.setup_and_enter_init(0.0, None).unwrap();
         if name == PLANT {
@@ -397,38 +319,22 @@ fn fmu_state_roundtrip() {
         run(&mut a, 10, 10);
         let reference = read(&mut a);
 
-        a.instance()
-            .set_fmu_state(&state)
-            .ok()
-            .expect("fmi2SetFMUstate");
+        a.instance().set_fmu_state(&state).ok().expect("fmi2SetFMUstate");
         run(&mut a, 10, 10);
         assert_eq!(read(&mut a), reference, "{name}: rewind via FMU state");
 
         if !can_serialize {
             continue;
         }
-        let bytes = a
-            .instance()
-            .serialize_fmu_state(&state)
-            .expect("fmi2SerializeFMUstate");
+        let bytes = a.instance().serialize_fmu_state(&state).expect("fmi2SerializeFMUstate");
         println!("{name}: serialized FMU state = {} bytes", bytes.len());
         let mut b = a.sibling(&format!("{name}_state_b")).unwrap();
         b.setup_and_enter_init(0.0, None).unwrap();
         b.exit_init().unwrap();
-        let restored = b
-            .instance()
-            .deserialize_fmu_state(&bytes)
-            .expect("fmi2DeSerializeFMUstate");
-        b.instance()
-            .set_fmu_state(&restored)
-            .ok()
-            .expect("fmi2SetFMUstate (deserialized)");
+        let restored = b.instance().deserialize_fmu_state(&bytes).expect("fmi2DeSerializeFMUstate");
+        b.instance().set_fmu_state(&restored).ok().expect("fmi2SetFMUstate (deserialized)");
         run(&mut b, 10, 10);
-        assert_eq!(
-            read(&mut b),
-            reference,
-            "{name}: serialized state restored into another instance"
-        );
+        assert_eq!(read(&mut b), reference, "{name}: serialized state restored into another instance");
     }
 }
 
@@ -453,28 +359,18 @@ fn closed_loop_hover_then_position_step() {
     .collect();
     let expected_plant: BTreeSet<String> = expand(&[("motor_cmd", 4)]).into_iter().collect();
     assert_eq!(into_ctrl, expected_ctrl, "plant -> controller connections");
-    assert_eq!(
-        into_plant, expected_plant,
-        "controller -> plant connections"
-    );
-    println!(
-        "connections: {} plant->controller, {} controller->plant",
-        into_ctrl.len(),
-        into_plant.len()
-    );
+    assert_eq!(into_plant, expected_plant, "controller -> plant connections");
+    println!("connections: {} plant->controller, {} controller->plant", into_ctrl.len(), into_plant.len());
 
     // Initialization.
     for s in &mut master.slaves {
         s.setup_and_enter_init(0.0, Some(T_END))
             .unwrap_or_else(|e| panic!("{}: setup/enter initialization: {e}", s.name));
     }
-    master.slaves[ctrl]
-        .set_real_array("position_ref", [0.0, 0.0, 1.0])
-        .unwrap();
+    master.slaves[ctrl].set_real_array("position_ref", [0.0, 0.0, 1.0]).unwrap();
     master.slaves[ctrl].set_real("yaw_ref", 0.0).unwrap();
     for s in &mut master.slaves {
-        s.exit_init()
-            .unwrap_or_else(|e| panic!("{}: exit initialization: {e}", s.name));
+        s.exit_init().unwrap_or_else(|e| panic!("{}: exit initialization: {e}", s.name));
     }
     let p0 = master.slaves[plant].real_array::<3>("position").unwrap();
     println!("initial position = {p0:?}");
@@ -491,13 +387,9 @@ fn closed_loop_hover_then_position_step() {
 
     for k in 0..n_total {
         if k == n_hover {
-            master.slaves[ctrl]
-                .set_real_array("position_ref", [1.0, 0.0, 1.0])
-                .unwrap();
+            master.slaves[ctrl].set_real_array("position_ref", [1.0, 0.0, 1.0]).unwrap();
         }
-        master
-            .step()
-            .unwrap_or_else(|e| panic!("step at t = {:.2}: {e}", master.time));
+        master.step().unwrap_or_else(|e| panic!("step at t = {:.2}: {e}", master.time));
         let t = master.time;
 
         let p = master.slaves[plant].real_array::<3>("position").unwrap();
@@ -509,10 +401,7 @@ fn closed_loop_hover_then_position_step() {
                 assert!(v.is_finite(), "t = {t:.2}: {}.{name} = {v}", s.name);
             }
         }
-        assert!(
-            !crashed,
-            "t = {t:.2}: plant reports crashed, position = {p:?}"
-        );
+        assert!(!crashed, "t = {t:.2}: plant reports crashed, position = {p:?}");
 
         if k < n_hover {
             max_hover_z = max_hover_z.max((p[2] - 1.0).abs());
@@ -528,15 +417,11 @@ fn closed_loop_hover_then_position_step() {
     }
 
     for s in &mut master.slaves {
-        s.terminate()
-            .unwrap_or_else(|e| panic!("{}: fmi2Terminate: {e}", s.name));
+        s.terminate().unwrap_or_else(|e| panic!("{}: fmi2Terminate: {e}", s.name));
     }
 
     let final_x_err = (pos[0] - 1.0).abs();
-    println!(
-        "communication step {H} s, {n_total} steps, t_end = {:.3} s",
-        master.time
-    );
+    println!("communication step {H} s, {n_total} steps, t_end = {:.3} s", master.time);
     println!("hover 0..{T_STEP} s: max |z-1| = {max_hover_z:.3e} m (tol {TOL_HOVER_Z})");
     println!("hover 0..{T_STEP} s: max |x|,|y| = {max_hover_xy:.3e} m (tol {TOL_HOVER_XY})");
     println!(
@@ -556,21 +441,8 @@ fn closed_loop_hover_then_position_step() {
         let errs = fmu_errors(inst);
         assert!(errs.is_empty(), "{inst} logged errors: {errs:#?}");
     }
-    assert!(
-        max_hover_z < TOL_HOVER_Z,
-        "hover altitude error {max_hover_z} m >= {TOL_HOVER_Z} m"
-    );
-    assert!(
-        max_hover_xy < TOL_HOVER_XY,
-        "hover horizontal drift {max_hover_xy} m >= {TOL_HOVER_XY} m"
-    );
-    assert!(
-        final_x_err < TOL_STEP_X,
-        "x at t = {T_END} s is {} (|x-1| = {final_x_err} >= {TOL_STEP_X})",
-        pos[0]
-    );
-    assert!(
-        max_att < TOL_ATTITUDE,
-        "attitude reached {max_att} rad >= {TOL_ATTITUDE} rad"
-    );
+    assert!(max_hover_z < TOL_HOVER_Z, "hover altitude error {max_hover_z} m >= {TOL_HOVER_Z} m");
+    assert!(max_hover_xy < TOL_HOVER_XY, "hover horizontal drift {max_hover_xy} m >= {TOL_HOVER_XY} m");
+    assert!(final_x_err < TOL_STEP_X, "x at t = {T_END} s is {} (|x-1| = {final_x_err} >= {TOL_STEP_X})", pos[0]);
+    assert!(max_att < TOL_ATTITUDE, "attitude reached {max_att} rad >= {TOL_ATTITUDE} rad");
 }

@@ -1,0 +1,621 @@
+"""Small fixed-step FMI 2.0 co-simulation master for the quadrotor FMUs.
+
+Built directly on fmpy's low-level ``FMU2Slave`` so that every FMI call is
+explicit (no hidden interpolation or step-size adaptation):
+
+* ``Model``     -- one FMU file: model description, extracted directory,
+                   name -> variable lookup, typed start values.
+* ``Instance``  -- one instantiated slave with name-based, type-dispatched
+                   ``set`` / ``get`` helpers and a safe ``close``.
+* ``run_closed_loop`` -- plant + controller connected by identical variable
+                   names, stepped with a fixed (or scheduled) communication
+                   step, optional reference and plant-input schedules,
+                   recording into numpy arrays.
+
+Array variables follow the FMI structured-name convention with 1-based
+indices (``position[1]`` .. ``position[3]``).  Wherever a dict of values is
+accepted, a sequence value for a base name is expanded automatically, e.g.
+``{"initial_position": [0, 0, 2]}`` sets ``initial_position[1..3]``.
+
+Co-simulation scheme at each communication point t_k (both FMUs share h_k):
+
+  1. read plant outputs y(t_k)
+  2. set controller inputs := y(t_k) (same names) and reference(t_k)
+  3. read controller outputs u(t_k)  (reflects the new inputs if the
+     controller has direct feed-through, otherwise the held value)
+  4. set plant inputs := u(t_k) plus the plant-input schedule
+  5. record
+  6. controller.doStep(t_k, h_k); plant.doStep(t_k, h_k); t_{k+1} = t_k + h_k
+
+The communication time is accumulated as ``t = t + h`` in double precision,
+which is what an FMU that checks ``currentCommunicationPoint`` against its own
+``time + h`` expects bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Iterable, Mapping, Sequence
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2Terminated
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+PLANT_FILE = "QuadrotorPlant.fmu"
+CONTROLLER_FILE = "QuadPID.fmu"
+BUILD_HINT = "run `cargo run --release -p packaging` in the repository root to build them"
+
+__all__ = [
+    "FMICallException",
+    "FmuMissingError",
+    "Instance",
+    "Model",
+    "Result",
+    "expand",
+    "fmu_dir",
+    "fmu_path",
+    "hover_command",
+    "run_closed_loop",
+]
+
+
+# --------------------------------------------------------------------------
+# Locating the FMUs
+# --------------------------------------------------------------------------
+
+class FmuMissingError(FileNotFoundError):
+    """An expected FMU file does not exist."""
+
+
+def fmu_dir() -> Path:
+    """Directory holding the FMUs: $QUAD_FMU_DIR if set, else <repo>/dist."""
+    env = os.environ.get("QUAD_FMU_DIR")
+    return Path(env).expanduser().resolve() if env else REPO_ROOT / "dist"
+
+
+def fmu_path(filename: str) -> Path:
+    """Path of an FMU in ``fmu_dir()``; raises ``FmuMissingError`` with a build hint."""
+    path = fmu_dir() / filename
+    if not path.is_file():
+        raise FmuMissingError(f"FMU not found: {path} -- {BUILD_HINT}")
+    return path
+
+
+# --------------------------------------------------------------------------
+# Names and values
+# --------------------------------------------------------------------------
+
+_INDEXED = re.compile(r"^(?P<base>.+)\[(?P<idx>\d+)\]$")
+
+
+def expand(values: Mapping[str, object] | None) -> dict[str, object]:
+    """Expand ``{"base": [a, b, c]}`` to ``{"base[1]": a, "base[2]": b, "base[3]": c}``.
+
+    Scalars and already indexed names are passed through unchanged.
+    """
+    out: dict[str, object] = {}
+    for name, value in (values or {}).items():
+        if isinstance(value, (str, bytes)) or np.isscalar(value):
+            out[name] = value
+        else:
+            seq = list(np.asarray(value).ravel())
+            for i, v in enumerate(seq, start=1):
+                out[f"{name}[{i}]"] = v
+    return out
+
+
+def _parse_start(variable):
+    """Typed start value of an fmpy ModelVariable (None if it has none)."""
+    s = variable.start
+    if s is None:
+        return None
+    if variable.type == "Real":
+        return float(s)
+    if variable.type in ("Integer", "Enumeration"):
+        return int(s)
+    if variable.type == "Boolean":
+        return s in ("true", "1", True)
+    return s
+
+
+# --------------------------------------------------------------------------
+# Model (one FMU file) and Instance (one slave)
+# --------------------------------------------------------------------------
+
+class Model:
+    """An FMU file: parsed model description plus an extracted copy.
+
+    Extraction happens once; any number of instances can be created from it.
+    Call ``cleanup()`` (or use as a context manager) to delete the extracted copy.
+    """
+
+    def __init__(self, path: str | os.PathLike):
+        self.path = Path(path)
+        if not self.path.is_file():
+            raise FmuMissingError(f"FMU not found: {self.path} -- {BUILD_HINT}")
+        self.md = read_model_description(str(self.path), validate=True)
+        if self.md.fmiVersion != "2.0":
+            raise ValueError(f"{self.path}: expected FMI 2.0, got {self.md.fmiVersion}")
+        if self.md.coSimulation is None:
+            raise ValueError(f"{self.path}: no CoSimulation interface")
+        self.model_identifier = self.md.coSimulation.modelIdentifier
+        self.guid = self.md.guid
+        self.unzipdir = extract(str(self.path))
+        self.variables = {v.name: v for v in self.md.modelVariables}
+        self._instances = 0
+
+    # -- lookup ------------------------------------------------------------
+    def var(self, name: str):
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise KeyError(f"{self.model_identifier}: no variable named {name!r}") from None
+
+    def vr(self, name: str) -> int:
+        return self.var(name).valueReference
+
+    def names(self, causality: str | None = None, type_: str | None = None,
+              variability: str | None = None) -> list[str]:
+        return [v.name for v in self.md.modelVariables
+                if (causality is None or v.causality == causality)
+                and (type_ is None or v.type == type_)
+                and (variability is None or v.variability == variability)]
+
+    def inputs(self) -> list[str]:
+        return self.names("input")
+
+    def outputs(self) -> list[str]:
+        return self.names("output")
+
+    def parameters(self) -> list[str]:
+        return self.names("parameter")
+
+    def array(self, base: str) -> list[str]:
+        """Element names of array ``base``, ordered by their 1-based index."""
+        found = []
+        for name in self.variables:
+            m = _INDEXED.match(name)
+            if m and m.group("base") == base:
+                found.append((int(m.group("idx")), name))
+        if not found:
+            if base in self.variables:
+                return [base]
+            raise KeyError(f"{self.model_identifier}: no array named {base!r}")
+        found.sort()
+        return [name for _, name in found]
+
+    def start(self, name: str):
+        return _parse_start(self.var(name))
+
+    def starts(self, names: Iterable[str]) -> dict[str, object]:
+        return {n: self.start(n) for n in names}
+
+    def all_vrs(self) -> set[int]:
+        return {v.valueReference for v in self.md.modelVariables}
+
+    # -- instances -----------------------------------------------------------
+    def instantiate(self, instance_name: str | None = None, guid: str | None = None,
+                    logging_on: bool = False) -> "Instance":
+        self._instances += 1
+        name = instance_name or f"{self.model_identifier}_{self._instances}"
+        return Instance(self, name, guid=guid, logging_on=logging_on)
+
+    def cleanup(self):
+        if self.unzipdir and os.path.isdir(self.unzipdir):
+            shutil.rmtree(self.unzipdir, ignore_errors=True)
+        self.unzipdir = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.cleanup()
+
+
+class Instance:
+    """One instantiated co-simulation slave with name-based access.
+
+    ``close()`` is always safe: it terminates if initialized (ignoring errors
+    from an FMU already in the error state), frees the instance and unloads
+    the shared library exactly once.
+    """
+
+    def __init__(self, model: Model, instance_name: str, guid: str | None = None,
+                 logging_on: bool = False):
+        self.model = model
+        self.initialized = False
+        self.terminated = False
+        self._closed = False
+        self.slave = FMU2Slave(guid=model.guid if guid is None else guid,
+                               unzipDirectory=model.unzipdir,
+                               modelIdentifier=model.model_identifier,
+                               instanceName=instance_name)
+        try:
+            self.slave.instantiate(loggingOn=logging_on)
+        except BaseException:
+            # fmi2Instantiate returned NULL: nothing to free but the library
+            self._closed = True
+            self.slave.freeLibrary()
+            raise
+        self.time = None
+
+    # -- typed access ------------------------------------------------------
+    def _group(self, names: Iterable[str]):
+        groups: dict[str, list] = {}
+        for n in names:
+            v = self.model.var(n)
+            t = "Integer" if v.type == "Enumeration" else v.type
+            groups.setdefault(t, []).append(v)
+        return groups
+
+    def set(self, values: Mapping[str, object]):
+        """Set values by name (sequence values for array base names are expanded)."""
+        values = expand(values)
+        for t, vs in self._group(values).items():
+            vrs = [v.valueReference for v in vs]
+            vals = [values[v.name] for v in vs]
+            if t == "Real":
+                self.slave.setReal(vrs, [float(x) for x in vals])
+            elif t == "Integer":
+                self.slave.setInteger(vrs, [int(x) for x in vals])
+            elif t == "Boolean":
+                self.slave.setBoolean(vrs, [bool(x) for x in vals])
+            elif t == "String":
+                self.slave.setString(vrs, [str(x) for x in vals])
+            else:
+                raise TypeError(f"unsupported variable type {t}")
+
+    def get(self, names: Sequence[str]) -> dict[str, object]:
+        """Get values by (scalar) name; returns a dict name -> value."""
+        out: dict[str, object] = {}
+        for t, vs in self._group(names).items():
+            vrs = [v.valueReference for v in vs]
+            if t == "Real":
+                vals = self.slave.getReal(vrs)
+            elif t == "Integer":
+                vals = self.slave.getInteger(vrs)
+            elif t == "Boolean":
+                vals = [bool(b) for b in self.slave.getBoolean(vrs)]
+            elif t == "String":
+                vals = self.slave.getString(vrs)
+            else:
+                raise TypeError(f"unsupported variable type {t}")
+            out.update(zip((v.name for v in vs), vals))
+        return out
+
+    def get_array(self, base: str) -> np.ndarray:
+        names = self.model.array(base)
+        d = self.get(names)
+        return np.array([d[n] for n in names], dtype=float)
+
+    # -- life cycle ----------------------------------------------------------
+    def initialize(self, parameters: Mapping[str, object] | None = None,
+                   inputs: Mapping[str, object] | None = None,
+                   start_time: float = 0.0, stop_time: float | None = None):
+        """setupExperiment, set parameters, enter/exit initialization mode.
+
+        ``parameters`` are set in the Instantiated state (legal for fixed and
+        tunable parameters with initial="exact"); ``inputs`` are set in
+        Initialization Mode.
+        """
+        self.slave.setupExperiment(startTime=start_time, stopTime=stop_time)
+        if parameters:
+            self.set(parameters)
+        self.slave.enterInitializationMode()
+        if inputs:
+            self.set(inputs)
+        self.slave.exitInitializationMode()
+        self.initialized = True
+        self.time = start_time
+
+    def do_step(self, t: float, h: float):
+        self.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        self.time = t + h
+
+    def close(self):
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            if self.initialized and not self.terminated:
+                try:
+                    self.slave.terminate()
+                except FMICallException:
+                    pass  # e.g. instance already in the error state
+                self.terminated = True
+        finally:
+            self.slave.freeInstance()  # fmi2FreeInstance + unload library
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+# --------------------------------------------------------------------------
+# Helpers
+# --------------------------------------------------------------------------
+
+def hover_command(plant: Model, parameters: Mapping[str, object] | None = None) -> float:
+    """Normalized hover command m g / (4 T_max) from the plant's (overridden) start values."""
+    p = expand(parameters)
+
+    def val(name):
+        return float(p[name]) if name in p else float(plant.start(name))
+
+    return val("mass") * val("gravity") / (4.0 * val("max_rotor_thrust"))
+
+
+@dataclass
+class Result:
+    """Recorded co-simulation result.
+
+    ``t[k]`` is the k-th communication point; ``data[name][k]`` the value of
+    ``name`` there (outputs of both FMUs and the inputs set by the master).
+    Array base names give (N, n) arrays via ``res["position"]``.
+    """
+
+    t: np.ndarray
+    data: dict[str, np.ndarray]
+    steps: np.ndarray
+    stopped_early: bool = False
+    stop_reason: str = ""
+    meta: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name in self.data:
+            return self.data[name]
+        cols = [(int(m.group("idx")), k) for k in self.data
+                if (m := _INDEXED.match(k)) and m.group("base") == name]
+        if not cols:
+            raise KeyError(name)
+        cols.sort()
+        return np.column_stack([self.data[k] for _, k in cols])
+
+    def __contains__(self, name: str) -> bool:
+        try:
+            self[name]
+            return True
+        except KeyError:
+            return False
+
+
+def _event_schedule(events) -> Callable[[float], dict]:
+    """Turn a list of (time, {name: value}) into t -> values active at t (sticky)."""
+    events = sorted(((float(te), expand(vals)) for te, vals in events), key=lambda e: e[0])
+
+    def f(t: float) -> dict:
+        out: dict = {}
+        for te, vals in events:
+            # small tolerance so an event at 12.0 fires at the accumulated 11.99999999
+            if t >= te - 1e-9:
+                out.update(vals)
+        return out
+
+    return f
+
+
+def _step_sizes(h, t_end: float) -> Callable[[int, float], float]:
+    if callable(h):
+        return h
+    if np.isscalar(h):
+        hf = float(h)
+        return lambda k, t: hf
+    seq = [float(x) for x in h]
+    return lambda k, t: seq[k % len(seq)]
+
+
+def run_closed_loop(
+    t_end: float,
+    h: float | Sequence[float] | Callable[[int, float], float] = 0.01,
+    *,
+    plant: Model,
+    controller: Model,
+    plant_parameters: Mapping[str, object] | None = None,
+    controller_parameters: Mapping[str, object] | None = None,
+    reference: Callable[[float], Mapping[str, object]] | Mapping[str, object] | None = None,
+    plant_inputs: Callable[[float], Mapping[str, object]] | Sequence | None = None,
+    record: Sequence[str] | None = None,
+    stop_on_crash: bool = False,
+) -> Result:
+    """Run plant + controller from t = 0 to ``t_end``.
+
+    h               communication step: a float, a sequence cycled through
+                    (e.g. ``[0.01, 0.02]``), or a callable ``(k, t) -> h_k``.
+                    The last step is shortened to land on t_end.
+    reference       dict or ``t -> dict`` with ``position_ref`` (3) / ``yaw_ref``.
+                    Default: hold the plant's initial position, yaw 0.
+    plant_inputs    ``t -> dict`` or list of ``(t_event, dict)`` (sticky) with
+                    extra plant inputs, e.g. ``[(12.0, {"rotor_effectiveness[1]": 0})]``.
+    record          names (scalar or array base) to record; default: all
+                    outputs of both FMUs plus every connected/scheduled input.
+    stop_on_crash   stop when the plant's ``crashed`` output becomes true.
+
+    Both instances are always terminated and freed, also on error.
+    """
+    pp = expand(plant_parameters)
+    cp = expand(controller_parameters)
+
+    # --- connections by identical name -----------------------------------------
+    plant_out = plant.outputs()
+    ctrl_in = controller.inputs()
+    ctrl_out = controller.outputs()
+    plant_in = plant.inputs()
+    p2c = [n for n in plant_out if n in set(ctrl_in)]
+    c2p = [n for n in ctrl_out if n in set(plant_in)]
+    if not p2c or not c2p:
+        raise ValueError("plant and controller share no connectable variables")
+    ref_names = [n for n in ctrl_in if n not in set(p2c)]
+
+    # --- reference -----------------------------------------------------------
+    if reference is None:
+        init_pos = [pp.get(n, plant.start(n)) for n in plant.array("initial_position")]
+        ref_const = expand({"position_ref": init_pos, "yaw_ref": 0.0})
+        ref_fun = lambda t: ref_const  # noqa: E731
+    elif callable(reference):
+        ref_fun = lambda t: expand(reference(t))  # noqa: E731
+    else:
+        ref_const = expand(reference)
+        ref_fun = lambda t: ref_const  # noqa: E731
+
+    # --- plant-input schedule ------------------------------------------------
+    if plant_inputs is None:
+        sched = lambda t: {}  # noqa: E731
+    elif callable(plant_inputs):
+        sched = lambda t: expand(plant_inputs(t))  # noqa: E731
+    else:
+        sched = _event_schedule(plant_inputs)
+    if plant_inputs is None or callable(plant_inputs):
+        sched_names = sorted(sched(0.0))
+    else:
+        sched_names = sorted({n for _, vals in plant_inputs for n in expand(vals)})
+    for n in sched_names:
+        if plant.var(n).causality != "input":
+            raise ValueError(f"scheduled plant variable {n!r} is not an input")
+
+    # --- what to record -------------------------------------------------------
+    if record is None:
+        rec_plant = list(plant_out)
+        rec_ctrl = [n for n in ctrl_out]
+    else:
+        rec_plant, rec_ctrl = [], []
+        for base in record:
+            for model, bucket in ((plant, rec_plant), (controller, rec_ctrl)):
+                try:
+                    names = model.array(base)
+                except KeyError:
+                    continue
+                bucket.extend(n for n in names if model.var(n).causality == "output")
+    rec_ref = list(ref_names)
+    rec_sched = list(sched_names)
+
+    step_of = _step_sizes(h, t_end)
+    hover = hover_command(plant, pp)
+
+    rows_t: list[float] = []
+    rows_h: list[float] = []
+    rows: dict[str, list] = {n: [] for n in dict.fromkeys(rec_plant + rec_ctrl + rec_ref + rec_sched)}
+
+    p_inst = c_inst = None
+    stopped_early, reason = False, ""
+    try:
+        p_inst = plant.instantiate("plant")
+        c_inst = controller.instantiate("controller")
+
+        # plant first: its outputs are valid after exitInitializationMode
+        p_init_inputs = {n: hover for n in c2p if n.startswith("motor_cmd")}
+        p_init_inputs.update(sched(0.0))
+        p_inst.initialize(pp, p_init_inputs, start_time=0.0, stop_time=t_end)
+
+        y = p_inst.get(p2c)
+        c_inst.initialize(cp, {**y, **ref_fun(0.0)}, start_time=0.0, stop_time=t_end)
+
+        t = 0.0
+        k = 0
+        while True:
+            # 1-4: exchange
+            y = p_inst.get(p2c)
+            ref = ref_fun(t)
+            c_inst.set({**y, **ref})
+            u = c_inst.get(c2p)
+            s = sched(t)
+            p_inst.set({**u, **s})
+
+            # 5: record
+            vals = p_inst.get(rec_plant)
+            vals.update(c_inst.get(rec_ctrl))
+            vals.update(ref)
+            vals.update(s)
+            for n in vals:
+                if n not in rows:  # e.g. a name a callable schedule starts to emit later
+                    rows[n] = [np.nan] * len(rows_t)
+            for n in rows:
+                rows[n].append(vals.get(n, np.nan))
+            rows_t.append(t)
+
+            if stop_on_crash and vals.get("crashed", False):
+                stopped_early, reason = True, f"crashed at t={t:.3f} s"
+                rows_h.append(0.0)
+                break
+
+            remaining = t_end - t
+            if remaining <= 1e-9 * max(1.0, abs(t_end)):
+                rows_h.append(0.0)
+                break
+            hk = min(float(step_of(k, t)), remaining)
+            if hk <= 0:
+                raise ValueError(f"non-positive communication step {hk} at t={t}")
+            rows_h.append(hk)
+
+            # 6: step both
+            for inst in (c_inst, p_inst):
+                try:
+                    inst.do_step(t, hk)
+                except FMICallException as e:
+                    if e.status != fmi2Discard:
+                        raise
+                    try:
+                        term = inst.slave.getBooleanStatus(fmi2Terminated)
+                    except FMICallException:
+                        term = False
+                    stopped_early = True
+                    reason = (f"{inst.model.model_identifier}.doStep discarded at "
+                              f"t={t:.6f} s (terminated={term})")
+                    break
+            if stopped_early:
+                break
+            t = t + hk
+            k += 1
+    finally:
+        for inst in (c_inst, p_inst):
+            if inst is not None:
+                inst.close()
+
+    data = {}
+    for n, v in rows.items():
+        arr = np.asarray(v)
+        if arr.dtype == object:
+            arr = arr.astype(float)
+        data[n] = arr
+    return Result(t=np.asarray(rows_t), data=data, steps=np.asarray(rows_h),
+                  stopped_early=stopped_early, stop_reason=reason,
+                  meta={"hover_command": hover, "connections_p2c": p2c,
+                        "connections_c2p": c2p, "reference_inputs": ref_names})
+
+
+# --------------------------------------------------------------------------
+# Step-response metrics (used by tests and the demo)
+# --------------------------------------------------------------------------
+
+def step_metrics(t: np.ndarray, y: np.ndarray, t_step: float, y0: float, y1: float,
+                 band: float) -> dict:
+    """Rise time (10-90 %), overshoot (fraction of the step), settling time.
+
+    settling time: time after ``t_step`` from which |y - y1| <= band holds for
+    the rest of the record (NaN if it never settles).
+    """
+    mask = t >= t_step - 1e-12
+    ts, ys = t[mask], y[mask]
+    dy = y1 - y0
+    frac = (ys - y0) / dy
+    i10 = np.argmax(frac >= 0.1) if np.any(frac >= 0.1) else None
+    i90 = np.argmax(frac >= 0.9) if np.any(frac >= 0.9) else None
+    rise = (ts[i90] - ts[i10]) if (i10 is not None and i90 is not None) else math.nan
+    overshoot = max(0.0, float(np.max(frac) - 1.0))
+    outside = np.nonzero(np.abs(ys - y1) > band)[0]
+    if len(outside) == 0:
+        settle = 0.0
+    elif outside[-1] == len(ys) - 1:
+        settle = math.nan
+    else:
+        settle = float(ts[outside[-1] + 1] - t_step)
+    return {"rise_time": float(rise), "overshoot": overshoot, "settling_time": settle,
+            "peak": float(np.max(ys)), "final": float(ys[-1])}
