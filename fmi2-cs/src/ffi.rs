@@ -815,3 +815,178 @@ unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
         unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
     }
 }
+
+#[cfg(all(test, target_arch = "x86_64", target_os = "linux"))]
+mod tests {
+    //! The C boundary itself: panics become fmi2Fatal, NULL pointers and
+    //! foreign handles are refused, all through the generic entry points the
+    //! exported symbols forward to.
+
+    use super::*;
+    use crate::vars::Variable;
+    use crate::{DefaultExperiment, ModelResult, Vars};
+    use std::sync::Mutex;
+
+    static MESSAGES: Mutex<Vec<(i32, String)>> = Mutex::new(Vec::new());
+
+    /// Non-variadic stand-in for the master's logger. Stable Rust cannot
+    /// define a C-variadic function; on x86-64 System V the six arguments of
+    /// the variadic call travel in the same registers as this function's
+    /// parameters, so it reads exactly what the FMU passed.
+    extern "C" fn logger(
+        _env: *mut c_void,
+        _name: *const c_char,
+        status: Fmi2Status,
+        _category: *const c_char,
+        _format: *const c_char,
+        message: *const c_char,
+    ) {
+        // SAFETY: the FMU passes a NUL-terminated message as the %s argument.
+        let text = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
+        MESSAGES.lock().unwrap().push((status as i32, text));
+    }
+
+    fn callbacks() -> Fmi2CallbackFunctions {
+        type Plain = extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, *const c_char);
+        type Variadic = unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...);
+        // SAFETY: see `logger`; both are function pointers of the same size,
+        // and the call convention matches for these argument types here.
+        let variadic = unsafe { std::mem::transmute::<Plain, Variadic>(logger) };
+        Fmi2CallbackFunctions {
+            logger: Some(variadic),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        }
+    }
+
+    #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+    struct Panicky;
+
+    const TABLE: &[Variable] = &[Variable::input("u", 1, &[0.0], "input"), Variable::output("y", 1, "output")];
+
+    impl Model for Panicky {
+        const MODEL_IDENTIFIER: &'static str = "Panicky";
+        const MODEL_NAME: &'static str = "Panicky";
+        const GUID: &'static str = "{panicky}";
+        const DESCRIPTION: &'static str = "panics in doStep";
+        const VARIABLES: &'static [Variable] = TABLE;
+        const DEFAULT_EXPERIMENT: DefaultExperiment =
+            DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+        fn new() -> Self {
+            Panicky
+        }
+        fn initialize(&mut self, _: &mut Vars, _: f64, _: &mut Log) -> ModelResult {
+            Ok(())
+        }
+        fn do_step(&mut self, vars: &mut Vars, _: f64, _: f64, _: &mut Log) -> ModelResult {
+            if vars.scalar(0usize) > 0.5 {
+                panic!("deliberate test panic");
+            }
+            Ok(())
+        }
+    }
+
+    #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+    struct Other;
+
+    impl Model for Other {
+        const MODEL_IDENTIFIER: &'static str = "Other";
+        const MODEL_NAME: &'static str = "Other";
+        const GUID: &'static str = "{other}";
+        const DESCRIPTION: &'static str = "";
+        const VARIABLES: &'static [Variable] = TABLE;
+        const DEFAULT_EXPERIMENT: DefaultExperiment = Panicky::DEFAULT_EXPERIMENT;
+        fn new() -> Self {
+            Other
+        }
+        fn initialize(&mut self, _: &mut Vars, _: f64, _: &mut Log) -> ModelResult {
+            Ok(())
+        }
+        fn do_step(&mut self, _: &mut Vars, _: f64, _: f64, _: &mut Log) -> ModelResult {
+            Ok(())
+        }
+    }
+
+    fn new_instance() -> Fmi2Component {
+        let cb = callbacks();
+        let c = instantiate::<Panicky>(c"p".as_ptr(), 1, c"{panicky}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!(enter_initialization_mode::<Panicky>(c), Fmi2Status::Ok);
+        assert_eq!(exit_initialization_mode::<Panicky>(c), Fmi2Status::Ok);
+        c
+    }
+
+    #[test]
+    fn a_panic_in_the_model_becomes_fmi2_fatal_and_is_logged() {
+        let c = new_instance();
+        let vr = [0u32];
+        assert_eq!(set_real::<Panicky>(c, vr.as_ptr(), 1, [1.0].as_ptr()), Fmi2Status::Ok);
+        assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 0), Fmi2Status::Fatal);
+        assert!(MESSAGES.lock().unwrap().iter().any(|(s, m)| *s == 4 && m.contains("deliberate test panic")));
+        // After fatal only fmi2FreeInstance is allowed.
+        assert_eq!(do_step::<Panicky>(c, 0.0, 0.1, 0), Fmi2Status::Error);
+        assert_eq!(reset::<Panicky>(c), Fmi2Status::Error);
+        free_instance::<Panicky>(c);
+    }
+
+    #[test]
+    fn null_pointers_and_foreign_handles_are_refused() {
+        let c = new_instance();
+        let mut out = [0.0];
+        assert_eq!(get_real::<Panicky>(c, std::ptr::null(), 1, out.as_mut_ptr()), Fmi2Status::Error);
+        assert_eq!(get_real::<Panicky>(c, [1u32].as_ptr(), 1, std::ptr::null_mut()), Fmi2Status::Error);
+        // n = 0 with NULL arrays is fine.
+        assert_eq!(get_real::<Panicky>(c, std::ptr::null(), 0, std::ptr::null_mut()), Fmi2Status::Ok);
+        assert_eq!(get_real::<Panicky>(std::ptr::null_mut(), [1u32].as_ptr(), 1, out.as_mut_ptr()), Fmi2Status::Error);
+        // A component of this model handed to another model's functions.
+        assert_eq!(do_step::<Other>(c, 0.0, 0.1, 0), Fmi2Status::Error);
+        assert_eq!(get_fmu_state::<Panicky>(c, std::ptr::null_mut()), Fmi2Status::Error);
+        assert_eq!(set_fmu_state::<Panicky>(c, std::ptr::null_mut()), Fmi2Status::Error);
+        let garbage = [0u8; 64];
+        let mut state: Fmi2FmuState = std::ptr::null_mut();
+        assert_eq!(
+            deserialize_fmu_state::<Panicky>(c, garbage.as_ptr().cast(), garbage.len(), &mut state),
+            Fmi2Status::Error
+        );
+        assert!(state.is_null());
+        free_instance::<Panicky>(c);
+        free_instance::<Panicky>(std::ptr::null_mut());
+    }
+
+    #[test]
+    fn instantiate_refuses_wrong_guid_type_and_missing_callbacks() {
+        let cb = callbacks();
+        let wrong = instantiate::<Panicky>(c"p".as_ptr(), 1, c"{nope}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(wrong.is_null());
+        assert!(MESSAGES.lock().unwrap().iter().any(|(_, m)| m.contains("GUID \"{nope}\" does not match")));
+        let me = instantiate::<Panicky>(c"p".as_ptr(), 0, c"{panicky}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(me.is_null(), "Model Exchange is not supported");
+        let none =
+            instantiate::<Panicky>(c"p".as_ptr(), 1, c"{panicky}".as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0);
+        assert!(none.is_null());
+        let no_logger = Fmi2CallbackFunctions { logger: None, ..cb };
+        let c = instantiate::<Panicky>(c"p".as_ptr(), 1, c"{panicky}".as_ptr(), std::ptr::null(), &no_logger, 0, 0);
+        assert!(c.is_null());
+    }
+
+    #[test]
+    fn fmu_states_round_trip_through_the_c_functions() {
+        let c = new_instance();
+        let mut state: Fmi2FmuState = std::ptr::null_mut();
+        assert_eq!(get_fmu_state::<Panicky>(c, &mut state), Fmi2Status::Ok);
+        let mut size = 0usize;
+        assert_eq!(serialized_fmu_state_size::<Panicky>(c, state, &mut size), Fmi2Status::Ok);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(serialize_fmu_state::<Panicky>(c, state, bytes.as_mut_ptr(), size - 1), Fmi2Status::Error);
+        assert_eq!(serialize_fmu_state::<Panicky>(c, state, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
+        let mut copy: Fmi2FmuState = std::ptr::null_mut();
+        assert_eq!(deserialize_fmu_state::<Panicky>(c, bytes.as_ptr(), size, &mut copy), Fmi2Status::Ok);
+        assert_eq!(set_fmu_state::<Panicky>(c, copy), Fmi2Status::Ok);
+        assert_eq!(free_fmu_state::<Panicky>(c, &mut state), Fmi2Status::Ok);
+        assert!(state.is_null());
+        assert_eq!(free_fmu_state::<Panicky>(c, &mut copy), Fmi2Status::Ok);
+        free_instance::<Panicky>(c);
+    }
+}

@@ -15,6 +15,7 @@ pub mod pid;
 
 pub use model::{PidVar, QuadPid};
 
+#[cfg(feature = "fmi-export")]
 #[allow(unsafe_code)]
 mod exports {
     fmi2_cs::export_fmi2!(crate::model::QuadPid);

@@ -21,6 +21,7 @@ pub mod sensors;
 
 pub use model::{PlantVar, QuadrotorPlant};
 
+#[cfg(feature = "fmi-export")]
 #[allow(unsafe_code)]
 mod exports {
     fmi2_cs::export_fmi2!(crate::model::QuadrotorPlant);

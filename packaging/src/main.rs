@@ -78,18 +78,35 @@ fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_default()
 }
 
+/// Builds the FMU libraries (release, with the `fmi-export` feature) in
+/// their own target folder, with this machine's source paths remapped, so
+/// the shipped binaries carry no local paths and the same sources give the
+/// same bytes wherever they are checked out.
 fn build_libraries(root: &Path, fmus: &[Fmu]) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
+    let target = target.join("fmu");
+    let mut rustflags = std::env::var("RUSTFLAGS").unwrap_or_default();
+    let mut remap = |from: &Path, to: &str| {
+        rustflags.push_str(&format!(" --remap-path-prefix={}={to}", from.display()));
+    };
+    remap(root, "quadrotor-fmu");
+    let cargo_home = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")));
+    if let Some(home) = cargo_home {
+        remap(&home, "cargo-home");
+    }
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["build", "--release", "--lib"]);
+    cmd.current_dir(root).args(["build", "--release", "--lib"]).env("CARGO_TARGET_DIR", &target);
+    cmd.env("RUSTFLAGS", rustflags.trim());
     for f in fmus {
-        cmd.args(["-p", f.package]);
+        cmd.args(["-p", f.package, "--features", &format!("{}/fmi-export", f.package)]);
     }
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
         return Err(format!("cargo build of the FMU libraries failed ({status})"));
     }
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
     Ok(target.join("release"))
 }
 
