@@ -11,7 +11,8 @@
 //! Each FMU holds `modelDescription.xml` (generated from the model's
 //! variable table, and checked against the committed copy in
 //! `modelDescription/`), `binaries/linux64/<modelIdentifier>.so`,
-//! `documentation/index.html` and `resources/variables.json`. Zips are
+//! `documentation/index.html` and `resources/variables.json`. It also writes
+//! `dist/QuadrotorClosedLoop.ssp` (SSP 1.0: both FMUs wired by name). Zips are
 //! deterministic: entries sorted, fixed timestamps and permissions, so the
 //! same inputs give the same bytes.
 
@@ -24,6 +25,7 @@ use fmi2_cs::Model;
 use object::{Object, ObjectSymbol};
 
 mod docs;
+mod ssp;
 
 /// One FMU to package: its model type's metadata, the cargo package that
 /// builds its library, and its documentation prose.
@@ -218,6 +220,21 @@ fn run() -> Result<(), String> {
         let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         println!("packaged {} ({} entries, {size} bytes)", path.display(), entries.len());
     }
+
+    let (ssd, connections) = ssp::system_structure(
+        (QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER, QuadrotorPlant::QuadrotorPlant::VARIABLES),
+        (QuadPID::QuadPid::MODEL_IDENTIFIER, QuadPID::QuadPid::VARIABLES),
+    );
+    let mut entries = BTreeMap::new();
+    entries.insert("SystemStructure.ssd".to_string(), ssd.into_bytes());
+    for id in [QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER, QuadPID::QuadPid::MODEL_IDENTIFIER] {
+        let fmu = options.out.join(format!("{id}.fmu"));
+        let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+        entries.insert(format!("resources/{id}.fmu"), bytes);
+    }
+    let path = options.out.join("QuadrotorClosedLoop.ssp");
+    write_zip(&path, &entries)?;
+    println!("packaged {} (plant + QuadPID, {connections} connections)", path.display());
     Ok(())
 }
 

@@ -1,0 +1,115 @@
+//! `dist/QuadrotorClosedLoop.ssp`: plant + QuadPID wired by name (SSP 1.0),
+//! for masters that read SSP (fmpy.ssp, OMSimulator). The connections are
+//! derived from the two variable tables: every controller input that is a
+//! plant output gets that output, every controller output that is a plant
+//! input drives it.
+
+use std::fmt::Write as _;
+
+use fmi2_cs::vars::{Causality, VarType, Variable};
+use fmi2_cs::xml::escape;
+
+/// Scalar names with their type, for one causality.
+fn scalars(table: &[Variable], causality: Causality) -> Vec<(String, VarType)> {
+    table
+        .iter()
+        .filter(|v| v.causality == causality)
+        .flat_map(|v| (0..v.len).map(move |k| (v.element_name(k), v.ty)))
+        .collect()
+}
+
+fn connector(out: &mut String, name: &str, kind: &str, ty: VarType) {
+    let ty = match ty {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+    };
+    let _ =
+        writeln!(out, r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#, escape(name));
+}
+
+/// The SystemStructure.ssd text and the number of connections in it.
+pub fn system_structure(plant: (&str, &[Variable]), controller: (&str, &[Variable])) -> (String, usize) {
+    let (plant_id, plant_vars) = plant;
+    let (ctrl_id, ctrl_vars) = controller;
+    let plant_in = scalars(plant_vars, Causality::Input);
+    let plant_out = scalars(plant_vars, Causality::Output);
+    let ctrl_in = scalars(ctrl_vars, Causality::Input);
+    let ctrl_out = scalars(ctrl_vars, Causality::Output);
+
+    let to_controller: Vec<&String> =
+        ctrl_in.iter().filter(|(n, _)| plant_out.iter().any(|(m, _)| m == n)).map(|(n, _)| n).collect();
+    let to_plant: Vec<&String> =
+        ctrl_out.iter().filter(|(n, _)| plant_in.iter().any(|(m, _)| m == n)).map(|(n, _)| n).collect();
+
+    let mut plant_connectors = String::new();
+    for (n, ty) in plant_in.iter().filter(|(n, _)| to_plant.contains(&n)) {
+        connector(&mut plant_connectors, n, "input", *ty);
+    }
+    // Every plant output is a connector, so the master records it.
+    for (n, ty) in &plant_out {
+        connector(&mut plant_connectors, n, "output", *ty);
+    }
+    let mut ctrl_connectors = String::new();
+    for (n, ty) in ctrl_in.iter().filter(|(n, _)| to_controller.contains(&n)) {
+        connector(&mut ctrl_connectors, n, "input", *ty);
+    }
+    for (n, ty) in &ctrl_out {
+        connector(&mut ctrl_connectors, n, "output", *ty);
+    }
+    let mut connections = String::new();
+    for n in &to_controller {
+        let n = escape(n);
+        let _ = writeln!(
+            connections,
+            r#"      <ssd:Connection startElement="plant" startConnector="{n}" endElement="controller" endConnector="{n}"/>"#
+        );
+    }
+    for n in &to_plant {
+        let n = escape(n);
+        let _ = writeln!(
+            connections,
+            r#"      <ssd:Connection startElement="controller" startConnector="{n}" endElement="plant" endConnector="{n}"/>"#
+        );
+    }
+    let ssd = format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="QuadrotorClosedLoop">
+  <ssd:System name="closed_loop" description="{plant_id} and {ctrl_id} connected by name; swap resources/{ctrl_id}.fmu for another controller FMU of the project">
+    <ssd:Elements>
+      <ssd:Component name="plant" type="application/x-fmu-sharedlibrary" source="resources/{plant_id}.fmu">
+        <ssd:Connectors>
+{plant_connectors}        </ssd:Connectors>
+      </ssd:Component>
+      <ssd:Component name="controller" type="application/x-fmu-sharedlibrary" source="resources/{ctrl_id}.fmu">
+        <ssd:Connectors>
+{ctrl_connectors}        </ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+{connections}    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="20"/>
+</ssd:SystemStructureDescription>
+"#
+    );
+    (ssd, to_controller.len() + to_plant.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use fmi2_cs::Model;
+
+    #[test]
+    fn every_controller_input_but_the_references_is_wired_and_motor_cmd_drives_the_plant() {
+        let (ssd, n) = super::system_structure(
+            ("QuadrotorPlant", QuadrotorPlant::QuadrotorPlant::VARIABLES),
+            ("QuadPID", QuadPID::QuadPid::VARIABLES),
+        );
+        // 5 measured 3-vectors to the controller, 4 motor commands back.
+        assert_eq!(n, 15 + 4);
+        assert!(ssd.contains(r#"startElement="controller" startConnector="motor_cmd[4]" endElement="plant""#));
+        assert!(ssd.contains(r#"startConnector="gyro[3]" endElement="controller""#));
+        assert!(!ssd.contains(r#"endConnector="position_ref[1]""#));
+    }
+}
