@@ -706,70 +706,54 @@ fn not_available(inst: &mut Instance<impl Model>, func: Func, kind: c_int) -> Fm
     Fmi2Status::Discard
 }
 
-pub fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
-    let func = Func::GetStatus;
+/// The shared body of the five status functions: `answer` gives the value
+/// for a status kind, or `None` where the status is not available
+/// (`fmi2Discard`, as the standard says).
+fn status_query<M: Model, T>(
+    c: Fmi2Component,
+    func: Func,
+    kind: c_int,
+    value: *mut T,
+    answer: impl FnOnce(&Instance<M>, c_int) -> Option<T>,
+) -> Fmi2Status {
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, value);
         if !status_kind_ok(inst, func, kind) {
             return Fmi2Status::Error;
         }
-        not_available(inst, func, kind)
+        match answer(inst, kind) {
+            Some(v) => {
+                // SAFETY: non-null, points to the master's variable of the
+                // function's value type.
+                unsafe { *value = v };
+                Fmi2Status::Ok
+            }
+            None => not_available(inst, func, kind),
+        }
     })
 }
 
+pub fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
+    status_query::<M, _>(c, Func::GetStatus, kind, value, |_, _| None)
+}
+
 pub fn get_real_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
-    let func = Func::GetRealStatus;
-    with_instance::<M>(c, func, |inst| {
-        non_null!(inst, func, value);
-        if !status_kind_ok(inst, func, kind) {
-            return Fmi2Status::Error;
-        }
-        if kind == LAST_SUCCESSFUL_TIME {
-            // SAFETY: non-null, points to the master's fmi2Real.
-            unsafe { *value = inst.core.time };
-            return Fmi2Status::Ok;
-        }
-        not_available(inst, func, kind)
+    status_query::<M, _>(c, Func::GetRealStatus, kind, value, |inst, k| {
+        (k == LAST_SUCCESSFUL_TIME).then_some(inst.core.time)
     })
 }
 
 pub fn get_integer_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
-    let func = Func::GetIntegerStatus;
-    with_instance::<M>(c, func, |inst| {
-        non_null!(inst, func, value);
-        if !status_kind_ok(inst, func, kind) {
-            return Fmi2Status::Error;
-        }
-        not_available(inst, func, kind)
-    })
+    status_query::<M, _>(c, Func::GetIntegerStatus, kind, value, |_, _| None)
 }
 
+/// `fmi2Terminated`: the models never ask the master to end the simulation.
 pub fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
-    let func = Func::GetBooleanStatus;
-    with_instance::<M>(c, func, |inst| {
-        non_null!(inst, func, value);
-        if !status_kind_ok(inst, func, kind) {
-            return Fmi2Status::Error;
-        }
-        if kind == TERMINATED {
-            // The models never ask the master to end the simulation.
-            // SAFETY: non-null, points to the master's fmi2Boolean.
-            unsafe { *value = 0 };
-            return Fmi2Status::Ok;
-        }
-        not_available(inst, func, kind)
-    })
+    status_query::<M, _>(c, Func::GetBooleanStatus, kind, value, |_, k| (k == TERMINATED).then_some(0))
 }
 
 pub fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut *const c_char) -> Fmi2Status {
-    let func = Func::GetStringStatus;
-    with_instance::<M>(c, func, |inst| {
-        non_null!(inst, func, value);
-        if !status_kind_ok(inst, func, kind) {
-            return Fmi2Status::Error;
-        }
-        not_available(inst, func, kind)
-    })
+    status_query::<M, _>(c, Func::GetStringStatus, kind, value, |_, _| None)
 }
 
 /// A global allocator that counts allocations per thread, for tests that
