@@ -178,3 +178,16 @@ fn outputs_are_valid_right_after_initialization() {
     assert!((h.get("attitude[3]") - 0.5).abs() < 1e-15);
     assert_eq!(h.get_array::<4>("rotor_thrust"), [1.776 * 9.81 / 4.0; 4]);
 }
+
+#[test]
+fn steps_past_the_stop_time_are_refused() {
+    let mut h = hovering();
+    let i = &mut h.instance;
+    assert_eq!(i.setup_experiment(0.0, Some(0.05)), Fmi2Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(i.do_step(0.0, 0.05), Fmi2Status::Ok);
+    assert_eq!(i.do_step(0.05, 0.01), Fmi2Status::Error);
+    assert!(i.log.captured().last().unwrap().contains("passes the stop time"));
+    assert_eq!(i.setup_experiment(1.0, Some(0.5)), Fmi2Status::Error, "stop before start");
+}
