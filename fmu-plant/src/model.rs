@@ -187,7 +187,7 @@ impl QuadrotorPlant {
         if self.on_ground {
             // Resting on the ground with friction: the body does not move
             // or turn; only the motors spin up or down.
-            let r = physics::rotation(next.attitude);
+            let r = physics::rotation(self.state.attitude);
             let (thrust, _) = physics::rotor_wrench(p, &next.rotor_thrust);
             let lift = r[2][2] * thrust + u.force_disturbance[2] - p.mass * p.gravity;
             if lift > 0.0 && !self.crashed {
