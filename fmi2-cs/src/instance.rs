@@ -415,13 +415,10 @@ impl<M: Model> Instance<M> {
     /// Nothing non-finite ever reaches an output.
     fn check_outputs_finite(&mut self, func: &str) -> Result<(), Status> {
         let vars = &self.core.vars;
-        let bad = (0..vars.len()).find(|&vr| {
-            let (row, _) = vars.locate(vr as u32).unwrap_or((0, 0));
-            vars.table()[row].causality == Causality::Output && !vars.raw(vr).is_finite()
-        });
+        let bad = vars.output_vrs().iter().copied().find(|&vr| !vars.raw(vr as usize).is_finite());
         if let Some(vr) = bad {
-            let name = vars.name_of(vr as u32);
-            let value = vars.raw(vr);
+            let name = vars.name_of(vr);
+            let value = vars.raw(vr as usize);
             self.log.error(format_args!("{func}: output {name} became {value}; the model state is invalid"));
             return Err(Status::Error);
         }

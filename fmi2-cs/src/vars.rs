@@ -219,6 +219,8 @@ pub struct Vars {
     offsets: Box<[usize]>,
     /// Row index of each value reference.
     row_of: Box<[u16]>,
+    /// Value references of the outputs (checked for finiteness each step).
+    outputs: Box<[u32]>,
     values: Box<[f64]>,
     /// Whether the master has set this value reference since instantiation
     /// (used by presets, which fill only what the user did not set).
@@ -234,10 +236,15 @@ impl Vars {
             row_of.extend(std::iter::repeat_n(g as u16, v.len));
         }
         let n = row_of.len();
+        let outputs: Vec<u32> = (0..n)
+            .filter(|&vr| table[row_of[vr] as usize].causality == Causality::Output)
+            .map(|vr| vr as u32)
+            .collect();
         let mut vars = Vars {
             table,
             offsets: offsets.into_boxed_slice(),
             row_of: row_of.into_boxed_slice(),
+            outputs: outputs.into_boxed_slice(),
             values: vec![0.0; n].into_boxed_slice(),
             explicit: vec![false; n].into_boxed_slice(),
         };
@@ -353,6 +360,11 @@ impl Vars {
                 self.values[o + k] = v;
             }
         }
+    }
+
+    /// Value references of every output, in order.
+    pub fn output_vrs(&self) -> &[u32] {
+        &self.outputs
     }
 
     pub fn values(&self) -> &[f64] {
