@@ -450,8 +450,15 @@ pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, valu
 }
 
 /// The models have no String variables: every value reference is unknown.
-pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {
-    let func = Func::GetString;
+/// Shared by fmi2GetString and fmi2SetString (only the value pointer's
+/// direction differs, and it is never dereferenced).
+fn string_values<M: Model>(
+    c: Fmi2Component,
+    func: Func,
+    vr: *const c_uint,
+    n: usize,
+    value: *const c_void,
+) -> Fmi2Status {
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);
         non_null!(inst, func, value, n);
@@ -460,12 +467,17 @@ pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value
             None => Fmi2Status::Ok,
             Some(vr) => {
                 inst.log.error(format_args!(
-                    "fmi2GetString: unknown value reference {vr} (this FMU has no String variables)"
+                    "{}: unknown value reference {vr} (this FMU has no String variables)",
+                    func.name()
                 ));
                 Fmi2Status::Error
             }
         }
     })
+}
+
+pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {
+    string_values::<M>(c, Func::GetString, vr, n, value.cast_const().cast())
 }
 
 pub fn set_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
@@ -481,21 +493,7 @@ pub fn set_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, valu
 }
 
 pub fn set_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const *const c_char) -> Fmi2Status {
-    let func = Func::SetString;
-    with_instance::<M>(c, func, |inst| {
-        non_null!(inst, func, vr, n);
-        non_null!(inst, func, value, n);
-        // SAFETY: non-null (or n = 0); n value references.
-        match unsafe { slice(vr, n) }.first() {
-            None => Fmi2Status::Ok,
-            Some(vr) => {
-                inst.log.error(format_args!(
-                    "fmi2SetString: unknown value reference {vr} (this FMU has no String variables)"
-                ));
-                Fmi2Status::Error
-            }
-        }
-    })
+    string_values::<M>(c, Func::SetString, vr, n, value.cast())
 }
 
 /// Rule 3 for FMU states: the snapshot behind a handle, if its tag fits.
@@ -924,6 +922,14 @@ mod tests {
         // n = 0 with NULL arrays is fine.
         assert_eq!(get_real::<Panicky>(c, std::ptr::null(), 0, std::ptr::null_mut()), Fmi2Status::Ok);
         assert_eq!(get_real::<Panicky>(std::ptr::null_mut(), [1u32].as_ptr(), 1, out.as_mut_ptr()), Fmi2Status::Error);
+        // No String variables: any value reference is unknown, none is fine.
+        let mut strings = [std::ptr::null::<c_char>()];
+        assert_eq!(get_string::<Panicky>(c, [0u32].as_ptr(), 1, strings.as_mut_ptr()), Fmi2Status::Error);
+        assert_eq!(set_string::<Panicky>(c, [0u32].as_ptr(), 1, [c"x".as_ptr()].as_ptr()), Fmi2Status::Error);
+        assert_eq!(get_string::<Panicky>(c, std::ptr::null(), 0, std::ptr::null_mut()), Fmi2Status::Ok);
+        assert!(
+            MESSAGES.lock().unwrap().iter().any(|(_, m)| m.starts_with("fmi2SetString: unknown value reference 0"))
+        );
         // A component of this model handed to another model's functions.
         assert_eq!(do_step::<Other>(c, 0.0, 0.1, 0), Fmi2Status::Error);
         assert_eq!(get_fmu_state::<Panicky>(c, std::ptr::null_mut()), Fmi2Status::Error);
