@@ -292,6 +292,19 @@ def test_get_set_fmu_state_roundtrip(fmus, filename):
     assert bit_equal(r1, r3)
 
 
+def _serialize_mid_run(m, u, outs):
+    """Instance A (state parameters) runs N1 steps, serializes its state at
+    t1, then continues N2 steps: returns (t1, serialized bytes, A's run)."""
+    with initialized(m, _state_params(m), u(0.0), name="A") as a:
+        run_open_loop(a, 0.0, N1, H, u, outs)
+        t1 = a.time
+        s = a.slave.getFMUstate()
+        blob = a.slave.serializeFMUstate(s)
+        a.slave.freeFMUstate(s)
+        ra = run_open_loop(a, t1, N2, H, u, outs)
+    return t1, blob, ra
+
+
 @pytest.mark.parametrize("filename", BOTH)
 def test_serialize_deserialize_roundtrip(fmus, filename):
     """serializeFMUstate at t1 in instance A; a *fresh* instance B
@@ -301,13 +314,7 @@ def test_serialize_deserialize_roundtrip(fmus, filename):
     m = fmus.by_file(filename)
     outs = m.names("output", "Real")
     u = _state_inputs(m)
-    with initialized(m, _state_params(m), u(0.0), name="A") as a:
-        run_open_loop(a, 0.0, N1, H, u, outs)
-        t1 = a.time
-        s = a.slave.getFMUstate()
-        blob = a.slave.serializeFMUstate(s)
-        a.slave.freeFMUstate(s)
-        ra = run_open_loop(a, t1, N2, H, u, outs)
+    t1, blob, ra = _serialize_mid_run(m, u, outs)
     with initialized(m, _state_params(m), u(0.0), name="B") as b:
         sb = b.slave.deSerializeFMUstate(blob)
         b.slave.setFMUstate(sb)
@@ -329,13 +336,7 @@ def test_deserialized_state_restores_parameters(fmus, filename):
     m = fmus.by_file(filename)
     outs = m.names("output", "Real")
     u = _state_inputs(m)
-    with initialized(m, _state_params(m), u(0.0), name="A") as a:
-        run_open_loop(a, 0.0, N1, H, u, outs)
-        t1 = a.time
-        s = a.slave.getFMUstate()
-        blob = a.slave.serializeFMUstate(s)
-        a.slave.freeFMUstate(s)
-        ra = run_open_loop(a, t1, N2, H, u, outs)
+    t1, blob, ra = _serialize_mid_run(m, u, outs)
     with initialized(m, {}, u(0.0), name="B") as b:
         sb = b.slave.deSerializeFMUstate(blob)
         b.slave.setFMUstate(sb)
