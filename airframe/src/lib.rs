@@ -153,6 +153,14 @@ impl Params {
     }
 }
 
+/// Wraps an angle into (−π, π]: the one copy shared by the plant's yaw
+/// output and the controllers' heading errors.
+pub fn wrap_angle(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let w = a - tau * ((a + std::f64::consts::PI) / tau).floor();
+    if w <= -std::f64::consts::PI { w + tau } else { w }
+}
+
 /// Inverse of a 4×4 matrix by Gauss–Jordan elimination with partial
 /// pivoting; `None` if singular (e.g. zero arm length).
 pub fn invert4(m: [[f64; 4]; 4]) -> Option<[[f64; 4]; 4]> {
@@ -214,6 +222,16 @@ mod tests {
         assert!((b[1][3] - 0.3).abs() < 1e-12 && (b[1][1] + 0.3).abs() < 1e-12);
         assert!((b[2][2] - 0.3).abs() < 1e-12);
         assert_eq!(b[3].map(f64::signum), [1.0, -1.0, 1.0, -1.0]);
+    }
+
+    #[test]
+    fn wrap_angle_lands_in_the_half_open_interval() {
+        use std::f64::consts::PI;
+        assert_eq!(wrap_angle(0.25), 0.25);
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12, "-pi maps to +pi");
+        assert!((wrap_angle(PI + 0.5) - (0.5 - PI)).abs() < 1e-12);
+        assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
     }
 
     #[test]

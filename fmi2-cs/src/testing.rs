@@ -18,6 +18,21 @@ impl<M: Model> Default for Harness<M> {
     }
 }
 
+/// Every finite declared bound of every scalar parameter of a table, as
+/// `(scalar name, value)`: the inputs of the "every value inside a declared
+/// range works" test each model runs (set one, initialize, step).
+pub fn parameter_bounds(table: &[crate::Variable]) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    for v in table.iter().filter(|v| v.causality == crate::Causality::Parameter) {
+        for bound in [v.min, v.max].into_iter().flatten().filter(|b| b.is_finite()) {
+            for k in 0..v.len {
+                out.push((v.element_name(k), bound));
+            }
+        }
+    }
+    out
+}
+
 impl<M: Model> Harness<M> {
     pub fn new() -> Self {
         Harness { instance: Instance::new(Log::capture(), None) }

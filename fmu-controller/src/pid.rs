@@ -19,7 +19,7 @@
 //! Anti-windup: every integrator is clamped to `integral_limit` and stops
 //! integrating while its loop's output is saturated in the same direction.
 
-use airframe::{Params, Vec3, invert4};
+use airframe::{Params, Vec3, invert4, wrap_angle};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -103,13 +103,6 @@ pub struct Diagnostics {
     pub rate_ref: Vec3,
     /// Whether the mixer had to clip a rotor.
     pub saturated: bool,
-}
-
-/// Wraps an angle difference into (−π, π].
-pub fn wrap(a: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let w = a - tau * ((a + std::f64::consts::PI) / tau).floor();
-    if w <= -std::f64::consts::PI { w + tau } else { w }
 }
 
 /// Thrust and torque to rotor commands, through the inverse allocation
@@ -249,7 +242,7 @@ impl CascadedPid {
             rate_ref[k] =
                 (g.tilt_kp * err + g.tilt_ki * self.integral_tilt[k].value).clamp(-g.max_tilt_rate, g.max_tilt_rate);
         }
-        rate_ref[2] = (g.yaw_kp * wrap(r.yaw - yaw)).clamp(-g.max_yaw_rate, g.max_yaw_rate);
+        rate_ref[2] = (g.yaw_kp * wrap_angle(r.yaw - yaw)).clamp(-g.max_yaw_rate, g.max_yaw_rate);
 
         // --- rate loops → torque (J · angular-acceleration command)
         let torque = [

@@ -258,7 +258,7 @@ impl QuadrotorPlant {
         let position = self.rng.perturb(s.position, n.position);
         let velocity = self.rng.perturb(s.velocity, n.velocity);
         let mut attitude_m = self.rng.perturb(attitude, n.attitude);
-        attitude_m[2] = sensors::wrap_angle(attitude_m[2]);
+        attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
         let gyro = self.rng.perturb(gyro_true, n.gyro);
         let accel = self.rng.perturb(specific_force, n.accelerometer);
         vars.set(P::PositionMeasured, &position);

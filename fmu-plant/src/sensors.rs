@@ -87,10 +87,3 @@ pub fn gyro_reading(body_rate: Vec3, fault: &GyroFault, time: f64, fault_time: f
 pub fn specific_force(r: &[[f64; 3]; 3], accel_world: Vec3, gravity: f64) -> Vec3 {
     crate::physics::rotate_inv(r, add(accel_world, [0.0, 0.0, gravity]))
 }
-
-/// Wraps an angle into (−π, π].
-pub fn wrap_angle(a: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let w = a - tau * ((a + std::f64::consts::PI) / tau).floor();
-    if w <= -std::f64::consts::PI { w + tau } else { w }
-}
