@@ -33,6 +33,21 @@ pub use vars::{Causality, OutOfRange, VarType, Variability, Variable, Vars};
 /// What a model tells the master about a failed step or initialization.
 pub type ModelResult = Result<(), String>;
 
+/// How many equal pieces of at most `max_piece` cover a communication step
+/// of length `step` (RK4 sub-steps of the plant, sample instants of a
+/// controller), refused when more than `limit`: a step of 1e6 s must not
+/// hang the host for hours. `limit_name` is the parameter the user raises to
+/// allow it, named in the error.
+pub fn step_pieces(step: f64, max_piece: f64, limit: f64, limit_name: &str) -> Result<usize, String> {
+    let pieces = ((step / max_piece) * (1.0 - 1e-12)).ceil().max(1.0);
+    if !(pieces <= limit) {
+        return Err(format!(
+            "a communication step of {step} s needs {pieces:.0} pieces of at most {max_piece} s, more than {limit_name} = {limit}; take smaller steps or raise {limit_name}"
+        ));
+    }
+    Ok(pieces as usize)
+}
+
 /// The default experiment written into the model description.
 #[derive(Clone, Copy, Debug)]
 pub struct DefaultExperiment {
@@ -462,5 +477,20 @@ mod uri_tests {
         assert_eq!(parse_file_uri("file://server/share"), None);
         assert_eq!(parse_file_uri("http://x/y"), None);
         assert_eq!(parse_file_uri("file:///bad%zz"), None);
+    }
+}
+
+#[cfg(test)]
+mod step_pieces_tests {
+    use super::step_pieces;
+
+    #[test]
+    fn pieces_cover_the_step_and_the_limit_names_the_parameter() {
+        assert_eq!(step_pieces(0.01, 0.001, 1e6, "max_substeps"), Ok(10));
+        assert_eq!(step_pieces(0.0105, 0.001, 1e6, "max_substeps"), Ok(11));
+        assert_eq!(step_pieces(1e-9, 0.001, 1e6, "max_substeps"), Ok(1));
+        let err = step_pieces(1e6, 0.001, 1e6, "max_substeps").unwrap_err();
+        assert!(err.contains("more than max_substeps = 1000000"), "{err}");
+        assert!(step_pieces(f64::MAX, 1e-6, 1e6, "n").is_err());
     }
 }

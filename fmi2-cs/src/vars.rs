@@ -151,6 +151,13 @@ impl Variable {
         self
     }
 
+    /// Replaces the start values (e.g. an Integer parameter whose start is
+    /// outside the small table [`Variable::integer_parameter`] looks up).
+    pub const fn start(mut self, start: &'static [f64]) -> Self {
+        self.start = start;
+        self
+    }
+
     /// Start value of element `k` (0-based), if the variable has one.
     pub fn start_of(&self, k: usize) -> Option<f64> {
         match self.start.len() {
