@@ -10,7 +10,7 @@
 //!         | n u32 | n × value f64 | n × explicit u8 | model length u32 | model (postcard)
 //! ```
 
-use crate::Model;
+use crate::{Context, Model};
 use crate::instance::{CallState, Core};
 
 const MAGIC: &[u8; 8] = b"FMI2CSst";
@@ -88,8 +88,9 @@ impl<'a> Reader<'a> {
     }
 }
 
-/// Decodes a buffer made by [`serialize`] for the same model.
-pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Core<M>, String> {
+/// Decodes a buffer made by [`serialize`] for the same model, into a core
+/// created for the instance `ctx` describes.
+pub fn deserialize<M: Model>(bytes: &[u8], ctx: &Context) -> Result<Core<M>, String> {
     let mut r = Reader { bytes };
     if r.take(8).ok() != Some(MAGIC.as_slice()) {
         return Err("not a serialized FMU state of this project (bad magic)".into());
@@ -111,7 +112,7 @@ pub fn deserialize<M: Model>(bytes: &[u8]) -> Result<Core<M>, String> {
     }
 
     let mut p = Reader { bytes: payload };
-    let mut core = Core::<M>::new();
+    let mut core = Core::<M>::new(ctx);
     core.state = CallState::from_bits(p.u16()?).ok_or("invalid call state")?;
     core.time = p.f64()?;
     core.start_time = p.f64()?;

@@ -14,14 +14,18 @@
 //! 3. *Handles.* An `fmi2Component` is a `Box<Handle<M>>` leaked by
 //!    `fmi2Instantiate` and reclaimed exactly once by `fmi2FreeInstance`;
 //!    an `fmi2FMUstate` is a `Box<Snapshot<M>>` leaked by
-//!    `fmi2GetFMUstate`/`fmi2DeSerializeFMUstate` and reclaimed by
-//!    `fmi2FreeFMUstate` (or leaked if the master never frees it, as the
-//!    standard allows). Both start with a per-model tag that is checked
-//!    before anything else is read, so a handle of another FMU of this
-//!    project, or a stale handle that was freed (its tag is wiped before the
-//!    memory is released), is refused instead of misread.
-//!    The standard makes the master responsible for passing only handles it
-//!    got from this FMU and for not calling one instance from two threads
+//!    `fmi2GetFMUstate`/`fmi2DeSerializeFMUstate`, **owned by the instance
+//!    that made it**: the handle records it in its list of live states, and
+//!    it is reclaimed by `fmi2FreeFMUstate` or, at the latest, by
+//!    `fmi2FreeInstance` (FMI 2.0.4 §2.1.5: freeing the instance frees all
+//!    memory its functions allocated). An FMU state pointer is dereferenced
+//!    only after it was found in that list, so a freed, foreign or garbage
+//!    state pointer is refused without being read. A component starts with
+//!    a per-model tag checked before anything else is read, so a component
+//!    of another FMU of this project, or one already freed (its tag is wiped
+//!    before the memory is released), is refused instead of misread.
+//!    The standard makes the master responsible for passing only components
+//!    it got from this FMU and for not calling one instance from two threads
 //!    at once; the tag check is a best effort beyond that contract.
 //! 4. *Strings.* Incoming `fmi2String`s must be NUL-terminated (FMI
 //!    contract); they are read with [`CStr::from_ptr`] only after the null
@@ -39,49 +43,20 @@ use crate::Model;
 use crate::codec::{self, fnv1a64};
 pub use crate::instance::Func;
 use crate::instance::{CallState, Core, Incoming, Instance};
-use crate::log::{ALL_CATEGORIES, CATEGORIES, Log};
+use crate::log::{ALL_CATEGORIES, CATEGORIES, Log, Sink};
 use crate::vars::VarType;
 
-pub type Fmi2Component = *mut c_void;
-pub type Fmi2FmuState = *mut c_void;
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Fmi2Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-    Pending = 5,
-}
-
-/// `fmi2CallbackLogger`: `(env, instanceName, status, category, message, ...)`.
-pub type Fmi2CallbackLogger =
-    Option<unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...)>;
-
-#[repr(C)]
-#[derive(Clone, Copy)]
-pub struct Fmi2CallbackFunctions {
-    pub logger: Fmi2CallbackLogger,
-    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, Fmi2Status)>,
-    pub component_environment: *mut c_void,
-}
-
-const FMI2_COSIMULATION: c_int = 1;
+pub use crate::types::*;
 
 /// The master's logger and environment pointer, copied at instantiation
 /// (the standard lets the master free its callback struct afterwards).
-#[derive(Clone, Copy)]
-pub struct LoggerSink {
+struct CLogger {
     logger: unsafe extern "C" fn(*mut c_void, *const c_char, Fmi2Status, *const c_char, *const c_char, ...),
     env: *mut c_void,
 }
 
-impl LoggerSink {
-    pub fn emit(&self, instance_name: &CStr, status: Fmi2Status, category: &CStr, message: &CStr) {
+impl Sink for CLogger {
+    fn emit(&self, instance_name: &CStr, status: Fmi2Status, category: &CStr, message: &CStr) {
         // SAFETY: `logger` is the non-null function pointer the master gave
         // to fmi2Instantiate with `env`, called with the signature FMI
         // defines. Every string is a valid NUL-terminated CStr borrowed for
@@ -112,6 +87,9 @@ fn snapshot_tag<M: Model>() -> u64 {
 struct Handle<M: Model> {
     tag: u64,
     instance: Instance<M>,
+    /// Every FMU state this instance handed out and the master has not
+    /// freed (rule 3); freed with the instance.
+    states: Vec<*mut Snapshot<M>>,
 }
 
 /// What an `fmi2FMUstate` points to.
@@ -159,6 +137,16 @@ fn with_instance<M: Model>(
     func: Func,
     body: impl FnOnce(&mut Instance<M>) -> Fmi2Status,
 ) -> Fmi2Status {
+    with_handle::<M>(c, func, |inst, _| body(inst))
+}
+
+/// [`with_instance`] for the FMU-state functions, which also need the
+/// instance's list of live states.
+fn with_handle<M: Model>(
+    c: Fmi2Component,
+    func: Func,
+    body: impl FnOnce(&mut Instance<M>, &mut Vec<*mut Snapshot<M>>) -> Fmi2Status,
+) -> Fmi2Status {
     if c.is_null() {
         return Fmi2Status::Error;
     }
@@ -172,12 +160,12 @@ fn with_instance<M: Model>(
     }
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: as above; the reference lives only for this call.
-        let inst = unsafe { &mut (*handle).instance };
-        inst.log.call(format_args!("{}", func.name()));
-        if let Err(status) = inst.check_state(func) {
+        let h = unsafe { &mut *handle };
+        h.instance.log.call(format_args!("{}", func.name()));
+        if let Err(status) = h.instance.check_state(func) {
             return status;
         }
-        body(inst)
+        body(&mut h.instance, &mut h.states)
     }));
     match result {
         Ok(status) => status,
@@ -219,14 +207,31 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> &'a mut [T] {
     }
 }
 
+/// Why an incoming `fmi2String` could not be read as text.
+enum BadText {
+    Null,
+    /// Not UTF-8; the text with invalid bytes replaced, for the message.
+    NotUtf8(String),
+}
+
+impl std::fmt::Display for BadText {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BadText::Null => write!(f, "NULL"),
+            BadText::NotUtf8(lossy) => write!(f, "{lossy:?}, which is not valid UTF-8"),
+        }
+    }
+}
+
 /// # Safety
 /// `ptr` must be NULL or a NUL-terminated string.
-unsafe fn string<'a>(ptr: *const c_char) -> Option<&'a str> {
+unsafe fn text<'a>(ptr: *const c_char) -> Result<&'a str, BadText> {
     if ptr.is_null() {
-        return None;
+        return Err(BadText::Null);
     }
     // SAFETY: non-null, NUL-terminated by the FMI contract.
-    unsafe { CStr::from_ptr(ptr) }.to_str().ok()
+    let c = unsafe { CStr::from_ptr(ptr) };
+    c.to_str().map_err(|_| BadText::NotUtf8(c.to_string_lossy().into_owned()))
 }
 
 pub fn get_types_platform() -> *const c_char {
@@ -256,28 +261,41 @@ pub fn instantiate<M: Model>(
         let Some(logger) = functions.logger else {
             return std::ptr::null_mut();
         };
-        let sink = LoggerSink { logger, env: functions.component_environment };
+        let sink: Box<dyn Sink> = Box::new(CLogger { logger, env: functions.component_environment });
         // SAFETY: NULL or NUL-terminated strings by the FMI contract.
-        let name = unsafe { string(instance_name) };
-        let mut log = Log::new(Some(sink), CString::new(name.unwrap_or("?")).unwrap_or_default(), logging_on != 0);
-        let Some(_) = name else {
-            log.error(format_args!("fmi2Instantiate: instanceName is NULL (or not UTF-8)"));
-            return std::ptr::null_mut();
+        let name = unsafe { text(instance_name) };
+        let shown = match &name {
+            Ok(n) => (*n).to_string(),
+            Err(BadText::NotUtf8(lossy)) => lossy.clone(),
+            Err(BadText::Null) => "?".to_string(),
         };
+        let mut log = Log::new(Some(sink), CString::new(shown.clone()).unwrap_or_default(), logging_on != 0);
+        if let Err(bad) = name {
+            log.error(format_args!("fmi2Instantiate: instanceName is {bad}"));
+            return std::ptr::null_mut();
+        }
         if fmu_type != FMI2_COSIMULATION {
+            let what = if fmu_type == FMI2_MODEL_EXCHANGE {
+                "Model Exchange, which is not supported".to_string()
+            } else {
+                format!("not an fmi2Type (fmi2ModelExchange = {FMI2_MODEL_EXCHANGE}, fmi2CoSimulation = {FMI2_COSIMULATION})")
+            };
             log.error(format_args!(
-                "fmi2Instantiate: {} is a Co-Simulation FMU; fmuType {fmu_type} (Model Exchange) is not supported",
+                "fmi2Instantiate: {} is a Co-Simulation FMU; fmuType {fmu_type} is {what}",
                 M::MODEL_IDENTIFIER
             ));
             return std::ptr::null_mut();
         }
         // SAFETY: as above.
-        match unsafe { string(guid) } {
-            Some(g) if g == M::GUID => {}
+        match unsafe { text(guid) } {
+            Ok(g) if g == M::GUID => {}
             other => {
+                let given = match other {
+                    Ok(g) => format!("{g:?}"),
+                    Err(bad) => bad.to_string(),
+                };
                 log.error(format_args!(
-                    "fmi2Instantiate: GUID {} does not match {} of {}; the modelDescription.xml and the binary are from different builds",
-                    other.map_or("NULL".to_string(), |g| format!("\"{g}\"")),
+                    "fmi2Instantiate: GUID {given} does not match {} of {}; the modelDescription.xml and the binary are from different builds",
                     M::GUID,
                     M::MODEL_IDENTIFIER
                 ));
@@ -285,9 +303,15 @@ pub fn instantiate<M: Model>(
             }
         }
         // SAFETY: as above.
-        let resource_dir = match unsafe { string(resource_location) } {
-            None => None,
-            Some(uri) => match crate::parse_file_uri(uri) {
+        let resource_dir = match unsafe { text(resource_location) } {
+            Err(BadText::Null) => None,
+            Err(bad) => {
+                log.warning(format_args!(
+                    "fmi2Instantiate: resource location {bad}; resources are unavailable"
+                ));
+                None
+            }
+            Ok(uri) => match crate::parse_file_uri(uri) {
                 Some(path) => Some(path),
                 None => {
                     log.warning(format_args!(
@@ -298,7 +322,9 @@ pub fn instantiate<M: Model>(
             },
         };
         log.event(format_args!("fmi2Instantiate: {} {}", M::MODEL_IDENTIFIER, M::GUID));
-        let handle = Box::new(Handle { tag: tag::<M>(), instance: Instance::<M>::new(log, resource_dir) });
+        let ctx = crate::Context { instance_name: shown, resource_dir };
+        let handle =
+            Box::new(Handle { tag: tag::<M>(), instance: Instance::<M>::new(log, ctx), states: Vec::new() });
         Box::into_raw(handle).cast::<c_void>()
     });
     result.unwrap_or(std::ptr::null_mut())
@@ -318,10 +344,19 @@ pub fn free_instance<M: Model>(c: Fmi2Component) {
         // fmi2Instantiate and the tag shows it is not freed yet. The tag is
         // wiped first so a second free of the same pointer is refused (best
         // effort: the master must not use a freed component).
-        unsafe {
+        let handle = unsafe {
             (*handle).tag = 0;
-            drop(Box::from_raw(handle));
+            Box::from_raw(handle)
+        };
+        // The FMU states the master did not free are freed with their
+        // instance (rule 3).
+        for &state in &handle.states {
+            // SAFETY: every pointer in the list came from Box::into_raw in
+            // get/deserialize and was removed from the list when freed, so
+            // each is live and reclaimed exactly once here.
+            drop(unsafe { Box::from_raw(state) });
         }
+        drop(handle);
     }));
 }
 
@@ -341,10 +376,10 @@ pub fn set_debug_logging<M: Model>(
         let mut all = n == 0;
         for &p in names {
             // SAFETY: each entry is NULL or a NUL-terminated string.
-            let name = unsafe { string(p) };
+            let name = unsafe { text(p) };
             match name {
-                Some(ALL_CATEGORIES) => all = true,
-                Some(name) => match CATEGORIES.iter().position(|(_, c, _)| c.to_str() == Ok(name)) {
+                Ok(ALL_CATEGORIES) => all = true,
+                Ok(name) => match CATEGORIES.iter().position(|(_, c, _)| c.to_str() == Ok(name)) {
                     Some(i) => chosen[i] = true,
                     None => {
                         inst.log.error(format_args!(
@@ -353,8 +388,8 @@ pub fn set_debug_logging<M: Model>(
                         return Fmi2Status::Error;
                     }
                 },
-                None => {
-                    inst.log.error(format_args!("fmi2SetDebugLogging: a category name is NULL"));
+                Err(bad) => {
+                    inst.log.error(format_args!("fmi2SetDebugLogging: a category name is {bad}"));
                     return Fmi2Status::Error;
                 }
             }
@@ -374,14 +409,18 @@ pub fn set_debug_logging<M: Model>(
 
 pub fn setup_experiment<M: Model>(
     c: Fmi2Component,
-    _tolerance_defined: c_int,
-    _tolerance: f64,
+    tolerance_defined: c_int,
+    tolerance: f64,
     start_time: f64,
     stop_time_defined: c_int,
     stop_time: f64,
 ) -> Fmi2Status {
     with_instance::<M>(c, Func::SetupExperiment, |inst| {
-        inst.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+        inst.setup_experiment(
+            (tolerance_defined != 0).then_some(tolerance),
+            start_time,
+            (stop_time_defined != 0).then_some(stop_time),
+        )
     })
 }
 
@@ -496,54 +535,84 @@ pub fn set_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value
     string_values::<M>(c, Func::SetString, vr, n, value.cast())
 }
 
-/// Rule 3 for FMU states: the snapshot behind a handle, if its tag fits.
-///
-/// # Safety
-/// `state` must be non-null and a handle this library returned and has not
-/// freed (FMI contract); only the tag is read before it is trusted.
-unsafe fn snapshot<'a, M: Model>(state: Fmi2FmuState) -> Option<&'a mut Snapshot<M>> {
+/// Rule 3 for FMU states: the snapshot behind a state pointer, if it is
+/// one of this instance's live states. Nothing is read through a pointer
+/// that is not in the list, so freed, foreign and garbage pointers are
+/// refused without being dereferenced.
+fn live_state<'a, M: Model>(states: &[*mut Snapshot<M>], state: Fmi2FmuState) -> Option<&'a mut Snapshot<M>> {
     let snap = state.cast::<Snapshot<M>>();
-    // SAFETY: the caller's contract; the tag is the first field.
-    unsafe { ((*snap).tag == snapshot_tag::<M>()).then(|| &mut *snap) }
+    if snap.is_null() || !states.contains(&snap) {
+        return None;
+    }
+    // SAFETY: the pointer is in the instance's list, so it came from
+    // Box::into_raw in get/deserialize and has not been freed (freeing
+    // removes it first); the master does not use one instance from two
+    // threads, so no other reference to it exists during this call.
+    let snap = unsafe { &mut *snap };
+    debug_assert_eq!(snap.tag, snapshot_tag::<M>());
+    Some(snap)
 }
 
 fn bad_state(inst: &mut Instance<impl Model>, func: Func) -> Fmi2Status {
-    inst.log.error(format_args!("{}: the FMUstate is not one of this FMU's (or was freed)", func.name()));
+    inst.log.error(format_args!(
+        "{}: the FMUstate is not a live FMU state of this instance (freed, from another instance, or never returned by it)",
+        func.name()
+    ));
     Fmi2Status::Error
+}
+
+/// Stores a state in the master's `fmi2FMUstate` variable: when it holds
+/// one of this instance's live states, `put(Some(old))` overwrites that in
+/// place (FMI 2.0.4 §2.1.8: a non-NULL `*FMUstate` is a previously returned
+/// state, to be overwritten); when it holds NULL, `put(None)` returns the
+/// core of a new state. `Err` when it holds anything else.
+fn store_state<M: Model>(
+    states: &mut Vec<*mut Snapshot<M>>,
+    state: *mut Fmi2FmuState,
+    put: impl FnOnce(Option<&mut Core<M>>) -> Option<Core<M>>,
+) -> Result<(), ()> {
+    // SAFETY: `state` is non-null (checked by the callers) and points to
+    // the master's fmi2FMUstate variable (FMI contract).
+    let existing = unsafe { *state };
+    if existing.is_null() {
+        let core = put(None).ok_or(())?;
+        let snap = Box::into_raw(Box::new(Snapshot { tag: snapshot_tag::<M>(), core }));
+        states.push(snap);
+        // SAFETY: as above; the new state is owned by this instance (rule 3)
+        // and the master refers to it until fmi2FreeFMUstate.
+        unsafe { *state = snap.cast() };
+        return Ok(());
+    }
+    let snap = live_state::<M>(states, existing).ok_or(())?;
+    put(Some(&mut snap.core));
+    Ok(())
 }
 
 pub fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     let func = Func::GetFmuState;
-    with_instance::<M>(c, func, |inst| {
+    with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, state);
-        // SAFETY: `state` is non-null and points to the master's
-        // fmi2FMUstate variable (FMI contract).
-        let existing = unsafe { *state };
-        if existing.is_null() {
-            let snap = Box::new(Snapshot { tag: snapshot_tag::<M>(), core: inst.core.clone() });
-            // SAFETY: as above; the new handle is owned by the master until
-            // fmi2FreeFMUstate.
-            unsafe { *state = Box::into_raw(snap).cast() };
-            return Fmi2Status::Ok;
-        }
-        // SAFETY: a non-null *state is a previously returned FMU state
-        // (FMI 2.0 §2.1.8), to be overwritten in place.
-        match unsafe { snapshot::<M>(existing) } {
-            Some(snap) => {
-                snap.core.copy_from(&inst.core);
-                Fmi2Status::Ok
+        let current = &inst.core;
+        // In place reuses the old state's buffers.
+        let put = |old: Option<&mut Core<M>>| match old {
+            Some(old) => {
+                old.copy_from(current);
+                None
             }
-            None => bad_state(inst, func),
+            None => Some(current.clone()),
+        };
+        match store_state(states, state, put) {
+            Ok(()) => Fmi2Status::Ok,
+            Err(()) => bad_state(inst, func),
         }
     })
 }
 
 pub fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     let func = Func::SetFmuState;
-    with_instance::<M>(c, func, |inst| {
+    with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, state);
-        // SAFETY: non-null; a handle from this library (FMI contract).
-        match unsafe { snapshot::<M>(state) } {
+        match live_state::<M>(states, state) {
             Some(snap) => {
                 inst.core.copy_from(&snap.core);
                 Fmi2Status::Ok
@@ -555,33 +624,33 @@ pub fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Sta
 
 pub fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     let func = Func::FreeFmuState;
-    with_instance::<M>(c, func, |inst| {
+    with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, state);
         // SAFETY: non-null, points to the master's fmi2FMUstate variable.
         let handle = unsafe { *state };
         if handle.is_null() {
             return Fmi2Status::Ok;
         }
-        // SAFETY: a handle from this library; checked by tag.
-        match unsafe { snapshot::<M>(handle) } {
-            Some(snap) => {
-                snap.tag = 0;
-                // SAFETY: created by Box::into_raw in get/deserialize and
-                // not freed (tag intact); the master's variable is cleared
-                // so it cannot be freed twice through it.
-                unsafe {
-                    drop(Box::from_raw(std::ptr::from_mut(snap)));
-                    *state = std::ptr::null_mut();
-                }
-                Fmi2Status::Ok
-            }
-            None => bad_state(inst, func),
+        let Some(k) = states.iter().position(|&s| s == handle.cast::<Snapshot<M>>()) else {
+            return bad_state(inst, func);
+        };
+        let snap = states.swap_remove(k);
+        // SAFETY: it was in the list, so it is live and came from
+        // Box::into_raw; removed from the list first, it is reclaimed exactly
+        // once. The master's variable is cleared so it cannot be passed
+        // again through it.
+        unsafe {
+            (*snap).tag = 0;
+            drop(Box::from_raw(snap));
+            *state = std::ptr::null_mut();
         }
+        Fmi2Status::Ok
     })
 }
 
 fn serialize_snapshot<M: Model>(
     inst: &mut Instance<M>,
+    states: &[*mut Snapshot<M>],
     func: Func,
     state: Fmi2FmuState,
 ) -> Result<Vec<u8>, Fmi2Status> {
@@ -589,8 +658,7 @@ fn serialize_snapshot<M: Model>(
         inst.log.error(format_args!("{}: argument FMUstate is NULL", func.name()));
         return Err(Fmi2Status::Error);
     }
-    // SAFETY: non-null; a handle from this library (FMI contract).
-    let Some(snap) = (unsafe { snapshot::<M>(state) }) else {
+    let Some(snap) = live_state::<M>(states, state) else {
         return Err(bad_state(inst, func));
     };
     codec::serialize(&snap.core).map_err(|e| {
@@ -601,9 +669,9 @@ fn serialize_snapshot<M: Model>(
 
 pub fn serialized_fmu_state_size<M: Model>(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
     let func = Func::SerializedFmuStateSize;
-    with_instance::<M>(c, func, |inst| {
+    with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, size);
-        match serialize_snapshot(inst, func, state) {
+        match serialize_snapshot(inst, states, func, state) {
             Ok(bytes) => {
                 // SAFETY: non-null, points to the master's size_t.
                 unsafe { *size = bytes.len() };
@@ -621,9 +689,9 @@ pub fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> Fmi2Status {
     let func = Func::SerializeFmuState;
-    with_instance::<M>(c, func, |inst| {
+    with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, bytes, size);
-        let data = match serialize_snapshot(inst, func, state) {
+        let data = match serialize_snapshot(inst, states, func, state) {
             Ok(data) => data,
             Err(s) => return s,
         };
@@ -648,23 +716,29 @@ pub fn deserialize_fmu_state<M: Model>(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     let func = Func::DeSerializeFmuState;
-    with_instance::<M>(c, func, |inst| {
+    with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, bytes, size);
         non_null!(inst, func, state);
         // SAFETY: non-null (or size = 0); `size` readable bytes.
         let data = unsafe { slice(bytes.cast::<u8>(), size) };
-        let core = match codec::deserialize::<M>(data) {
+        let core = match codec::deserialize::<M>(data, &inst.ctx) {
             Ok(core) => core,
             Err(e) => {
                 inst.log.error(format_args!("fmi2DeSerializeFMUstate: rejected: {e}"));
                 return Fmi2Status::Error;
             }
         };
-        let snap = Box::new(Snapshot { tag: snapshot_tag::<M>(), core });
-        // SAFETY: non-null, points to the master's fmi2FMUstate variable;
-        // the new handle is owned by the master until fmi2FreeFMUstate.
-        unsafe { *state = Box::into_raw(snap).cast() };
-        Fmi2Status::Ok
+        let put = |old: Option<&mut Core<M>>| match old {
+            Some(old) => {
+                *old = core;
+                None
+            }
+            None => Some(core),
+        };
+        match store_state(states, state, put) {
+            Ok(()) => Fmi2Status::Ok,
+            Err(()) => bad_state(inst, func),
+        }
     })
 }
 
@@ -679,11 +753,10 @@ pub fn do_step<M: Model>(c: Fmi2Component, current: f64, step: f64, _no_set_prio
     with_instance::<M>(c, Func::DoStep, |inst| inst.do_step(current, step))
 }
 
-// fmi2StatusKind
-const DO_STEP_STATUS: c_int = 0;
-const PENDING_STATUS: c_int = 1;
-const LAST_SUCCESSFUL_TIME: c_int = 2;
-const TERMINATED: c_int = 3;
+const DO_STEP_STATUS: c_int = FMI2_DO_STEP_STATUS;
+const PENDING_STATUS: c_int = FMI2_PENDING_STATUS;
+const LAST_SUCCESSFUL_TIME: c_int = FMI2_LAST_SUCCESSFUL_TIME;
+const TERMINATED: c_int = FMI2_TERMINATED;
 
 fn status_kind_ok(inst: &mut Instance<impl Model>, func: Func, kind: c_int) -> bool {
     if (DO_STEP_STATUS..=TERMINATED).contains(&kind) {
@@ -856,10 +929,10 @@ mod tests {
         const VARIABLES: &'static [Variable] = TABLE;
         const DEFAULT_EXPERIMENT: DefaultExperiment =
             DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
-        fn new() -> Self {
+        fn new(_: &crate::Context) -> Self {
             Panicky
         }
-        fn initialize(&mut self, _: &mut Vars, _: f64, _: &mut Log) -> ModelResult {
+        fn initialize(&mut self, _: &mut Vars, _: &crate::Context, _: f64, _: &mut Log) -> ModelResult {
             Ok(())
         }
         fn do_step(&mut self, vars: &mut Vars, _: f64, _: f64, _: &mut Log) -> ModelResult {
@@ -880,10 +953,10 @@ mod tests {
         const DESCRIPTION: &'static str = "";
         const VARIABLES: &'static [Variable] = TABLE;
         const DEFAULT_EXPERIMENT: DefaultExperiment = Panicky::DEFAULT_EXPERIMENT;
-        fn new() -> Self {
+        fn new(_: &crate::Context) -> Self {
             Other
         }
-        fn initialize(&mut self, _: &mut Vars, _: f64, _: &mut Log) -> ModelResult {
+        fn initialize(&mut self, _: &mut Vars, _: &crate::Context, _: f64, _: &mut Log) -> ModelResult {
             Ok(())
         }
         fn do_step(&mut self, _: &mut Vars, _: f64, _: f64, _: &mut Log) -> ModelResult {
@@ -959,6 +1032,145 @@ mod tests {
         let no_logger = Fmi2CallbackFunctions { logger: None, ..cb };
         let c = instantiate::<Panicky>(c"p".as_ptr(), 1, c"{panicky}".as_ptr(), std::ptr::null(), &no_logger, 0, 0);
         assert!(c.is_null());
+    }
+
+    /// Counts live model values (every Core holds one), to see that FMU
+    /// states are freed.
+    static LIVE: std::sync::atomic::AtomicIsize = std::sync::atomic::AtomicIsize::new(0);
+
+    #[derive(Debug)]
+    struct Counted;
+
+    // Every way a value comes into being counts: new, clone, deserialize.
+    impl serde::Serialize for Counted {
+        fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            s.serialize_unit()
+        }
+    }
+    impl<'de> serde::Deserialize<'de> for Counted {
+        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            <() as serde::Deserialize>::deserialize(d)?;
+            Ok(Counted::make())
+        }
+    }
+
+    impl Counted {
+        fn make() -> Self {
+            LIVE.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            Counted
+        }
+        fn live() -> isize {
+            LIVE.load(std::sync::atomic::Ordering::SeqCst)
+        }
+    }
+    impl Clone for Counted {
+        fn clone(&self) -> Self {
+            Counted::make()
+        }
+    }
+    impl Drop for Counted {
+        fn drop(&mut self) {
+            LIVE.fetch_sub(1, std::sync::atomic::Ordering::SeqCst);
+        }
+    }
+    impl Model for Counted {
+        const MODEL_IDENTIFIER: &'static str = "Counted";
+        const MODEL_NAME: &'static str = "Counted";
+        const GUID: &'static str = "{counted}";
+        const DESCRIPTION: &'static str = "";
+        const VARIABLES: &'static [Variable] = TABLE;
+        const DEFAULT_EXPERIMENT: DefaultExperiment = Panicky::DEFAULT_EXPERIMENT;
+        fn new(_: &crate::Context) -> Self {
+            Counted::make()
+        }
+        fn initialize(&mut self, _: &mut Vars, _: &crate::Context, _: f64, _: &mut Log) -> ModelResult {
+            Ok(())
+        }
+        fn do_step(&mut self, _: &mut Vars, _: f64, _: f64, _: &mut Log) -> ModelResult {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn fmu_states_are_owned_by_their_instance_and_freed_with_it() {
+        let cb = callbacks();
+        let base = Counted::live();
+        let c = instantiate::<Counted>(c"n".as_ptr(), 1, c"{counted}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!(Counted::live(), base + 1, "the instance's own model");
+        let mut a: Fmi2FmuState = std::ptr::null_mut();
+        let mut b: Fmi2FmuState = std::ptr::null_mut();
+        assert_eq!(get_fmu_state::<Counted>(c, &mut a), Fmi2Status::Ok);
+        assert_eq!(get_fmu_state::<Counted>(c, &mut b), Fmi2Status::Ok);
+        assert_eq!(Counted::live(), base + 3);
+        // getFMUstate into a live state overwrites it in place.
+        let a_before = a;
+        assert_eq!(get_fmu_state::<Counted>(c, &mut a), Fmi2Status::Ok);
+        assert_eq!(a, a_before);
+        assert_eq!(Counted::live(), base + 3);
+        // deSerialize into a live state overwrites it in place too: 100
+        // calls allocate no new state (before: 100 states lost).
+        let mut size = 0usize;
+        assert_eq!(serialized_fmu_state_size::<Counted>(c, b, &mut size), Fmi2Status::Ok);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(serialize_fmu_state::<Counted>(c, b, bytes.as_mut_ptr(), size), Fmi2Status::Ok);
+        let b_before = b;
+        for _ in 0..100 {
+            assert_eq!(deserialize_fmu_state::<Counted>(c, bytes.as_ptr(), size, &mut b), Fmi2Status::Ok);
+        }
+        assert_eq!(b, b_before);
+        // A pointer that is not a live state of this instance is refused
+        // without being read.
+        let mut garbage = [0u64; 8];
+        let mut fake: Fmi2FmuState = garbage.as_mut_ptr().cast();
+        assert_eq!(set_fmu_state::<Counted>(c, fake), Fmi2Status::Error);
+        assert_eq!(free_fmu_state::<Counted>(c, &mut fake), Fmi2Status::Error);
+        assert_eq!(get_fmu_state::<Counted>(c, &mut fake), Fmi2Status::Error);
+        assert_eq!(deserialize_fmu_state::<Counted>(c, bytes.as_ptr(), size, &mut fake), Fmi2Status::Error);
+        // Freeing one state, then the instance with the other still live,
+        // frees everything (before: the live state leaked).
+        assert_eq!(free_fmu_state::<Counted>(c, &mut a), Fmi2Status::Ok);
+        assert!(a.is_null());
+        let mut stale = a_before;
+        assert_eq!(free_fmu_state::<Counted>(c, &mut stale), Fmi2Status::Error, "a freed state is refused");
+        assert_eq!(Counted::live(), base + 2, "the instance and state b");
+        free_instance::<Counted>(c);
+        assert_eq!(Counted::live(), base, "state b must be freed with its instance");
+    }
+
+    #[test]
+    fn instantiate_messages_say_what_was_wrong() {
+        let cb = callbacks();
+        for fmu_type in [7, -1] {
+            let c = instantiate::<Panicky>(c"p".as_ptr(), fmu_type, c"{panicky}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+            assert!(c.is_null());
+            let log = MESSAGES.lock().unwrap();
+            let m = log.iter().rev().find(|(_, m)| m.contains(&format!("fmuType {fmu_type} "))).unwrap();
+            assert!(m.1.contains("not an fmi2Type") && !m.1.contains("Model Exchange,"), "{}", m.1);
+        }
+        let c = instantiate::<Panicky>(c"p".as_ptr(), 0, c"{panicky}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(c.is_null());
+        assert!(MESSAGES.lock().unwrap().iter().any(|(_, m)| m.contains("fmuType 0 is Model Exchange")));
+        let bad_guid = [b'{', 0xff, b'}', 0];
+        let c = instantiate::<Panicky>(c"p".as_ptr(), 1, bad_guid.as_ptr().cast(), std::ptr::null(), &cb, 0, 0);
+        assert!(c.is_null());
+        assert!(
+            MESSAGES.lock().unwrap().iter().any(|(_, m)| m.contains("GUID \"{\u{fffd}}\", which is not valid UTF-8")),
+            "{:?}",
+            MESSAGES.lock().unwrap().last()
+        );
+        let c = new_instance();
+        let bad = [b'l', 0xfe, 0];
+        let cats = [bad.as_ptr().cast::<c_char>()];
+        assert_eq!(set_debug_logging::<Panicky>(c, 1, 1, cats.as_ptr()), Fmi2Status::Error);
+        assert!(MESSAGES.lock().unwrap().iter().any(|(_, m)| m.contains("category name is \"l\u{fffd}\", which is not valid UTF-8")));
+        assert_eq!(setup_experiment::<Panicky>(c, 1, f64::NAN, 0.0, 0, 0.0), Fmi2Status::Error, "state is past setup");
+        free_instance::<Panicky>(c);
+        let c = instantiate::<Panicky>(c"p".as_ptr(), 1, c"{panicky}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert_eq!(setup_experiment::<Panicky>(c, 1, f64::NAN, 0.0, 0, 0.0), Fmi2Status::Error);
+        assert_eq!(setup_experiment::<Panicky>(c, 1, -1.0, 0.0, 0, 0.0), Fmi2Status::Error);
+        assert_eq!(setup_experiment::<Panicky>(c, 0, f64::NAN, 0.0, 0, 0.0), Fmi2Status::Ok, "undefined: ignored");
+        free_instance::<Panicky>(c);
     }
 
     #[test]

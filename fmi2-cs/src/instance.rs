@@ -2,10 +2,8 @@
 //! and `doStep`, in safe Rust. [`crate::ffi`] turns C arguments into the
 //! slices and values these methods take.
 
-use std::path::PathBuf;
-
-use crate::Model;
-use crate::ffi::Fmi2Status as Status;
+use crate::{Context, Model};
+use crate::types::Fmi2Status as Status;
 use crate::log::Log;
 use crate::vars::{Causality, OutOfRange, VarType, Variability, Vars};
 
@@ -42,107 +40,13 @@ const FATAL: u16 = CallState::Fatal as u16;
 const ANY_BUT_FATAL: u16 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 const AFTER_INIT: u16 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 
-/// Every function that takes an instance, with the states it may be called
-/// in (the per-function table of modelica/Reference-FMUs `fmi2Functions.c`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Func {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFmuState,
-    SetFmuState,
-    FreeFmuState,
-    SerializedFmuStateSize,
-    SerializeFmuState,
-    DeSerializeFmuState,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-}
+/// Functions that run without an instance (no state check).
+const NO_INSTANCE: u16 = 0;
+/// Functions never allowed (fmi2CancelStep: no step is ever pending).
+const NEVER: u16 = 0;
+const STATUS_QUERY: u16 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
 
-impl Func {
-    pub fn allowed_states(self) -> u16 {
-        use Func::*;
-        match self {
-            SetDebugLogging => ANY_BUT_FATAL,
-            FreeInstance => ANY_BUT_FATAL | FATAL,
-            SetupExperiment | EnterInitializationMode => INSTANTIATED,
-            ExitInitializationMode => INIT,
-            Terminate => STEP_COMPLETE | STEP_FAILED,
-            Reset => ANY_BUT_FATAL,
-            GetReal | GetInteger | GetBoolean | GetString => AFTER_INIT,
-            SetReal | SetInteger | SetBoolean | SetString => INSTANTIATED | INIT | STEP_COMPLETE,
-            GetFmuState | SerializedFmuStateSize | SerializeFmuState => ANY_BUT_FATAL,
-            SetFmuState | DeSerializeFmuState => ANY_BUT_FATAL,
-            FreeFmuState => ANY_BUT_FATAL,
-            GetDirectionalDerivative => AFTER_INIT,
-            SetRealInputDerivatives => INSTANTIATED | INIT | STEP_COMPLETE,
-            GetRealOutputDerivatives => STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR,
-            DoStep => STEP_COMPLETE,
-            // No step is ever in progress: doStep is synchronous.
-            CancelStep => 0,
-            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => {
-                STEP_COMPLETE | STEP_FAILED | TERMINATED
-            }
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        use Func::*;
-        match self {
-            SetDebugLogging => "fmi2SetDebugLogging",
-            FreeInstance => "fmi2FreeInstance",
-            SetupExperiment => "fmi2SetupExperiment",
-            EnterInitializationMode => "fmi2EnterInitializationMode",
-            ExitInitializationMode => "fmi2ExitInitializationMode",
-            Terminate => "fmi2Terminate",
-            Reset => "fmi2Reset",
-            GetReal => "fmi2GetReal",
-            GetInteger => "fmi2GetInteger",
-            GetBoolean => "fmi2GetBoolean",
-            GetString => "fmi2GetString",
-            SetReal => "fmi2SetReal",
-            SetInteger => "fmi2SetInteger",
-            SetBoolean => "fmi2SetBoolean",
-            SetString => "fmi2SetString",
-            GetFmuState => "fmi2GetFMUstate",
-            SetFmuState => "fmi2SetFMUstate",
-            FreeFmuState => "fmi2FreeFMUstate",
-            SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-            SerializeFmuState => "fmi2SerializeFMUstate",
-            DeSerializeFmuState => "fmi2DeSerializeFMUstate",
-            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            DoStep => "fmi2DoStep",
-            CancelStep => "fmi2CancelStep",
-            GetStatus => "fmi2GetStatus",
-            GetRealStatus => "fmi2GetRealStatus",
-            GetIntegerStatus => "fmi2GetIntegerStatus",
-            GetBooleanStatus => "fmi2GetBooleanStatus",
-            GetStringStatus => "fmi2GetStringStatus",
-        }
-    }
-}
+crate::__fmi2_function_table!(__fmi2_func_enum);
 
 /// Everything an FMU state snapshot holds: the whole simulation state,
 /// without the logger and the instance's identity.
@@ -157,11 +61,11 @@ pub struct Core<M: Model> {
 }
 
 impl<M: Model> Core<M> {
-    pub fn new() -> Self {
+    pub fn new(ctx: &Context) -> Self {
         Core {
             state: CallState::Instantiated,
             vars: Vars::new(M::VARIABLES),
-            model: M::new(),
+            model: M::new(ctx),
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
@@ -176,12 +80,6 @@ impl<M: Model> Core<M> {
         self.time = other.time;
         self.start_time = other.start_time;
         self.stop_time = other.stop_time;
-    }
-}
-
-impl<M: Model> Default for Core<M> {
-    fn default() -> Self {
-        Self::new()
     }
 }
 
@@ -203,12 +101,12 @@ pub enum Incoming {
 pub struct Instance<M: Model> {
     pub log: Log,
     pub core: Core<M>,
-    pub resource_dir: Option<PathBuf>,
+    pub ctx: Context,
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(log: Log, resource_dir: Option<PathBuf>) -> Self {
-        Instance { log, core: Core::new(), resource_dir }
+    pub fn new(log: Log, ctx: Context) -> Self {
+        Instance { log, core: Core::new(&ctx), ctx }
     }
 
     /// The call-sequence check every function runs first.
@@ -221,7 +119,18 @@ impl<M: Model> Instance<M> {
         Err(Status::Error)
     }
 
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
+    /// `tolerance` is `Some` when the master defined one. These FMUs step
+    /// with fixed internal steps and ignore it, but a NaN or negative value
+    /// is a master bug worth refusing rather than silently accepting.
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        if let Some(tol) = tolerance
+            && !(tol >= 0.0 && tol.is_finite())
+        {
+            self.log.error(format_args!(
+                "fmi2SetupExperiment: tolerance {tol} is not a finite non-negative number (toleranceDefined = fmi2True)"
+            ));
+            return Status::Error;
+        }
         if !start.is_finite() || stop.is_some_and(|s| !s.is_finite() || s < start) {
             self.log.error(format_args!(
                 "fmi2SetupExperiment: start time {start} and stop time {stop:?} are not a valid interval"
@@ -242,7 +151,7 @@ impl<M: Model> Instance<M> {
     pub fn exit_initialization_mode(&mut self) -> Status {
         let core = &mut self.core;
         core.time = core.start_time;
-        match core.model.initialize(&mut core.vars, core.start_time, &mut self.log) {
+        match core.model.initialize(&mut core.vars, &self.ctx, core.start_time, &mut self.log) {
             Ok(()) => {}
             Err(message) => {
                 self.log.error(format_args!("fmi2ExitInitializationMode: {message}"));
@@ -263,7 +172,7 @@ impl<M: Model> Instance<M> {
 
     /// Back to the just-instantiated state; the logger settings stay.
     pub fn reset(&mut self) -> Status {
-        self.core = Core::new();
+        self.core = Core::new(&self.ctx);
         Status::Ok
     }
 
@@ -355,7 +264,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// Sets values atomically: every value is checked before any is stored,
-    /// so a refused call changes nothing.
+    /// and if a model's [`Model::on_set`] hook refuses one (an unknown
+    /// preset, say) everything the call stored or the hook changed is put
+    /// back, so a refused call changes nothing.
     pub fn set(&mut self, func: Func, vrs: &[u32], values: impl Fn(usize) -> Incoming) -> Status {
         for (i, &vr) in vrs.iter().enumerate() {
             if let Err(s) = self.check_set(func, vr, values(i)) {
@@ -363,6 +274,9 @@ impl<M: Model> Instance<M> {
             }
         }
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
+        // on_set runs only before initialization ends, where copying the
+        // store to undo is affordable (the step path never gets here).
+        let undo = before_run.then(|| (self.core.vars.clone(), self.core.model.clone()));
         for (i, &vr) in vrs.iter().enumerate() {
             // Checked above: cannot fail now.
             let Ok(x) = self.check_set(func, vr, values(i)) else { return Status::Error };
@@ -372,7 +286,11 @@ impl<M: Model> Instance<M> {
                 let core = &mut self.core;
                 if let Err(message) = core.model.on_set(&mut core.vars, row) {
                     let name = core.vars.name_of(vr);
-                    self.log.error(format_args!("{}: {name}: {message}", func.name()));
+                    self.log.error(format_args!("{}: {name}: {message}; nothing of this call was stored", func.name()));
+                    if let Some((vars, model)) = undo {
+                        self.core.vars = vars;
+                        self.core.model = model;
+                    }
                     return Status::Error;
                 }
             }
@@ -392,6 +310,14 @@ impl<M: Model> Instance<M> {
             return Status::Error;
         }
         let end = expected + step;
+        if end <= expected {
+            // t + h == t in floating point: the step would not advance time,
+            // and the next call's communication point would be wrong.
+            self.log.error(format_args!(
+                "fmi2DoStep: communicationStepSize {step} is too small to advance time from {expected} (t + h == t)"
+            ));
+            return Status::Error;
+        }
         if let Some(stop) = self.core.stop_time
             && end > stop + time_tolerance(stop)
         {

@@ -20,6 +20,7 @@
 
 pub mod codec;
 pub mod ffi;
+pub mod types;
 pub mod instance;
 pub mod log;
 pub mod testing;
@@ -27,7 +28,9 @@ pub mod units;
 pub mod vars;
 pub mod xml;
 
+pub use instance::FMI2_CS_FUNCTIONS;
 pub use log::Log;
+pub use types::Fmi2Status;
 pub use vars::{Causality, OutOfRange, VarType, Variability, Variable, Vars};
 
 /// What a model tells the master about a failed step or initialization.
@@ -46,6 +49,20 @@ pub fn step_pieces(step: f64, max_piece: f64, limit: f64, limit_name: &str) -> R
         ));
     }
     Ok(pieces as usize)
+}
+
+/// Where an instance runs: what `fmi2Instantiate` learned, handed to the
+/// model when it is created ([`Model::new`], also on `fmi2Reset`) and when
+/// it initializes. The fuzzy controllers load their `.fis` rule bases from
+/// `resource_dir`.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Context {
+    /// The instance name the master chose (for messages).
+    pub instance_name: String,
+    /// The unzipped FMU's `resources/` folder, from `fmuResourceLocation`;
+    /// `None` when the master gave none, or a location that is not a
+    /// `file:` URI on this machine (logged as a warning at instantiation).
+    pub resource_dir: Option<std::path::PathBuf>,
 }
 
 /// The default experiment written into the model description.
@@ -74,7 +91,7 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     const DEFAULT_EXPERIMENT: DefaultExperiment;
 
     /// The model as just instantiated (before any parameter is set).
-    fn new() -> Self;
+    fn new(ctx: &Context) -> Self;
 
     /// Called after the master set element `element` of row `row`, before
     /// initialization ends; lets a preset parameter fill in the defaults of
@@ -86,7 +103,7 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// Called by `fmi2ExitInitializationMode`: validate parameters, set up
     /// the internal state at `start_time`, and write every output (masters
     /// read outputs before the first step).
-    fn initialize(&mut self, vars: &mut Vars, start_time: f64, log: &mut Log) -> ModelResult;
+    fn initialize(&mut self, vars: &mut Vars, ctx: &Context, start_time: f64, log: &mut Log) -> ModelResult;
 
     /// Advances from `time` by `step` (> 0) and writes the outputs at
     /// `time + step`. Must not allocate.
@@ -133,296 +150,184 @@ macro_rules! variables {
 /// in [`ffi`], which does the pointer checks, catches panics and runs the
 /// call-sequence table. The only `unsafe` token the expansion carries is
 /// `#[unsafe(no_mangle)]`: the names are the FMI standard's and are unique
-/// in the library because the macro is called once per `cdylib`.
+/// in the library because the macro is called once per `cdylib`. The
+/// symbols, their signatures and the states each may be called in are
+/// written once, in the function table (`__fmi2_function_table!`), which
+/// also generates [`instance::Func`] and [`FMI2_CS_FUNCTIONS`].
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
-        #[allow(non_snake_case, clippy::missing_safety_doc)]
+        $crate::__fmi2_function_table!(__fmi2_exports; $model);
+    };
+}
+
+/// THE table of FMI 2.0 functions (common + Co-Simulation, FMI 2.0.4
+/// §2.1 and §4.2): variant of [`instance::Func`], C symbol, the call states
+/// it is allowed in (as in modelica/Reference-FMUs `fmi2Functions.c`; the
+/// masks are defined in [`instance`]), C signature, and the generic entry
+/// point of [`ffi`] it forwards to. It hands the whole list to `$callback`,
+/// after `[$($pre)*]`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_function_table {
+    ($callback:ident $(; $($pre:tt)*)?) => {
+        $crate::$callback! { [$($($pre)*)?]
+            GetTypesPlatform fmi2GetTypesPlatform [NO_INSTANCE] () -> *const c_char
+                => get_types_platform();
+            GetVersion fmi2GetVersion [NO_INSTANCE] () -> *const c_char
+                => get_version();
+            SetDebugLogging fmi2SetDebugLogging [ANY_BUT_FATAL]
+                (c: Fmi2Component, logging_on: c_int, n: usize, categories: *const *const c_char) -> Fmi2Status
+                => set_debug_logging::<M>(c, logging_on, n, categories);
+            Instantiate fmi2Instantiate [NO_INSTANCE]
+                (instance_name: *const c_char, fmu_type: c_int, guid: *const c_char, resource_location: *const c_char,
+                 functions: *const Fmi2CallbackFunctions, visible: c_int, logging_on: c_int) -> Fmi2Component
+                => instantiate::<M>(instance_name, fmu_type, guid, resource_location, functions, visible, logging_on);
+            FreeInstance fmi2FreeInstance [ANY_BUT_FATAL | FATAL] (c: Fmi2Component) -> ()
+                => free_instance::<M>(c);
+            SetupExperiment fmi2SetupExperiment [INSTANTIATED]
+                (c: Fmi2Component, tolerance_defined: c_int, tolerance: f64, start_time: f64, stop_time_defined: c_int,
+                 stop_time: f64) -> Fmi2Status
+                => setup_experiment::<M>(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time);
+            EnterInitializationMode fmi2EnterInitializationMode [INSTANTIATED] (c: Fmi2Component) -> Fmi2Status
+                => enter_initialization_mode::<M>(c);
+            ExitInitializationMode fmi2ExitInitializationMode [INIT] (c: Fmi2Component) -> Fmi2Status
+                => exit_initialization_mode::<M>(c);
+            Terminate fmi2Terminate [STEP_COMPLETE | STEP_FAILED] (c: Fmi2Component) -> Fmi2Status
+                => terminate::<M>(c);
+            Reset fmi2Reset [ANY_BUT_FATAL] (c: Fmi2Component) -> Fmi2Status
+                => reset::<M>(c);
+            GetReal fmi2GetReal [AFTER_INIT] (c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status
+                => get_real::<M>(c, vr, n, value);
+            GetInteger fmi2GetInteger [AFTER_INIT]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status
+                => get_integer::<M>(c, vr, n, value);
+            GetBoolean fmi2GetBoolean [AFTER_INIT]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status
+                => get_boolean::<M>(c, vr, n, value);
+            // Strings may be read before initialization too: a String
+            // parameter's value is known from instantiation on.
+            GetString fmi2GetString [INSTANTIATED | AFTER_INIT]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status
+                => get_string::<M>(c, vr, n, value);
+            SetReal fmi2SetReal [INSTANTIATED | INIT | STEP_COMPLETE]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status
+                => set_real::<M>(c, vr, n, value);
+            SetInteger fmi2SetInteger [INSTANTIATED | INIT | STEP_COMPLETE]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status
+                => set_integer::<M>(c, vr, n, value);
+            SetBoolean fmi2SetBoolean [INSTANTIATED | INIT | STEP_COMPLETE]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status
+                => set_boolean::<M>(c, vr, n, value);
+            SetString fmi2SetString [INSTANTIATED | INIT | STEP_COMPLETE]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const *const c_char) -> Fmi2Status
+                => set_string::<M>(c, vr, n, value);
+            GetFmuState fmi2GetFMUstate [ANY_BUT_FATAL] (c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status
+                => get_fmu_state::<M>(c, state);
+            SetFmuState fmi2SetFMUstate [ANY_BUT_FATAL] (c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status
+                => set_fmu_state::<M>(c, state);
+            FreeFmuState fmi2FreeFMUstate [ANY_BUT_FATAL] (c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status
+                => free_fmu_state::<M>(c, state);
+            SerializedFmuStateSize fmi2SerializedFMUstateSize [ANY_BUT_FATAL]
+                (c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status
+                => serialized_fmu_state_size::<M>(c, state, size);
+            SerializeFmuState fmi2SerializeFMUstate [ANY_BUT_FATAL]
+                (c: Fmi2Component, state: Fmi2FmuState, bytes: *mut c_char, size: usize) -> Fmi2Status
+                => serialize_fmu_state::<M>(c, state, bytes, size);
+            DeSerializeFmuState fmi2DeSerializeFMUstate [ANY_BUT_FATAL]
+                (c: Fmi2Component, bytes: *const c_char, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status
+                => deserialize_fmu_state::<M>(c, bytes, size, state);
+            GetDirectionalDerivative fmi2GetDirectionalDerivative [AFTER_INIT]
+                (c: Fmi2Component, unknown: *const c_uint, n_unknown: usize, known: *const c_uint, n_known: usize,
+                 dv_known: *const f64, dv_unknown: *mut f64) -> Fmi2Status
+                => unsupported::<M>(c, Func::GetDirectionalDerivative);
+            SetRealInputDerivatives fmi2SetRealInputDerivatives [INSTANTIATED | INIT | STEP_COMPLETE]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, order: *const c_int, value: *const f64) -> Fmi2Status
+                => unsupported::<M>(c, Func::SetRealInputDerivatives);
+            GetRealOutputDerivatives fmi2GetRealOutputDerivatives [STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR]
+                (c: Fmi2Component, vr: *const c_uint, n: usize, order: *const c_int, value: *mut f64) -> Fmi2Status
+                => unsupported::<M>(c, Func::GetRealOutputDerivatives);
+            DoStep fmi2DoStep [STEP_COMPLETE]
+                (c: Fmi2Component, current: f64, step: f64, no_set_prior: c_int) -> Fmi2Status
+                => do_step::<M>(c, current, step, no_set_prior);
+            // No step is ever in progress: doStep is synchronous.
+            CancelStep fmi2CancelStep [NEVER] (c: Fmi2Component) -> Fmi2Status
+                => unsupported::<M>(c, Func::CancelStep);
+            GetStatus fmi2GetStatus [STATUS_QUERY] (c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status
+                => get_status::<M>(c, kind, value);
+            GetRealStatus fmi2GetRealStatus [STATUS_QUERY] (c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status
+                => get_real_status::<M>(c, kind, value);
+            GetIntegerStatus fmi2GetIntegerStatus [STATUS_QUERY]
+                (c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status
+                => get_integer_status::<M>(c, kind, value);
+            GetBooleanStatus fmi2GetBooleanStatus [STATUS_QUERY]
+                (c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status
+                => get_boolean_status::<M>(c, kind, value);
+            GetStringStatus fmi2GetStringStatus [STATUS_QUERY]
+                (c: Fmi2Component, kind: c_int, value: *mut *const c_char) -> Fmi2Status
+                => get_string_status::<M>(c, kind, value);
+        }
+    };
+}
+
+/// Callback of the function table: the exported symbols.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_exports {
+    ([$model:ty]
+     $($variant:ident $cname:ident [$($states:tt)*] ($($arg:ident : $argty:ty),*) -> $ret:ty => $body:expr;)*) => {
+        #[allow(non_snake_case, unused_imports, unused_variables, clippy::missing_safety_doc, clippy::unused_unit)]
         pub mod fmi2_exports {
             use super::*;
             use ::core::ffi::{c_char, c_int, c_uint};
             use $crate::ffi::*;
             type M = $model;
-
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
-                get_types_platform()
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetVersion() -> *const c_char {
-                get_version()
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetDebugLogging(
-                c: Fmi2Component,
-                logging_on: c_int,
-                n: usize,
-                categories: *const *const c_char,
-            ) -> Fmi2Status {
-                set_debug_logging::<M>(c, logging_on, n, categories)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2Instantiate(
-                instance_name: *const c_char,
-                fmu_type: c_int,
-                guid: *const c_char,
-                resource_location: *const c_char,
-                functions: *const Fmi2CallbackFunctions,
-                visible: c_int,
-                logging_on: c_int,
-            ) -> Fmi2Component {
-                instantiate::<M>(instance_name, fmu_type, guid, resource_location, functions, visible, logging_on)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-                free_instance::<M>(c)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetupExperiment(
-                c: Fmi2Component,
-                tolerance_defined: c_int,
-                tolerance: f64,
-                start_time: f64,
-                stop_time_defined: c_int,
-                stop_time: f64,
-            ) -> Fmi2Status {
-                setup_experiment::<M>(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                enter_initialization_mode::<M>(c)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                exit_initialization_mode::<M>(c)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-                terminate::<M>(c)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-                reset::<M>(c)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetReal(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *mut f64,
-            ) -> Fmi2Status {
-                get_real::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetInteger(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *mut c_int,
-            ) -> Fmi2Status {
-                get_integer::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetBoolean(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *mut c_int,
-            ) -> Fmi2Status {
-                get_boolean::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetString(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *mut *const c_char,
-            ) -> Fmi2Status {
-                get_string::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetReal(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *const f64,
-            ) -> Fmi2Status {
-                set_real::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetInteger(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *const c_int,
-            ) -> Fmi2Status {
-                set_integer::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetBoolean(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *const c_int,
-            ) -> Fmi2Status {
-                set_boolean::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetString(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                value: *const *const c_char,
-            ) -> Fmi2Status {
-                set_string::<M>(c, vr, n, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-                get_fmu_state::<M>(c, state)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-                set_fmu_state::<M>(c, state)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-                free_fmu_state::<M>(c, state)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SerializedFMUstateSize(
-                c: Fmi2Component,
-                state: Fmi2FmuState,
-                size: *mut usize,
-            ) -> Fmi2Status {
-                serialized_fmu_state_size::<M>(c, state, size)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SerializeFMUstate(
-                c: Fmi2Component,
-                state: Fmi2FmuState,
-                bytes: *mut c_char,
-                size: usize,
-            ) -> Fmi2Status {
-                serialize_fmu_state::<M>(c, state, bytes, size)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2DeSerializeFMUstate(
-                c: Fmi2Component,
-                bytes: *const c_char,
-                size: usize,
-                state: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
-                deserialize_fmu_state::<M>(c, bytes, size, state)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetDirectionalDerivative(
-                c: Fmi2Component,
-                unknown: *const c_uint,
-                n_unknown: usize,
-                known: *const c_uint,
-                n_known: usize,
-                dv_known: *const f64,
-                dv_unknown: *mut f64,
-            ) -> Fmi2Status {
-                let _ = (unknown, n_unknown, known, n_known, dv_known, dv_unknown);
-                unsupported::<M>(c, Func::GetDirectionalDerivative)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2SetRealInputDerivatives(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                order: *const c_int,
-                value: *const f64,
-            ) -> Fmi2Status {
-                let _ = (vr, n, order, value);
-                unsupported::<M>(c, Func::SetRealInputDerivatives)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetRealOutputDerivatives(
-                c: Fmi2Component,
-                vr: *const c_uint,
-                n: usize,
-                order: *const c_int,
-                value: *mut f64,
-            ) -> Fmi2Status {
-                let _ = (vr, n, order, value);
-                unsupported::<M>(c, Func::GetRealOutputDerivatives)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2DoStep(c: Fmi2Component, current: f64, step: f64, no_set_prior: c_int) -> Fmi2Status {
-                do_step::<M>(c, current, step, no_set_prior)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                unsupported::<M>(c, Func::CancelStep)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
-                get_status::<M>(c, kind, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut f64) -> Fmi2Status {
-                get_real_status::<M>(c, kind, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
-                get_integer_status::<M>(c, kind, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
-                get_boolean_status::<M>(c, kind, value)
-            }
-            #[unsafe(no_mangle)]
-            pub extern "C" fn fmi2GetStringStatus(
-                c: Fmi2Component,
-                kind: c_int,
-                value: *mut *const c_char,
-            ) -> Fmi2Status {
-                get_string_status::<M>(c, kind, value)
-            }
+            $(
+                #[unsafe(no_mangle)]
+                pub extern "C" fn $cname($($arg: $argty),*) -> $ret {
+                    $body
+                }
+            )*
         }
     };
 }
 
-/// Every function a Co-Simulation FMU must export; packaging checks the
-/// built library's dynamic symbols against this list.
-pub const FMI2_CS_FUNCTIONS: &[&str] = &[
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+/// Callback of the function table: [`instance::Func`], its names and
+/// allowed states, and [`FMI2_CS_FUNCTIONS`].
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_func_enum {
+    ([] $($variant:ident $cname:ident [$($states:tt)*] ($($args:tt)*) -> $ret:ty => $body:expr;)*) => {
+        /// Every FMI 2.0 Co-Simulation function, from the function table.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Func {
+            $($variant),*
+        }
+
+        impl Func {
+            pub const ALL: &'static [Func] = &[$(Func::$variant),*];
+
+            /// The call states (bit mask of [`CallState`]) the function may
+            /// be called in.
+            pub fn allowed_states(self) -> u16 {
+                match self {
+                    $(Func::$variant => $($states)*),*
+                }
+            }
+
+            /// The C symbol.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Func::$variant => stringify!($cname)),*
+                }
+            }
+        }
+
+        /// Every function a Co-Simulation FMU must export; packaging checks
+        /// the built library's dynamic symbols against this list.
+        pub const FMI2_CS_FUNCTIONS: &[&str] = &[$(stringify!($cname)),*];
+    };
+}
 
 /// Turns an FMI resource location (`file:///C:/x`, `file:///home/a%20b/`,
 /// `file:/home/x`, `file://localhost/home/x`) into a path, percent-decoded.

@@ -8,7 +8,14 @@
 use std::ffi::{CStr, CString};
 use std::fmt::{self, Write as _};
 
-use crate::ffi::{Fmi2Status, LoggerSink};
+use crate::types::Fmi2Status;
+
+/// Where log messages go: the master's `fmi2CallbackLogger` (implemented
+/// at the C boundary, [`crate::ffi`]), or nowhere. The message is already
+/// formatted; the sink passes it to the C logger as the argument of `"%s"`.
+pub trait Sink {
+    fn emit(&self, instance_name: &CStr, status: Fmi2Status, category: &CStr, message: &CStr);
+}
 
 /// Log categories declared in `<LogCategories>` and honoured by
 /// `fmi2SetDebugLogging`.
@@ -35,7 +42,7 @@ pub const CATEGORIES: [(Category, &CStr, &str); 5] = [
 pub const ALL_CATEGORIES: &str = "logAll";
 
 pub struct Log {
-    sink: Option<LoggerSink>,
+    sink: Option<Box<dyn Sink>>,
     instance_name: CString,
     enabled: [bool; 5],
     buf: String,
@@ -49,7 +56,7 @@ impl Log {
     /// `loggingOn = false` still learns why a call failed); events and
     /// warnings follow `logging_on`; call tracing is off until
     /// `fmi2SetDebugLogging` asks for it.
-    pub fn new(sink: Option<LoggerSink>, instance_name: CString, logging_on: bool) -> Self {
+    pub fn new(sink: Option<Box<dyn Sink>>, instance_name: CString, logging_on: bool) -> Self {
         Log {
             sink,
             instance_name,

@@ -2,8 +2,8 @@
 //! by variable name, without the C ABI: for model tests and Rust-side
 //! closed loops. Every call panics with the logged reason on failure.
 
-use crate::Model;
-use crate::ffi::Fmi2Status;
+use crate::{Context, Model};
+use crate::types::Fmi2Status;
 use crate::instance::{Func, Incoming, Instance};
 use crate::log::Log;
 use crate::vars::VarType;
@@ -35,7 +35,12 @@ pub fn parameter_bounds(table: &[crate::Variable]) -> Vec<(String, f64)> {
 
 impl<M: Model> Harness<M> {
     pub fn new() -> Self {
-        Harness { instance: Instance::new(Log::capture(), None) }
+        Self::with_context(Context { instance_name: "test".into(), resource_dir: None })
+    }
+
+    /// A harness whose instance sees `ctx` (e.g. a resource folder).
+    pub fn with_context(ctx: Context) -> Self {
+        Harness { instance: Instance::new(Log::capture(), ctx) }
     }
 
     /// Value reference of a scalar variable name such as `motor_cmd[2]`.
@@ -98,7 +103,7 @@ impl<M: Model> Harness<M> {
     /// setupExperiment(start) → enter → exit initialization.
     pub fn init(&mut self, start_time: f64) -> &mut Self {
         let i = &mut self.instance;
-        assert_eq!(i.setup_experiment(start_time, None), Fmi2Status::Ok);
+        assert_eq!(i.setup_experiment(None, start_time, None), Fmi2Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
         let status = i.exit_initialization_mode();
         assert_eq!(status, Fmi2Status::Ok, "initialization: {}", self.last_log());

@@ -2,7 +2,7 @@
 //! parameters, and the sampling logic.
 
 use airframe::{Layout, PAPER_002, Params};
-use fmi2_cs::{DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
+use fmi2_cs::{Context, DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
 use serde::{Deserialize, Serialize};
 
 use crate::interface;
@@ -133,11 +133,11 @@ impl Model for QuadPid {
     const DEFAULT_EXPERIMENT: DefaultExperiment =
         DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
 
-    fn new() -> Self {
+    fn new(_ctx: &Context) -> Self {
         QuadPid { pid: None, sample_period: 0.005, start_time: 0.0, next_sample: 0 }
     }
 
-    fn initialize(&mut self, vars: &mut Vars, start_time: f64, log: &mut Log) -> ModelResult {
+    fn initialize(&mut self, vars: &mut Vars, _ctx: &Context, start_time: f64, log: &mut Log) -> ModelResult {
         let airframe = airframe_from(vars);
         self.pid = Some(CascadedPid::new(gains_from(vars), airframe)?);
         self.sample_period = vars.scalar(C::SamplePeriod);

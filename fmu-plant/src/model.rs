@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use fmi2_cs::{DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
+use fmi2_cs::{Context, DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
 
 use crate::physics::{self, Input, Layout, Params, State, Vec3};
 use crate::sensors::{self, GyroFault, Rng};
@@ -278,7 +278,7 @@ impl Model for QuadrotorPlant {
     const DEFAULT_EXPERIMENT: DefaultExperiment =
         DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
 
-    fn new() -> Self {
+    fn new(_ctx: &Context) -> Self {
         QuadrotorPlant {
             params: Params::paper_002(),
             state: State { attitude: [1.0, 0.0, 0.0, 0.0], ..State::default() },
@@ -312,8 +312,8 @@ impl Model for QuadrotorPlant {
         Ok(())
     }
 
-    fn initialize(&mut self, vars: &mut Vars, start_time: f64, log: &mut Log) -> ModelResult {
-        *self = Self::new();
+    fn initialize(&mut self, vars: &mut Vars, ctx: &Context, start_time: f64, log: &mut Log) -> ModelResult {
+        *self = Self::new(ctx);
         self.params = params_from(vars);
         let p = &self.params;
         let hover = p.hover_thrust_per_rotor();

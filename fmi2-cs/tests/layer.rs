@@ -1,0 +1,349 @@
+//! The shared FMI layer tested on its own, with a toy model (the way
+//! modelica/Reference-FMUs test their shared layer with `Dahlquist`):
+//! call sequence, value-reference checks, atomic sets, step checks, the
+//! state codec, reset, zero allocations. The C entry points themselves are
+//! tested in `src/ffi.rs`; every model crate only tests its own behaviour.
+
+use fmi2_cs::ffi::CountingAllocator;
+use fmi2_cs::instance::{CallState, Func, Incoming};
+use fmi2_cs::testing::Harness;
+use fmi2_cs::{Context, DefaultExperiment, Fmi2Status, Log, Model, ModelResult, VarType, Variable as V, Vars, codec};
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+fmi2_cs::variables! {
+    pub enum DVar;
+    U => V::input("u", 1, &[0.0], "Forcing input"),
+    X => V::output("x", 1, "State"),
+    Positive => V::boolean_output("positive", "x > 0"),
+    K => V::parameter("k", 1, &[1.0], "Decay rate").unit("1/s").range(0.0, 100.0).tunable(),
+    X0 => V::parameter("x0", 1, &[1.0], "Initial state"),
+    Preset => V::integer_parameter("preset", 1, "1 = k 1, 2 = k 2; 3 is in range but refused by on_set").range(1.0, 3.0),
+    Limit => V::parameter("limit", 1, &[1e6], "|x| above this fails the step").min(0.0),
+}
+
+/// `ẋ = −k x + u`, stepped exactly: `x(t+h) = x e^(−kh) + u (1 − e^(−kh))/k`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Dahlquist {
+    x: f64,
+    resource_dir: Option<std::path::PathBuf>,
+}
+
+impl Model for Dahlquist {
+    const MODEL_IDENTIFIER: &'static str = "Dahlquist";
+    const MODEL_NAME: &'static str = "Dahlquist";
+    const GUID: &'static str = "{dahlquist-test}";
+    const DESCRIPTION: &'static str = "x' = -k x + u";
+    const VARIABLES: &'static [V] = DVar::TABLE;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+    fn new(ctx: &Context) -> Self {
+        Dahlquist { x: 0.0, resource_dir: ctx.resource_dir.clone() }
+    }
+
+    fn on_set(&mut self, vars: &mut Vars, row: usize) -> ModelResult {
+        if row == DVar::Preset as usize {
+            match vars.integer(DVar::Preset) {
+                1 => vars.set_default(DVar::K, &[1.0]),
+                2 => vars.set_default(DVar::K, &[2.0]),
+                other => return Err(format!("unknown preset {other}")),
+            }
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self, vars: &mut Vars, _ctx: &Context, _start: f64, _log: &mut Log) -> ModelResult {
+        self.x = vars.scalar(DVar::X0);
+        self.write(vars);
+        Ok(())
+    }
+
+    fn do_step(&mut self, vars: &mut Vars, _time: f64, h: f64, _log: &mut Log) -> ModelResult {
+        let (k, u) = (vars.scalar(DVar::K), vars.scalar(DVar::U));
+        let decay = (-k * h).exp();
+        self.x = self.x * decay + if k > 0.0 { u * (1.0 - decay) / k } else { u * h };
+        if self.x.abs() > vars.scalar(DVar::Limit) {
+            return Err(format!("|x| = {} exceeds limit", self.x.abs()));
+        }
+        self.write(vars);
+        Ok(())
+    }
+}
+
+impl Dahlquist {
+    fn write(&self, vars: &mut Vars) {
+        vars.set_scalar(DVar::X, self.x);
+        vars.set_scalar(DVar::Positive, f64::from(u8::from(self.x > 0.0)));
+    }
+}
+
+fn last(h: &Harness<Dahlquist>) -> String {
+    h.log().last().cloned().unwrap_or_default()
+}
+
+#[test]
+fn the_toy_model_steps_to_the_exact_solution() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.set("k", 2.0).set("u", 1.0).init(0.0).run_until(1.0, 0.01);
+    // x(t) = u/k + (x0 − u/k) e^(−kt)
+    let exact = 0.5 + 0.5 * (-2.0f64).exp();
+    assert!((h.get("x") - exact).abs() < 1e-14, "{} vs {exact}", h.get("x"));
+    assert_eq!(h.get("positive"), 1.0);
+}
+
+#[test]
+fn call_sequence_is_checked_against_the_function_table() {
+    let mut h = Harness::<Dahlquist>::new();
+    assert_eq!(h.instance.check_state(Func::DoStep), Err(Fmi2Status::Error));
+    assert!(last(&h).contains("fmi2DoStep: not allowed in state Instantiated"), "{}", last(&h));
+    assert_eq!(h.instance.check_state(Func::ExitInitializationMode), Err(Fmi2Status::Error));
+    assert_eq!(h.instance.check_state(Func::GetReal), Err(Fmi2Status::Error), "outputs are unknown before init");
+    h.init(0.0);
+    assert_eq!(h.instance.core.state, CallState::StepComplete);
+    assert_eq!(h.instance.check_state(Func::EnterInitializationMode), Err(Fmi2Status::Error));
+    // A fixed parameter cannot change once running; a tunable one and an
+    // input can; an output never.
+    assert_eq!(h.try_set("x0", 2.0), Fmi2Status::Error);
+    assert!(last(&h).contains("x0") && last(&h).contains("fixed parameter"), "{}", last(&h));
+    assert_eq!(h.try_set("k", 3.0), Fmi2Status::Ok);
+    assert_eq!(h.try_set("u", 2.0), Fmi2Status::Ok);
+    assert_eq!(h.try_set("x", 2.0), Fmi2Status::Error, "outputs are not settable");
+    assert_eq!(h.instance.terminate(), Fmi2Status::Ok);
+    assert_eq!(h.instance.check_state(Func::DoStep), Err(Fmi2Status::Error));
+    assert_eq!(h.instance.check_state(Func::CancelStep), Err(Fmi2Status::Error));
+    assert_eq!(h.instance.check_state(Func::GetReal), Ok(()), "outputs stay readable after terminate");
+}
+
+#[test]
+fn one_table_names_every_function_once() {
+    let names = fmi2_cs::FMI2_CS_FUNCTIONS;
+    assert_eq!(names.len(), 34, "FMI 2.0 common + Co-Simulation API");
+    let mut sorted = names.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    assert_eq!(sorted.len(), names.len(), "a name appears twice");
+    assert_eq!(Func::ALL.len(), names.len());
+    for (f, name) in Func::ALL.iter().zip(names) {
+        assert_eq!(f.name(), *name);
+        assert!(name.starts_with("fmi2"));
+    }
+    assert!(names.contains(&"fmi2GetTypesPlatform") && names.contains(&"fmi2DeSerializeFMUstate"));
+}
+
+#[test]
+fn do_step_checks_the_communication_point_and_step_size() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.init(0.0).step(0.01);
+    let i = &mut h.instance;
+    assert_eq!(i.do_step(0.5, 0.01), Fmi2Status::Error);
+    assert!(i.log.captured().last().unwrap().contains("is not the expected 0.01"));
+    assert_eq!(i.do_step(0.01, 0.0), Fmi2Status::Error);
+    assert_eq!(i.do_step(0.01, -0.01), Fmi2Status::Error);
+    assert_eq!(i.do_step(0.01, f64::NAN), Fmi2Status::Error);
+    assert_eq!(i.do_step(0.01, f64::INFINITY), Fmi2Status::Error);
+    // Refused steps change nothing; variable step sizes are fine.
+    h.step(0.003).step(0.017).step(0.01);
+    assert!((h.time() - 0.04).abs() < 1e-15);
+}
+
+#[test]
+fn a_step_too_small_to_advance_time_is_refused() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.init(1.0);
+    let x = h.get("x");
+    let i = &mut h.instance;
+    // 5e-324 is the smallest positive double: 1 + 5e-324 == 1.
+    assert_eq!(i.do_step(1.0, 5e-324), Fmi2Status::Error);
+    assert!(i.log.captured().last().unwrap().contains("too small to advance time"));
+    assert_eq!(i.do_step(1.0, 1e-17), Fmi2Status::Error, "1 + 1e-17 == 1 as well");
+    assert_eq!(h.get("x"), x);
+    assert_eq!(h.instance.core.state, CallState::StepComplete, "a refused step is not a failed step");
+    h.step(1e-15);
+    assert!(h.time() > 1.0);
+}
+
+#[test]
+fn a_nan_or_negative_tolerance_is_refused_an_undefined_one_ignored() {
+    let mut h = Harness::<Dahlquist>::new();
+    let i = &mut h.instance;
+    assert_eq!(i.setup_experiment(Some(f64::NAN), 0.0, None), Fmi2Status::Error);
+    assert!(i.log.captured().last().unwrap().contains("tolerance NaN"));
+    assert_eq!(i.setup_experiment(Some(-1e-6), 0.0, None), Fmi2Status::Error);
+    assert_eq!(i.setup_experiment(Some(1e-6), 0.0, Some(1.0)), Fmi2Status::Ok);
+    assert_eq!(i.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+}
+
+#[test]
+fn steps_past_the_stop_time_are_refused() {
+    let mut h = Harness::<Dahlquist>::new();
+    let i = &mut h.instance;
+    assert_eq!(i.setup_experiment(None, 0.0, Some(0.05)), Fmi2Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(i.do_step(0.0, 0.05), Fmi2Status::Ok);
+    assert_eq!(i.do_step(0.05, 0.01), Fmi2Status::Error);
+    assert!(i.log.captured().last().unwrap().contains("passes the stop time"));
+    assert_eq!(i.setup_experiment(None, 1.0, Some(0.5)), Fmi2Status::Error, "stop before start");
+}
+
+#[test]
+fn a_model_error_moves_the_instance_to_the_error_state() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.set("limit", 1.5).set("k", 0.0).set("u", 10.0).init(0.0);
+    assert_eq!(h.instance.do_step(0.0, 0.1), Fmi2Status::Error);
+    assert!(last(&h).contains("exceeds limit"), "{}", last(&h));
+    assert_eq!(h.instance.core.state, CallState::Error);
+    assert_eq!(h.instance.check_state(Func::DoStep), Err(Fmi2Status::Error));
+    assert_eq!(h.instance.reset(), Fmi2Status::Ok, "reset is the way out of Error");
+}
+
+#[test]
+fn unknown_and_mistyped_value_references_are_errors_that_name_them() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.init(0.0);
+    let positive = h.vr("positive");
+    let i = &mut h.instance;
+    let mut out = [0.0];
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[99_999], &mut out, |x| x), Fmi2Status::Error);
+    assert!(i.log.captured().last().unwrap().contains("unknown value reference 99999"));
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[positive], &mut out, |x| x), Fmi2Status::Error);
+    assert!(i.log.captured().last().unwrap().contains("positive (value reference"));
+    assert_eq!(i.set(Func::SetReal, &[99_999], |_| Incoming::Real(1.0)), Fmi2Status::Error);
+    assert_eq!(i.set(Func::SetInteger, &[0], |_| Incoming::Integer(1)), Fmi2Status::Error, "u is Real");
+}
+
+#[test]
+fn range_and_finiteness_are_checked() {
+    let mut h = Harness::<Dahlquist>::new();
+    assert_eq!(h.try_set("k", 101.0), Fmi2Status::Error);
+    assert!(last(&h).contains("outside [0, 100]"), "{}", last(&h));
+    assert_eq!(h.try_set("k", f64::INFINITY), Fmi2Status::Error);
+    assert_eq!(h.try_set("u", f64::NAN), Fmi2Status::Error);
+    assert!(last(&h).contains("u (value reference 0): value NaN is not finite"), "{}", last(&h));
+    assert_eq!(h.try_set("preset", 4.0), Fmi2Status::Error);
+}
+
+#[test]
+fn set_is_atomic() {
+    let mut h = Harness::<Dahlquist>::new();
+    let (u, k) = (h.vr("u"), h.vr("k"));
+    let status = h.instance.set(Func::SetReal, &[u, k], |i| Incoming::Real([3.0, f64::NAN][i]));
+    assert_eq!(status, Fmi2Status::Error);
+    assert_eq!(h.get("u"), 0.0, "the valid first value must not be stored either");
+}
+
+#[test]
+fn set_is_atomic_when_the_models_hook_refuses() {
+    let mut h = Harness::<Dahlquist>::new();
+    let (x0, preset) = (h.vr("x0"), h.vr("preset"));
+    // x0 is stored first, then preset 3 passes the range check but on_set
+    // refuses it: neither may remain, and no explicit flag either.
+    let status = h.instance.set(Func::SetInteger, &[preset], |_| Incoming::Integer(3));
+    assert_eq!(status, Fmi2Status::Error);
+    assert!(last(&h).contains("unknown preset 3"), "{}", last(&h));
+    assert_eq!(h.get("preset"), 1.0);
+    let mixed = [x0, preset];
+    // Two types cannot go in one call; do it as a master would, Real then
+    // Integer, and check the Integer call undoes only itself.
+    assert_eq!(h.instance.set(Func::SetReal, &mixed[..1], |_| Incoming::Real(5.0)), Fmi2Status::Ok);
+    assert_eq!(h.instance.set(Func::SetInteger, &mixed[1..], |_| Incoming::Integer(3)), Fmi2Status::Error);
+    assert_eq!(h.get("x0"), 5.0);
+    assert_eq!(h.get("preset"), 1.0);
+    assert!(!h.instance.core.vars.is_explicit(preset as usize));
+    // A good preset fills k unless k was set explicitly.
+    h.set("preset", 2.0);
+    assert_eq!(h.get("k"), 2.0);
+    let mut g = Harness::<Dahlquist>::new();
+    g.set("k", 7.0).set("preset", 2.0);
+    assert_eq!(g.get("k"), 7.0, "explicitly set values win over a preset");
+}
+
+#[test]
+fn serialized_state_round_trips_bit_for_bit_and_garbage_is_refused() {
+    let ctx = Context::default();
+    let mut h = Harness::<Dahlquist>::new();
+    h.set("k", 0.7).set("u", 0.3).init(0.0).run_until(1.0, 0.01);
+    let bytes = codec::serialize(&h.instance.core).unwrap();
+    h.run_until(2.0, 0.01);
+    let reference: Vec<u64> = h.instance.core.vars.values().iter().map(|x| x.to_bits()).collect();
+
+    let mut other = Harness::<Dahlquist>::new();
+    other.instance.core = codec::deserialize::<Dahlquist>(&bytes, &ctx).unwrap();
+    other.run_until(2.0, 0.01);
+    let again: Vec<u64> = other.instance.core.vars.values().iter().map(|x| x.to_bits()).collect();
+    assert_eq!(reference, again);
+
+    assert!(codec::deserialize::<Dahlquist>(b"garbage", &ctx).unwrap_err().contains("bad magic"));
+    assert!(codec::deserialize::<Dahlquist>(&bytes[..bytes.len() - 3], &ctx).is_err());
+    let mut flipped = bytes.clone();
+    flipped[40] ^= 0x40;
+    assert!(codec::deserialize::<Dahlquist>(&flipped, &ctx).unwrap_err().contains("checksum"));
+    let mut version = bytes.clone();
+    version[8] = 99;
+    assert!(codec::deserialize::<Dahlquist>(&version, &ctx).unwrap_err().contains("format version"));
+    assert!(codec::deserialize::<Other>(&bytes, &ctx).unwrap_err().contains("another model"));
+}
+
+/// A second model type with a different GUID, to prove states do not cross models.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+struct Other(Dahlquist);
+
+impl Model for Other {
+    const MODEL_IDENTIFIER: &'static str = "Other";
+    const MODEL_NAME: &'static str = "Other";
+    const GUID: &'static str = "{other}";
+    const DESCRIPTION: &'static str = "";
+    const VARIABLES: &'static [V] = DVar::TABLE;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = Dahlquist::DEFAULT_EXPERIMENT;
+    fn new(ctx: &Context) -> Self {
+        Other(Dahlquist::new(ctx))
+    }
+    fn initialize(&mut self, v: &mut Vars, ctx: &Context, t: f64, l: &mut Log) -> ModelResult {
+        self.0.initialize(v, ctx, t, l)
+    }
+    fn do_step(&mut self, v: &mut Vars, t: f64, h: f64, l: &mut Log) -> ModelResult {
+        self.0.do_step(v, t, h, l)
+    }
+}
+
+#[test]
+fn reset_returns_to_the_just_instantiated_state_with_the_same_context() {
+    let dir = std::path::PathBuf::from("resources-of-this-instance");
+    let mut h =
+        Harness::<Dahlquist>::with_context(Context { instance_name: "a".into(), resource_dir: Some(dir.clone()) });
+    assert_eq!(h.model().resource_dir.as_ref(), Some(&dir), "the model sees the resource folder");
+    h.set("x0", 2.0).init(0.0).run_until(0.5, 0.01);
+    assert_eq!(h.instance.reset(), Fmi2Status::Ok);
+    assert_eq!(h.instance.core.state, CallState::Instantiated);
+    assert_eq!(h.get("x0"), 1.0);
+    assert_eq!(h.time(), 0.0);
+    assert_eq!(h.model().resource_dir.as_ref(), Some(&dir));
+}
+
+#[test]
+fn outputs_are_valid_right_after_initialization() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.set("x0", -3.0).init(0.0);
+    assert_eq!(h.get("x"), -3.0);
+    assert_eq!(h.get("positive"), 0.0);
+}
+
+#[test]
+fn do_step_set_real_and_get_real_do_not_allocate() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.init(0.0).step(0.01);
+    let (vr_u, vr_x) = (h.vr("u"), h.vr("x"));
+    let mut out = [0.0];
+    let i = &mut h.instance;
+    i.log.set_all(false);
+    let before = ALLOCATOR.allocations();
+    let mut t = 0.01;
+    for k in 0..1000 {
+        assert_eq!(i.set(Func::SetReal, &[vr_u], |_| Incoming::Real(k as f64 * 1e-3)), Fmi2Status::Ok);
+        assert_eq!(i.do_step(t, 0.01), Fmi2Status::Ok);
+        assert_eq!(i.get(Func::GetReal, VarType::Real, &[vr_x], &mut out, |x| x), Fmi2Status::Ok);
+        t += 0.01;
+    }
+    assert_eq!(ALLOCATOR.allocations() - before, 0);
+}
