@@ -7,15 +7,17 @@
 //! magic "FMI2CSst" | format version u32 | FNV-1a-64 of GUID u64
 //! | payload length u64 | payload | FNV-1a-64 of payload u64
 //! payload = call state u16 | time f64 | start time f64 | has stop u8 | stop f64
-//!         | n u32 | n × value f64 | n × explicit u8 | model length u32 | model (postcard)
+//!         | n u32 | n × value f64 | n × explicit u8
+//!         | t u32 | t × (text length u32 | UTF-8 text)   (String variables)
+//!         | model length u32 | model (postcard)
 //! ```
 
-use crate::{Context, Model};
 use crate::instance::{CallState, Core};
+use crate::{Context, Model};
 
 const MAGIC: &[u8; 8] = b"FMI2CSst";
 /// Bump when the layout above changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -40,6 +42,12 @@ pub fn serialize<M: Model>(core: &Core<M>) -> Result<Vec<u8>, String> {
         payload.extend(v.to_le_bytes());
     }
     payload.extend(core.vars.explicit_flags().iter().map(|&b| u8::from(b)));
+    payload.extend((core.vars.texts().len() as u32).to_le_bytes());
+    for (_, text) in core.vars.texts() {
+        let bytes = text.as_bytes();
+        payload.extend((bytes.len() as u32).to_le_bytes());
+        payload.extend(bytes);
+    }
     payload.extend((model.len() as u32).to_le_bytes());
     payload.extend(&model);
 
@@ -129,6 +137,16 @@ pub fn deserialize<M: Model>(bytes: &[u8], ctx: &Context) -> Result<Core<M>, Str
     }
     let explicit: Vec<bool> = p.take(n)?.iter().map(|&b| b != 0).collect();
     core.vars.restore(&values, &explicit);
+    let t = p.u32()? as usize;
+    if t != core.vars.texts().len() {
+        return Err(format!("state holds {t} String values, the model has {}", core.vars.texts().len()));
+    }
+    for k in 0..t {
+        let len = p.u32()? as usize;
+        let text = std::str::from_utf8(p.take(len)?).map_err(|_| "a String value is not UTF-8".to_string())?;
+        let vr = core.vars.texts()[k].0;
+        core.vars.set_text(vr, text, false)?;
+    }
     let model_len = p.u32()? as usize;
     core.model = postcard::from_bytes(p.take(model_len)?).map_err(|e| format!("model state: {e}"))?;
     if !p.bytes.is_empty() {

@@ -278,7 +278,9 @@ pub fn instantiate<M: Model>(
             let what = if fmu_type == FMI2_MODEL_EXCHANGE {
                 "Model Exchange, which is not supported".to_string()
             } else {
-                format!("not an fmi2Type (fmi2ModelExchange = {FMI2_MODEL_EXCHANGE}, fmi2CoSimulation = {FMI2_COSIMULATION})")
+                format!(
+                    "not an fmi2Type (fmi2ModelExchange = {FMI2_MODEL_EXCHANGE}, fmi2CoSimulation = {FMI2_COSIMULATION})"
+                )
             };
             log.error(format_args!(
                 "fmi2Instantiate: {} is a Co-Simulation FMU; fmuType {fmu_type} is {what}",
@@ -306,9 +308,7 @@ pub fn instantiate<M: Model>(
         let resource_dir = match unsafe { text(resource_location) } {
             Err(BadText::Null) => None,
             Err(bad) => {
-                log.warning(format_args!(
-                    "fmi2Instantiate: resource location {bad}; resources are unavailable"
-                ));
+                log.warning(format_args!("fmi2Instantiate: resource location {bad}; resources are unavailable"));
                 None
             }
             Ok(uri) => match crate::parse_file_uri(uri) {
@@ -323,8 +323,7 @@ pub fn instantiate<M: Model>(
         };
         log.event(format_args!("fmi2Instantiate: {} {}", M::MODEL_IDENTIFIER, M::GUID));
         let ctx = crate::Context { instance_name: shown, resource_dir };
-        let handle =
-            Box::new(Handle { tag: tag::<M>(), instance: Instance::<M>::new(log, ctx), states: Vec::new() });
+        let handle = Box::new(Handle { tag: tag::<M>(), instance: Instance::<M>::new(log, ctx), states: Vec::new() });
         Box::into_raw(handle).cast::<c_void>()
     });
     result.unwrap_or(std::ptr::null_mut())
@@ -488,35 +487,25 @@ pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, valu
     get_values::<M, c_int>(c, Func::GetBoolean, VarType::Boolean, vr, n, value, |x| c_int::from(x != 0.0))
 }
 
-/// The models have no String variables: every value reference is unknown.
-/// Shared by fmi2GetString and fmi2SetString (only the value pointer's
-/// direction differs, and it is never dereferenced).
-fn string_values<M: Model>(
-    c: Fmi2Component,
-    func: Func,
-    vr: *const c_uint,
-    n: usize,
-    value: *const c_void,
-) -> Fmi2Status {
+pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {
+    let func = Func::GetString;
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);
         non_null!(inst, func, value, n);
-        // SAFETY: non-null (or n = 0); n value references.
-        match unsafe { slice(vr, n) }.first() {
-            None => Fmi2Status::Ok,
-            Some(vr) => {
-                inst.log.error(format_args!(
-                    "{}: unknown value reference {vr} (this FMU has no String variables)",
-                    func.name()
-                ));
-                Fmi2Status::Error
+        // SAFETY: non-null (or n = 0); n value references and room for n
+        // string pointers (FMI contract).
+        let (vrs, out) = unsafe { (slice(vr, n), slice_mut(value, n)) };
+        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            match inst.get_text(func, vr) {
+                // The text lives in the instance's store until the variable
+                // is set again or the instance is freed (FMI 2.0.4 §2.1.7:
+                // the FMU owns returned strings).
+                Ok(text) => *slot = text.as_ptr(),
+                Err(status) => return status,
             }
         }
+        Fmi2Status::Ok
     })
-}
-
-pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {
-    string_values::<M>(c, Func::GetString, vr, n, value.cast_const().cast())
 }
 
 pub fn set_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
@@ -532,7 +521,27 @@ pub fn set_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, valu
 }
 
 pub fn set_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const *const c_char) -> Fmi2Status {
-    string_values::<M>(c, Func::SetString, vr, n, value.cast())
+    let func = Func::SetString;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, vr, n);
+        non_null!(inst, func, value, n);
+        // SAFETY: non-null (or n = 0); n value references and n string
+        // pointers (FMI contract).
+        let (vrs, ptrs) = unsafe { (slice(vr, n), slice(value, n)) };
+        let mut texts = Vec::with_capacity(n);
+        for (&vr, &p) in vrs.iter().zip(ptrs) {
+            // SAFETY: each entry is NULL or a NUL-terminated string.
+            match unsafe { text(p) } {
+                Ok(t) => texts.push(t),
+                Err(bad) => {
+                    let name = inst.core.vars.name_of(vr);
+                    inst.log.error(format_args!("fmi2SetString: {name} (value reference {vr}): the value is {bad}"));
+                    return Fmi2Status::Error;
+                }
+            }
+        }
+        inst.set_text(func, vrs, &texts)
+    })
 }
 
 /// Rule 3 for FMU states: the snapshot behind a state pointer, if it is
@@ -919,7 +928,11 @@ mod tests {
     #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
     struct Panicky;
 
-    const TABLE: &[Variable] = &[Variable::input("u", 1, &[0.0], "input"), Variable::output("y", 1, "output")];
+    const TABLE: &[Variable] = &[
+        Variable::input("u", 1, &[0.0], "input"),
+        Variable::output("y", 1, "output"),
+        Variable::string_parameter("label", "start", "a String parameter"),
+    ];
 
     impl Model for Panicky {
         const MODEL_IDENTIFIER: &'static str = "Panicky";
@@ -995,13 +1008,17 @@ mod tests {
         // n = 0 with NULL arrays is fine.
         assert_eq!(get_real::<Panicky>(c, std::ptr::null(), 0, std::ptr::null_mut()), Fmi2Status::Ok);
         assert_eq!(get_real::<Panicky>(std::ptr::null_mut(), [1u32].as_ptr(), 1, out.as_mut_ptr()), Fmi2Status::Error);
-        // No String variables: any value reference is unknown, none is fine.
+        // String functions: a Real variable is refused, a NULL string too.
         let mut strings = [std::ptr::null::<c_char>()];
         assert_eq!(get_string::<Panicky>(c, [0u32].as_ptr(), 1, strings.as_mut_ptr()), Fmi2Status::Error);
-        assert_eq!(set_string::<Panicky>(c, [0u32].as_ptr(), 1, [c"x".as_ptr()].as_ptr()), Fmi2Status::Error);
-        assert_eq!(get_string::<Panicky>(c, std::ptr::null(), 0, std::ptr::null_mut()), Fmi2Status::Ok);
+        assert_eq!(set_string::<Panicky>(c, [2u32].as_ptr(), 1, [std::ptr::null()].as_ptr()), Fmi2Status::Error);
         assert!(
-            MESSAGES.lock().unwrap().iter().any(|(_, m)| m.starts_with("fmi2SetString: unknown value reference 0"))
+            MESSAGES.lock().unwrap().iter().any(|(_, m)| m.contains("label (value reference 2): the value is NULL"))
+        );
+        assert_eq!(get_string::<Panicky>(c, std::ptr::null(), 0, std::ptr::null_mut()), Fmi2Status::Ok);
+        assert_eq!(get_string::<Panicky>(c, [9u32].as_ptr(), 1, strings.as_mut_ptr()), Fmi2Status::Error);
+        assert!(
+            MESSAGES.lock().unwrap().iter().any(|(_, m)| m.starts_with("fmi2GetString: unknown value reference 9"))
         );
         // A component of this model handed to another model's functions.
         assert_eq!(do_step::<Other>(c, 0.0, 0.1, 0), Fmi2Status::Error);
@@ -1016,6 +1033,21 @@ mod tests {
         assert!(state.is_null());
         free_instance::<Panicky>(c);
         free_instance::<Panicky>(std::ptr::null_mut());
+    }
+
+    #[test]
+    fn strings_travel_through_the_c_functions() {
+        let cb = callbacks();
+        let c = instantiate::<Panicky>(c"s".as_ptr(), 1, c"{panicky}".as_ptr(), std::ptr::null(), &cb, 0, 0);
+        let mut out = [std::ptr::null::<c_char>()];
+        assert_eq!(get_string::<Panicky>(c, [2u32].as_ptr(), 1, out.as_mut_ptr()), Fmi2Status::Ok);
+        // SAFETY: the FMU returned a NUL-terminated string it owns.
+        assert_eq!(unsafe { CStr::from_ptr(out[0]) }, c"start");
+        assert_eq!(set_string::<Panicky>(c, [2u32].as_ptr(), 1, [c"my.fis".as_ptr()].as_ptr()), Fmi2Status::Ok);
+        assert_eq!(get_string::<Panicky>(c, [2u32].as_ptr(), 1, out.as_mut_ptr()), Fmi2Status::Ok);
+        // SAFETY: as above.
+        assert_eq!(unsafe { CStr::from_ptr(out[0]) }, c"my.fis");
+        free_instance::<Panicky>(c);
     }
 
     #[test]
@@ -1163,7 +1195,13 @@ mod tests {
         let bad = [b'l', 0xfe, 0];
         let cats = [bad.as_ptr().cast::<c_char>()];
         assert_eq!(set_debug_logging::<Panicky>(c, 1, 1, cats.as_ptr()), Fmi2Status::Error);
-        assert!(MESSAGES.lock().unwrap().iter().any(|(_, m)| m.contains("category name is \"l\u{fffd}\", which is not valid UTF-8")));
+        assert!(
+            MESSAGES
+                .lock()
+                .unwrap()
+                .iter()
+                .any(|(_, m)| m.contains("category name is \"l\u{fffd}\", which is not valid UTF-8"))
+        );
         assert_eq!(setup_experiment::<Panicky>(c, 1, f64::NAN, 0.0, 0, 0.0), Fmi2Status::Error, "state is past setup");
         free_instance::<Panicky>(c);
         let c = instantiate::<Panicky>(c"p".as_ptr(), 1, c"{panicky}".as_ptr(), std::ptr::null(), &cb, 0, 0);

@@ -2,10 +2,10 @@
 //! and `doStep`, in safe Rust. [`crate::ffi`] turns C arguments into the
 //! slices and values these methods take.
 
-use crate::{Context, Model};
-use crate::types::Fmi2Status as Status;
 use crate::log::Log;
+use crate::types::Fmi2Status as Status;
 use crate::vars::{Causality, OutOfRange, VarType, Variability, Vars};
+use crate::{Context, Model};
 
 /// The FMI 2.0 Co-Simulation states (FMI 2.0.4 §4.2.4), as bits so that
 /// each function's allowed states are one mask.
@@ -102,11 +102,37 @@ pub struct Instance<M: Model> {
     pub log: Log,
     pub core: Core<M>,
     pub ctx: Context,
+    /// In initialization mode: whether the outputs in the store were
+    /// computed from the current parameters (see [`Instance::get`]).
+    outputs_current: bool,
 }
 
 impl<M: Model> Instance<M> {
     pub fn new(log: Log, ctx: Context) -> Self {
-        Instance { log, core: Core::new(&ctx), ctx }
+        Instance { log, core: Core::new(&ctx), ctx, outputs_current: false }
+    }
+
+    /// FMI 2.0.4 §4.2.4: in initialization mode a master may read outputs
+    /// (libcosim and fmpy.ssp do, to pass them on before the first step),
+    /// and they must be the initial values the current parameters give --
+    /// not zeros. They are computed here, on the first read after a change,
+    /// by a trial initialization of a copy of the model (events it logs are
+    /// not repeated: logging is muted for it); `fmi2ExitInitializationMode`
+    /// initializes for real.
+    fn refresh_initial_outputs(&mut self) {
+        if self.core.state != CallState::InitializationMode || self.outputs_current {
+            return;
+        }
+        let mut trial = self.core.model.clone();
+        let muted = self.log.mute();
+        let result = trial.initialize(&mut self.core.vars, &self.ctx, self.core.start_time, &mut self.log);
+        self.log.unmute(muted);
+        if let Err(message) = result {
+            self.log.warning(format_args!(
+                "initial outputs requested in initialization mode could not be computed yet: {message}"
+            ));
+        }
+        self.outputs_current = true;
     }
 
     /// The call-sequence check every function runs first.
@@ -190,6 +216,7 @@ impl<M: Model> Instance<M> {
         out: &mut [T],
         convert: impl Fn(f64) -> T,
     ) -> Status {
+        self.refresh_initial_outputs();
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let Some((row, _)) = self.core.vars.locate(vr) else {
                 return self.unknown_vr(func, vr);
@@ -277,6 +304,7 @@ impl<M: Model> Instance<M> {
         // on_set runs only before initialization ends, where copying the
         // store to undo is affordable (the step path never gets here).
         let undo = before_run.then(|| (self.core.vars.clone(), self.core.model.clone()));
+        self.outputs_current = false;
         for (i, &vr) in vrs.iter().enumerate() {
             // Checked above: cannot fail now.
             let Ok(x) = self.check_set(func, vr, values(i)) else { return Status::Error };
@@ -296,6 +324,84 @@ impl<M: Model> Instance<M> {
             }
         }
         Status::Ok
+    }
+
+    /// Checks a String value against its variable (known, String-typed,
+    /// settable in this state), without storing it.
+    fn check_set_text(&mut self, func: Func, vr: u32) -> Result<(), Status> {
+        let Some((row, _)) = self.core.vars.locate(vr) else {
+            return Err(self.unknown_vr(func, vr));
+        };
+        let var = self.core.vars.table()[row];
+        let why = if var.ty != VarType::String {
+            Some(format!("is a {:?} variable; use the matching fmi2Set function", var.ty))
+        } else if var.causality == Causality::Output {
+            Some("is an output and cannot be set".to_string())
+        } else if var.variability != Variability::Tunable
+            && !matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode)
+        {
+            Some("is a fixed parameter; set it before fmi2ExitInitializationMode".to_string())
+        } else {
+            None
+        };
+        match why {
+            None => Ok(()),
+            Some(why) => {
+                let name = self.core.vars.name_of(vr);
+                self.log.error(format_args!("{}: {name} (value reference {vr}) {why}", func.name()));
+                Err(Status::Error)
+            }
+        }
+    }
+
+    /// `fmi2SetString`: atomic like [`Instance::set`].
+    pub fn set_text(&mut self, func: Func, vrs: &[u32], values: &[&str]) -> Status {
+        for (&vr, value) in vrs.iter().zip(values) {
+            if let Err(s) = self.check_set_text(func, vr) {
+                return s;
+            }
+            if value.contains('\0') {
+                self.log.error(format_args!("{}: {}: the text contains NUL", func.name(), self.core.vars.name_of(vr)));
+                return Status::Error;
+            }
+        }
+        let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
+        let undo = self.core.vars.clone();
+        self.outputs_current = false;
+        for (&vr, value) in vrs.iter().zip(values) {
+            if let Err(message) = self.core.vars.set_text(vr, value, true) {
+                self.core.vars = undo;
+                self.log.error(format_args!("{}: {}: {message}", func.name(), self.core.vars.name_of(vr)));
+                return Status::Error;
+            }
+            if before_run {
+                let (row, _) = self.core.vars.locate(vr).unwrap_or((0, 0));
+                let core = &mut self.core;
+                if let Err(message) = core.model.on_set(&mut core.vars, row) {
+                    let name = core.vars.name_of(vr);
+                    self.log.error(format_args!("{}: {name}: {message}; nothing of this call was stored", func.name()));
+                    self.core.vars = undo;
+                    return Status::Error;
+                }
+            }
+        }
+        Status::Ok
+    }
+
+    /// `fmi2GetString`: the value, valid until the variable is set again
+    /// (the FMU owns the text, as FMI 2.0 says).
+    pub fn get_text(&mut self, func: Func, vr: u32) -> Result<&std::ffi::CStr, Status> {
+        let Some((row, _)) = self.core.vars.locate(vr) else {
+            return Err(self.unknown_vr(func, vr));
+        };
+        let ty = self.core.vars.table()[row].ty;
+        if ty != VarType::String {
+            let name = self.core.vars.name_of(vr);
+            self.log
+                .error(format_args!("{}: {name} (value reference {vr}) is a {ty:?} variable, not String", func.name()));
+            return Err(Status::Error);
+        }
+        Ok(self.core.vars.text_of(vr).unwrap_or_default())
     }
 
     pub fn do_step(&mut self, current: f64, step: f64) -> Status {

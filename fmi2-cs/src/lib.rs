@@ -20,10 +20,10 @@
 
 pub mod codec;
 pub mod ffi;
-pub mod types;
 pub mod instance;
 pub mod log;
 pub mod testing;
+pub mod types;
 pub mod units;
 pub mod vars;
 pub mod xml;
@@ -43,7 +43,8 @@ pub type ModelResult = Result<(), String>;
 /// allow it, named in the error.
 pub fn step_pieces(step: f64, max_piece: f64, limit: f64, limit_name: &str) -> Result<usize, String> {
     let pieces = ((step / max_piece) * (1.0 - 1e-12)).ceil().max(1.0);
-    if !(pieces <= limit) {
+    // NaN (0/0 cannot happen: step and max_piece are positive) or too many.
+    if pieces.is_nan() || pieces > limit {
         return Err(format!(
             "a communication step of {step} s needs {pieces:.0} pieces of at most {max_piece} s, more than {limit_name} = {limit}; take smaller steps or raise {limit_name}"
         ));

@@ -95,6 +95,18 @@ impl Log {
         self.enabled = [on; 5];
     }
 
+    /// Switches off every category but errors and fatal errors, returning
+    /// what was on for [`Log::unmute`].
+    pub fn mute(&mut self) -> [bool; 5] {
+        let was = self.enabled;
+        self.enabled = [false, false, true, true, false];
+        was
+    }
+
+    pub fn unmute(&mut self, was: [bool; 5]) {
+        self.enabled = was;
+    }
+
     pub fn event(&mut self, args: fmt::Arguments) {
         self.write(Category::Events, Fmi2Status::Ok, args);
     }

@@ -2,11 +2,11 @@
 //! by variable name, without the C ABI: for model tests and Rust-side
 //! closed loops. Every call panics with the logged reason on failure.
 
-use crate::{Context, Model};
-use crate::types::Fmi2Status;
 use crate::instance::{Func, Incoming, Instance};
 use crate::log::Log;
+use crate::types::Fmi2Status;
 use crate::vars::VarType;
+use crate::{Context, Model};
 
 pub struct Harness<M: Model> {
     pub instance: Instance<M>,
@@ -64,11 +64,35 @@ impl<M: Model> Harness<M> {
             VarType::Real => (Func::SetReal, Incoming::Real(value)),
             VarType::Integer => (Func::SetInteger, Incoming::Integer(value as i32)),
             VarType::Boolean => (Func::SetBoolean, Incoming::Boolean(value != 0.0)),
+            VarType::String => panic!("{name} is a String variable: use set_text"),
         };
         if let Err(s) = self.instance.check_state(func) {
             return s;
         }
         self.instance.set(func, &[vr], |_| incoming)
+    }
+
+    /// Sets a String variable; returns the status, for tests of refusals.
+    pub fn try_set_text(&mut self, name: &str, value: &str) -> Fmi2Status {
+        let vr = self.vr(name);
+        if let Err(s) = self.instance.check_state(Func::SetString) {
+            return s;
+        }
+        self.instance.set_text(Func::SetString, &[vr], &[value])
+    }
+
+    pub fn set_text(&mut self, name: &str, value: &str) -> &mut Self {
+        let status = self.try_set_text(name, value);
+        assert_eq!(status, Fmi2Status::Ok, "setting {name} = {value:?}: {}", self.last_log());
+        self
+    }
+
+    pub fn get_text(&mut self, name: &str) -> String {
+        let vr = self.vr(name);
+        match self.instance.get_text(Func::GetString, vr) {
+            Ok(text) => text.to_string_lossy().into_owned(),
+            Err(_) => panic!("getting {name}: {}", self.last_log()),
+        }
     }
 
     pub fn set(&mut self, name: &str, value: f64) -> &mut Self {

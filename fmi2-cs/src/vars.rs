@@ -9,13 +9,18 @@
 //! `k` of row `g` is `offset(g) + k`. The XML generator and the store both
 //! derive from the same table, so they cannot disagree.
 
-/// FMI base type of a variable. Every value is stored as `f64`; Integer and
-/// Boolean values are exact in `f64` (|i| < 2^53, 0/1).
+use std::ffi::{CStr, CString};
+
+/// FMI base type of a variable. Real, Integer and Boolean values are stored
+/// as `f64` (Integer and Boolean are exact in `f64`: |i| < 2^53, 0/1);
+/// String values (scalar parameters only, e.g. a rule-base file name) as
+/// C strings beside them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
     Real,
     Integer,
     Boolean,
+    String,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,6 +60,8 @@ pub struct Variable {
     /// Start values: empty for outputs, one value (broadcast to every
     /// element) or exactly `len` values.
     pub start: &'static [f64],
+    /// Start value of a String variable (empty for the other types).
+    pub start_text: &'static str,
     /// Unit name from [`crate::units::UNITS`]; `None` for dimensionless.
     pub unit: Option<&'static str>,
     pub min: Option<f64>,
@@ -80,6 +87,7 @@ impl Variable {
             causality,
             variability,
             start,
+            start_text: "",
             unit: None,
             min: None,
             max: None,
@@ -102,6 +110,13 @@ impl Variable {
             _ => panic!("integer_parameter start must be in 0..=15"),
         };
         Self::base(name, 1, VarType::Integer, Causality::Parameter, Variability::Fixed, start, description)
+    }
+
+    /// A fixed String parameter (scalar), e.g. the path of a rule-base file.
+    pub const fn string_parameter(name: &'static str, start: &'static str, description: &'static str) -> Self {
+        let mut v = Self::base(name, 1, VarType::String, Causality::Parameter, Variability::Fixed, &[], description);
+        v.start_text = start;
+        v
     }
 
     /// A continuous Real input.
@@ -188,6 +203,15 @@ pub fn check_table(table: &[Variable]) -> Result<(), String> {
         if table[..i].iter().any(|w| w.name == v.name) {
             return Err(format!("{}: declared twice", v.name));
         }
+        if v.ty == VarType::String {
+            if v.len != 1 || v.unit.is_some() || v.min.is_some() || v.max.is_some() || !v.start.is_empty() {
+                return Err(format!("{}: String variables are scalars without unit, range or numeric start", v.name));
+            }
+            if v.start_text.contains('\0') {
+                return Err(format!("{}: start text contains NUL", v.name));
+            }
+            continue;
+        }
         let needs_start = v.causality != Causality::Output;
         match (needs_start, v.start.len()) {
             (true, 0) => return Err(format!("{}: inputs and parameters need a start value", v.name)),
@@ -232,6 +256,8 @@ pub struct Vars {
     /// Whether the master has set this value reference since instantiation
     /// (used by presets, which fill only what the user did not set).
     explicit: Box<[bool]>,
+    /// Value reference and value of every String variable, in order.
+    texts: Box<[(u32, CString)]>,
 }
 
 impl Vars {
@@ -247,6 +273,10 @@ impl Vars {
             .filter(|&vr| table[row_of[vr] as usize].causality == Causality::Output)
             .map(|vr| vr as u32)
             .collect();
+        let texts: Vec<(u32, CString)> = (0..n)
+            .filter(|&vr| table[row_of[vr] as usize].ty == VarType::String)
+            .map(|vr| (vr as u32, CString::default()))
+            .collect();
         let mut vars = Vars {
             table,
             offsets: offsets.into_boxed_slice(),
@@ -254,6 +284,7 @@ impl Vars {
             outputs: outputs.into_boxed_slice(),
             values: vec![0.0; n].into_boxed_slice(),
             explicit: vec![false; n].into_boxed_slice(),
+            texts: texts.into_boxed_slice(),
         };
         vars.reset();
         vars
@@ -267,6 +298,11 @@ impl Vars {
             }
         }
         self.explicit.fill(false);
+        for (vr, text) in self.texts.iter_mut() {
+            let g = self.row_of[*vr as usize] as usize;
+            // check_table refuses NUL in start texts.
+            *text = CString::new(self.table[g].start_text).unwrap_or_default();
+        }
     }
 
     pub fn table(&self) -> &'static [Variable] {
@@ -369,6 +405,34 @@ impl Vars {
         }
     }
 
+    /// The value of a String row (model side).
+    pub fn text(&self, row: impl Into<usize>) -> &str {
+        let vr = self.offsets[row.into()] as u32;
+        self.text_of(vr).and_then(|c| c.to_str().ok()).unwrap_or("")
+    }
+
+    /// The value of a String variable by value reference (`None` if it is
+    /// not a String variable).
+    pub fn text_of(&self, vr: u32) -> Option<&CStr> {
+        self.texts.iter().find(|(v, _)| *v == vr).map(|(_, t)| t.as_c_str())
+    }
+
+    /// Stores a String value; `Err` if `vr` is not a String variable or the
+    /// text holds a NUL.
+    pub fn set_text(&mut self, vr: u32, value: &str, by_master: bool) -> Result<(), String> {
+        let slot = self.texts.iter_mut().find(|(v, _)| *v == vr).ok_or("not a String variable")?;
+        slot.1 = CString::new(value).map_err(|_| "the text contains a NUL character".to_string())?;
+        if by_master {
+            self.explicit[vr as usize] = true;
+        }
+        Ok(())
+    }
+
+    /// Every String variable's value reference and value.
+    pub fn texts(&self) -> &[(u32, CString)] {
+        &self.texts
+    }
+
     /// Value references of every output, in order.
     pub fn output_vrs(&self) -> &[u32] {
         &self.outputs
@@ -394,5 +458,8 @@ impl Vars {
     pub fn copy_from(&mut self, other: &Vars) {
         self.values.copy_from_slice(&other.values);
         self.explicit.copy_from_slice(&other.explicit);
+        for (mine, theirs) in self.texts.iter_mut().zip(other.texts.iter()) {
+            mine.1.clone_from(&theirs.1);
+        }
     }
 }

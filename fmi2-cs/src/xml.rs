@@ -33,6 +33,18 @@ fn value_text(ty: VarType, x: f64) -> String {
         VarType::Real => real(x),
         VarType::Integer => format!("{}", x as i64),
         VarType::Boolean => (if x != 0.0 { "true" } else { "false" }).to_string(),
+        // String values are not numbers; their start is `start_text`.
+        VarType::String => String::new(),
+    }
+}
+
+/// The XML element name of a type.
+pub fn type_tag(ty: VarType) -> &'static str {
+    match ty {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+        VarType::String => "String",
     }
 }
 
@@ -124,12 +136,11 @@ pub fn model_description<M: Model>(version: &str) -> String {
                 causality(v),
                 variability(v),
             );
-            let tag = match v.ty {
-                VarType::Real => "Real",
-                VarType::Integer => "Integer",
-                VarType::Boolean => "Boolean",
-            };
+            let tag = type_tag(v.ty);
             let mut attrs = String::new();
+            if v.ty == VarType::String {
+                let _ = write!(attrs, r#" start="{}""#, escape(v.start_text));
+            }
             if let Some(unit) = v.unit {
                 let _ = write!(attrs, r#" unit="{}""#, escape(unit));
             }
@@ -183,6 +194,7 @@ pub fn variables_html<M: Model>() -> String {
         let name = if v.len == 1 { v.name.to_string() } else { format!("{}[1..{}]", v.name, v.len) };
         let vrs = if v.len == 1 { format!("{vr}") } else { format!("{}..{}", vr, vr + v.len - 1) };
         let start = match v.start.len() {
+            0 if v.ty == VarType::String => format!("{:?}", v.start_text),
             0 => String::new(),
             _ => v.start.iter().map(|&s| value_text(v.ty, s)).collect::<Vec<_>>().join(", "),
         };
@@ -227,6 +239,11 @@ pub fn guid_for(model_identifier: &str, table: &[Variable]) -> String {
             "|{}:{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}",
             v.name, v.len, v.ty, v.causality, v.variability, v.unit, v.start, v.min, v.max, v.out_of_range
         );
+        // Only String rows add their start text, so the GUIDs of tables
+        // without String variables stay what they were.
+        if v.ty == VarType::String {
+            let _ = write!(text, ":{:?}", v.start_text);
+        }
     }
     let a = crate::codec::fnv1a64(text.as_bytes());
     let b = crate::codec::fnv1a64(format!("{text}#").as_bytes());

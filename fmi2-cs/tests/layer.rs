@@ -21,6 +21,7 @@ fmi2_cs::variables! {
     X0 => V::parameter("x0", 1, &[1.0], "Initial state"),
     Preset => V::integer_parameter("preset", 1, "1 = k 1, 2 = k 2; 3 is in range but refused by on_set").range(1.0, 3.0),
     Limit => V::parameter("limit", 1, &[1e6], "|x| above this fails the step").min(0.0),
+    Label => V::string_parameter("label", "default label", "A String parameter; \"reject\" is refused by on_set"),
 }
 
 /// `ẋ = −k x + u`, stepped exactly: `x(t+h) = x e^(−kh) + u (1 − e^(−kh))/k`.
@@ -43,6 +44,9 @@ impl Model for Dahlquist {
     }
 
     fn on_set(&mut self, vars: &mut Vars, row: usize) -> ModelResult {
+        if row == DVar::Label as usize && vars.text(DVar::Label) == "reject" {
+            return Err("label \"reject\" is refused".into());
+        }
         if row == DVar::Preset as usize {
             match vars.integer(DVar::Preset) {
                 1 => vars.set_default(DVar::K, &[1.0]),
@@ -257,6 +261,50 @@ fn set_is_atomic_when_the_models_hook_refuses() {
     let mut g = Harness::<Dahlquist>::new();
     g.set("k", 7.0).set("preset", 2.0);
     assert_eq!(g.get("k"), 7.0, "explicitly set values win over a preset");
+}
+
+#[test]
+fn string_parameters_are_set_read_checked_and_kept_in_states() {
+    let mut h = Harness::<Dahlquist>::new();
+    assert_eq!(h.get_text("label"), "default label", "readable from instantiation on");
+    h.set_text("label", "rule base ä.fis");
+    assert_eq!(h.get_text("label"), "rule base ä.fis");
+    assert_eq!(h.try_set_text("label", "reject"), Fmi2Status::Error);
+    assert_eq!(h.get_text("label"), "rule base ä.fis", "a refused set changes nothing");
+    assert_eq!(h.try_set_text("label", "a\0b"), Fmi2Status::Error);
+    assert_eq!(h.try_set_text("x0", "1.0"), Fmi2Status::Error);
+    assert!(last(&h).contains("x0 (value reference") && last(&h).contains("is a Real variable"), "{}", last(&h));
+    let label = h.vr("label");
+    let mut out = [0.0];
+    assert_eq!(h.instance.get(Func::GetReal, VarType::Real, &[label], &mut out, |x| x), Fmi2Status::Error);
+    h.init(0.0);
+    assert_eq!(h.try_set_text("label", "late"), Fmi2Status::Error, "fixed once running");
+    assert!(last(&h).contains("fixed parameter"), "{}", last(&h));
+    let bytes = codec::serialize(&h.instance.core).unwrap();
+    let core = codec::deserialize::<Dahlquist>(&bytes, &Context::default()).unwrap();
+    assert_eq!(core.vars.text(DVar::Label), "rule base ä.fis");
+    assert!(h.instance.reset() == Fmi2Status::Ok && h.get_text("label") == "default label");
+}
+
+#[test]
+fn outputs_read_in_initialization_mode_are_the_initial_values() {
+    // libcosim and fmpy.ssp read outputs between enter and exit of
+    // initialization mode and pass them on: they must not be zeros.
+    let mut h = Harness::<Dahlquist>::new();
+    let i = &mut h.instance;
+    assert_eq!(i.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
+    let x = h.vr("x");
+    let mut out = [0.0];
+    let i = &mut h.instance;
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[x], &mut out, |v| v), Fmi2Status::Ok);
+    assert_eq!(out[0], 1.0, "x0's start value");
+    h.set("x0", 4.0);
+    let i = &mut h.instance;
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[x], &mut out, |v| v), Fmi2Status::Ok);
+    assert_eq!(out[0], 4.0, "recomputed after a parameter changed");
+    assert_eq!(i.exit_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(h.get("x"), 4.0);
 }
 
 #[test]

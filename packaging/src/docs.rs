@@ -62,7 +62,7 @@ pub fn variables_json<M: Model>() -> serde_json::Value {
                 "causality": format!("{:?}", v.causality).to_lowercase(),
                 "variability": format!("{:?}", v.variability).to_lowercase(),
                 "unit": v.unit,
-                "start": v.start,
+                "start": if v.ty == fmi2_cs::VarType::String { serde_json::json!(v.start_text) } else { serde_json::json!(v.start) },
                 "min": v.min,
                 "max": v.max,
                 "description": v.description,

@@ -1,13 +1,38 @@
 //! `dist/QuadrotorClosedLoop.ssp`: plant + QuadPID wired by name (SSP 1.0),
-//! for masters that read SSP (fmpy.ssp, OMSimulator). The connections are
-//! derived from the two variable tables: every controller input that is a
-//! plant output gets that output, every controller output that is a plant
-//! input drives it.
+//! for masters that read SSP (fmpy.ssp, OMSimulator, libcosim). The
+//! connections are derived from the two variable tables: every controller
+//! input that is a plant output gets that output, every controller output that
+//! is a plant input drives it.
+//!
+//! The `DefaultExperiment` carries the Open Simulation Platform annotation
+//! that libcosim takes its fixed step from. Without it the algorithm of a
+//! libcosim execution created from the SSP with no explicit step size stays
+//! null (src/cosim/ssp/ssp_loader.cpp copies it from the parser) and the
+//! process dies with a segmentation fault. The form is the one libcosim
+//! reads: open-simulation-platform/libcosim, src/cosim/ssp/ssp_parser.cpp
+//! (`ssd:DefaultExperiment` / `ssd:Annotations` / `ssc:Annotation
+//! type="com.opensimulationplatform"` / `osp:Algorithm` /
+//! `osp:FixedStepAlgorithm baseStepSize` in seconds, optional
+//! `numWorkerThreads`), as used in its tests/data/ssp/demo/SystemStructure.ssd;
+//! namespace from tests/data/ssp/OSPAnnotations.xsd. That parser matches the
+//! literal prefixes `ssd:`, `ssc:` and `osp:` (not namespace URIs), and any
+//! other element inside `osp:Algorithm` is an "Unknown algorithm" error, so
+//! keep those prefixes and nothing else in there. The SSP 1.0 schema allows
+//! `ssd:Annotations` in `ssd:DefaultExperiment` and any (lax) content in
+//! `ssc:Annotation`, so fmpy's validating reader accepts it.
 
 use std::fmt::Write as _;
 
+use fmi2_cs::Model as _;
 use fmi2_cs::vars::{Causality, VarType, Variable};
 use fmi2_cs::xml::escape;
+
+/// The OSP annotations' namespace (libcosim tests/data/ssp/OSPAnnotations.xsd).
+const OSP_NAMESPACE: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+
+/// libcosim's base step (s): the FMUs' own default experiment step, 10 ms
+/// (the unit test checks the controller agrees).
+const BASE_STEP_SIZE: f64 = QuadrotorPlant::QuadrotorPlant::DEFAULT_EXPERIMENT.step_size;
 
 /// Scalar names with their type, for one causality.
 fn scalars(table: &[Variable], causality: Causality) -> Vec<(String, VarType)> {
@@ -19,11 +44,7 @@ fn scalars(table: &[Variable], causality: Causality) -> Vec<(String, VarType)> {
 }
 
 fn connector(out: &mut String, name: &str, kind: &str, ty: VarType) {
-    let ty = match ty {
-        VarType::Real => "Real",
-        VarType::Integer => "Integer",
-        VarType::Boolean => "Boolean",
-    };
+    let ty = fmi2_cs::xml::type_tag(ty);
     let _ =
         writeln!(out, r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#, escape(name));
 }
@@ -74,7 +95,7 @@ pub fn system_structure(plant: (&str, &[Variable]), controller: (&str, &[Variabl
     }
     let ssd = format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="QuadrotorClosedLoop">
+<ssd:SystemStructureDescription xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:osp="{OSP_NAMESPACE}" version="1.0" name="QuadrotorClosedLoop">
   <ssd:System name="closed_loop" description="{plant_id} and {ctrl_id} connected by name; swap resources/{ctrl_id}.fmu for another controller FMU of the project">
     <ssd:Elements>
       <ssd:Component name="plant" type="application/x-fmu-sharedlibrary" source="resources/{plant_id}.fmu">
@@ -89,7 +110,15 @@ pub fn system_structure(plant: (&str, &[Variable]), controller: (&str, &[Variabl
     <ssd:Connections>
 {connections}    </ssd:Connections>
   </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="20"/>
+  <ssd:DefaultExperiment startTime="0" stopTime="20">
+    <ssd:Annotations>
+      <ssc:Annotation type="com.opensimulationplatform">
+        <osp:Algorithm>
+          <osp:FixedStepAlgorithm baseStepSize="{BASE_STEP_SIZE}"/>
+        </osp:Algorithm>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>
 "#
     );
@@ -111,5 +140,30 @@ mod tests {
         assert!(ssd.contains(r#"startElement="controller" startConnector="motor_cmd[4]" endElement="plant""#));
         assert!(ssd.contains(r#"startConnector="gyro[3]" endElement="controller""#));
         assert!(!ssd.contains(r#"endConnector="position_ref[1]""#));
+    }
+
+    /// libcosim (no step size given) runs the SSP at the annotated base step;
+    /// it must be the step both FMUs declare in their default experiment.
+    #[test]
+    fn default_experiment_carries_the_osp_fixed_step_of_the_fmus() {
+        let (ssd, _) = super::system_structure(
+            ("QuadrotorPlant", QuadrotorPlant::QuadrotorPlant::VARIABLES),
+            ("QuadPID", QuadPID::QuadPid::VARIABLES),
+        );
+        assert_eq!(super::BASE_STEP_SIZE, 0.01);
+        assert_eq!(QuadPID::QuadPid::DEFAULT_EXPERIMENT.step_size, super::BASE_STEP_SIZE);
+        assert!(ssd.contains(r#"xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations""#));
+        let annotation = r#"  <ssd:DefaultExperiment startTime="0" stopTime="20">
+    <ssd:Annotations>
+      <ssc:Annotation type="com.opensimulationplatform">
+        <osp:Algorithm>
+          <osp:FixedStepAlgorithm baseStepSize="0.01"/>
+        </osp:Algorithm>
+      </ssc:Annotation>
+    </ssd:Annotations>
+  </ssd:DefaultExperiment>
+</ssd:SystemStructureDescription>
+"#;
+        assert!(ssd.ends_with(annotation), "{ssd}");
     }
 }
