@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadPID" guid="{f30b1743-d12d-b984-2992-2f3c70b276c5}" description="Cascaded PID quadrotor controller (position -&gt; attitude -&gt; body rate -&gt; mixer) with paper 000 Table 1 gains, an inner rate loop, anti-windup and output saturation. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadPID" guid="{e90ddf34-c7a6-9261-a924-88af400a8626}" description="Cascaded PID quadrotor controller (position -&gt; attitude -&gt; body rate -&gt; mixer) with two gain presets (tuned, the default; paper 000 Table 1), an inner rate loop, anti-windup and output saturation. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -154,108 +154,124 @@
       <Real unit="s" min="0.0001" max="1.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="mass" valueReference="32" description="Assumed vehicle mass" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.001" start="1.776"/>
+    <ScalarVariable name="max_samples_per_step" valueReference="32" description="Largest number of controller updates (sample instants) one fmi2DoStep may run; a longer communication step is refused with an error instead of hanging the host (a 1e6 s step at 5 ms would be 2e8 updates)" causality="parameter" variability="fixed">
+      <Integer min="1" max="1000000000" start="1000000"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="gravity" valueReference="33" description="Assumed gravitational acceleration" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="9.81"/>
+    <ScalarVariable name="mass" valueReference="33" description="Assumed vehicle mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.001" max="10000.0" start="1.776"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="inertia[1]" valueReference="34" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    <ScalarVariable name="gravity" valueReference="34" description="Assumed gravitational acceleration" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="100.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="inertia[2]" valueReference="35" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    <ScalarVariable name="inertia[1]" valueReference="35" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0296"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="inertia[3]" valueReference="36" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-6" start="0.0566"/>
+    <ScalarVariable name="inertia[2]" valueReference="36" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0296"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="arm_length" valueReference="37" description="Assumed arm length" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.001" start="0.3"/>
+    <ScalarVariable name="inertia[3]" valueReference="37" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0566"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="max_rotor_thrust" valueReference="38" description="Assumed thrust of one rotor at motor_cmd = 1" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.001" start="9.5"/>
+    <ScalarVariable name="arm_length" valueReference="38" description="Assumed arm length" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="100.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="thrust_curve_quadratic" valueReference="39" description="Assumed thrust curve shape a (thrust = max*((1-a) cmd + a cmd^2)); the mixer inverts it" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="max_rotor_thrust" valueReference="39" description="Assumed thrust of one rotor at motor_cmd = 1" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.001" max="1000000.0" start="9.5"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="yaw_moment_coefficient" valueReference="40" description="Assumed reaction torque per newton of thrust" causality="parameter" variability="fixed">
-      <Real unit="m" min="1e-6" start="0.016"/>
+    <ScalarVariable name="thrust_curve_quadratic" valueReference="40" description="Assumed thrust curve shape a (thrust = max*((1-a) cmd + a cmd^2)); the mixer inverts it" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="rotor_layout" valueReference="41" description="Assumed layout: 1 = plus, 2 = X (as the plant)" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="yaw_moment_coefficient" valueReference="41" description="Assumed reaction torque per newton of thrust" causality="parameter" variability="fixed">
+      <Real unit="m" min="1e-6" max="10.0" start="0.016"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="position_kp" valueReference="42" description="Horizontal position loop P gain (acceleration per metre)" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" start="2.25"/>
+    <ScalarVariable name="rotor_layout" valueReference="42" description="Assumed layout: 1 = plus, 2 = X (as the plant)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="position_ki" valueReference="43" description="Horizontal position loop I gain" causality="parameter" variability="fixed">
-      <Real unit="1/s3" min="0.0" start="0.05"/>
+    <ScalarVariable name="gain_preset" valueReference="43" description="Gain preset; sets the defaults of every gain, velocity weight and limit below (those set explicitly keep their value). 1 = tuned (the default): altitude Kp 6.25, Ki 10, Kd 6.1, velocity weight 0.72 s; position Kp 3.24, Ki 3.24, Kd 4.24, velocity weight 1 s; roll/pitch Kp 10, Ki 4; integral_limit 0.5 (1 m altitude and x steps: &lt; 1 % overshoot, inside 5 cm within 2.3 s, no slow integral tail). 2 = paper 000 Table 1 exactly, for reproducing the paper: altitude Kp 1.5, Ki 1, Kd 1.8 (zeta ~ 0.31: 55 % overshoot on a 1 m step); roll/pitch Kp 10, Ki 0.05; position Kp 2.25, Ki 0.05, Kd 2.4; velocity weights 0; integral_limit 2. Both: rate_kp 25, yaw_kp 3, yaw_rate_kp 8, max_tilt 0.5 rad, max_tilt_rate 4 rad/s, max_yaw_rate 2 rad/s, max_vertical_accel 5 m/s2" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="position_kd" valueReference="44" description="Horizontal position loop D gain (on measured velocity)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="2.4"/>
+    <ScalarVariable name="position_kp" valueReference="44" description="Horizontal position loop P gain (acceleration per metre)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="10000.0" start="3.24"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="altitude_kp" valueReference="45" description="Altitude P gain (paper 000 Table 1: 1.5); output is vertical acceleration" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" start="1.5"/>
+    <ScalarVariable name="position_ki" valueReference="45" description="Horizontal position loop I gain" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" max="10000.0" start="3.24"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="altitude_ki" valueReference="46" description="Altitude I gain (paper 000 Table 1: 1)" causality="parameter" variability="fixed">
-      <Real unit="1/s3" min="0.0" start="1.0"/>
+    <ScalarVariable name="position_kd" valueReference="46" description="Horizontal position loop D gain (on measured velocity)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="4.24"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="altitude_kd" valueReference="47" description="Altitude D gain on measured vertical velocity (paper 000 Table 1: 1.8)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="1.8"/>
+    <ScalarVariable name="position_i_velocity_weight" valueReference="47" description="w: the horizontal integrators integrate (error - w * velocity) instead of the error; 0 = plain PID (Table 1). With w &gt; 0 the integral holds only disturbance compensation and returns to 0 after a reference step, so a step has no slow integral tail (an outer P loop of gain 1/w on a velocity PI)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="10.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="tilt_kp" valueReference="48" description="Roll/pitch angle P gain (paper 000 Table 1: 10); output is a body-rate reference" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="10.0"/>
+    <ScalarVariable name="altitude_kp" valueReference="48" description="Altitude P gain (gain_preset 2, paper 000 Table 1: 1.5); output is vertical acceleration" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="10000.0" start="6.25"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="tilt_ki" valueReference="49" description="Roll/pitch angle I gain (paper 000 Table 1: 0.05)" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" start="0.05"/>
+    <ScalarVariable name="altitude_ki" valueReference="49" description="Altitude I gain (gain_preset 2, paper 000 Table 1: 1)" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" max="10000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="yaw_kp" valueReference="50" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="3.0"/>
+    <ScalarVariable name="altitude_kd" valueReference="50" description="Altitude D gain on measured vertical velocity (gain_preset 2, paper 000 Table 1: 1.8)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="6.1"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="rate_kp" valueReference="51" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="25.0"/>
+    <ScalarVariable name="altitude_i_velocity_weight" valueReference="51" description="w: the altitude integrator integrates (error - w * vertical velocity) instead of the error; 0 = plain PID (Table 1), see position_i_velocity_weight" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="10.0" start="0.72"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="yaw_rate_kp" valueReference="52" description="Yaw rate loop gain" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="8.0"/>
+    <ScalarVariable name="tilt_kp" valueReference="52" description="Roll/pitch angle P gain (gain_preset 2, paper 000 Table 1: 10); output is a body-rate reference" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="max_tilt" valueReference="53" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
+    <ScalarVariable name="tilt_ki" valueReference="53" description="Roll/pitch angle I gain (gain_preset 2, paper 000 Table 1: 0.05)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="max_tilt_rate" valueReference="54" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="4.0"/>
+    <ScalarVariable name="yaw_kp" valueReference="54" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="max_yaw_rate" valueReference="55" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="2.0"/>
+    <ScalarVariable name="rate_kp" valueReference="55" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="max_vertical_accel" valueReference="56" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="5.0"/>
+    <ScalarVariable name="yaw_rate_kp" valueReference="56" description="Yaw rate loop gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="integral_limit" valueReference="57" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
-      <Real min="0.0" start="2.0"/>
+    <ScalarVariable name="max_tilt" valueReference="57" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="max_tilt_rate" valueReference="58" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="max_yaw_rate" valueReference="59" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="max_vertical_accel" valueReference="60" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="integral_limit" valueReference="61" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,7 +1,11 @@
 //! Cascaded PID flight controller: position → attitude → body rate →
 //! mixer. Pure Rust, no FMI.
 //!
-//! Gains (paper 000, Table 1, where they apply):
+//! Two gain presets ([`Gains::TUNED`], the default, and
+//! [`Gains::PAPER_000_TABLE_1`]); later controllers add their increments to
+//! these base gains.
+//!
+//! Gains of paper 000, Table 1 (where they apply):
 //! * altitude: Kp 1.5, Ki 1, Kd 1.8 — read here as a PID whose output is a
 //!   vertical **acceleration** command in m/s² (the paper's `u_z = K Σuᵢ`
 //!   is thrust; dividing by the mass and adding gravity feed-forward gives
@@ -12,9 +16,13 @@
 //!   PI here outputs a **body-rate reference** (1/s) and an inner
 //!   proportional rate loop (`rate_kp`, 1/s) closes on the gyro — the inner
 //!   loop this project adds to make Table 1 usable.
-//! * Position (x, y) and yaw gains are not in the papers: chosen for a
-//!   ≈1.5 rad/s, ζ ≈ 0.8 horizontal loop and a gentle yaw loop; all are
-//!   parameters.
+//! * Position (x, y) and yaw gains are not in the papers: in the Table 1
+//!   preset chosen for a ≈1.5 rad/s, ζ ≈ 0.8 horizontal loop and a gentle
+//!   yaw loop; all are parameters.
+//!
+//! Altitude and position integrators integrate `e − w·v` (`w` = the
+//! `*_i_velocity_weight`; 0 in Table 1, i.e. a plain PID): see
+//! [`Gains::z_i_velocity_weight`] and [`Gains::TUNED`].
 //!
 //! Anti-windup: every integrator is clamped to `integral_limit` and stops
 //! integrating while its loop's output is saturated in the same direction.
@@ -27,9 +35,20 @@ pub struct Gains {
     pub xy_kp: f64,
     pub xy_ki: f64,
     pub xy_kd: f64,
+    /// The horizontal integrators integrate `e − xy_i_velocity_weight · v`
+    /// instead of `e` (s). See [`Gains::z_i_velocity_weight`].
+    pub xy_i_velocity_weight: f64,
     pub z_kp: f64,
     pub z_ki: f64,
     pub z_kd: f64,
+    /// The altitude integrator integrates `e − z_i_velocity_weight · v_z`
+    /// instead of `e` (s). 0 is the plain PID of Table 1. With w > 0 the loop
+    /// is an outer P loop (gain 1/w) on a velocity PI, written in PID gains:
+    /// its integral state holds only disturbance compensation (∫e − w Δz is
+    /// 0 again after a reference step), the reference enters the P term
+    /// alone, and the zero of `kp s + ki` can cancel the slow closed-loop
+    /// pole — no slow integral tail.
+    pub z_i_velocity_weight: f64,
     /// Roll and pitch angle loop (outputs a rate reference).
     pub tilt_kp: f64,
     pub tilt_ki: f64,
@@ -47,13 +66,19 @@ pub struct Gains {
 }
 
 impl Gains {
-    pub const DEFAULT: Gains = Gains {
+    /// Paper 000, Table 1 (altitude Kp 1.5, Ki 1, Kd 1.8; roll/pitch Kp 10,
+    /// Ki 0.05, Kd 0) with this project's additions where the paper is
+    /// silent (inner rate loops, position and yaw gains, limits), kept
+    /// exactly for reproducing the paper: altitude ζ ≈ 0.31.
+    pub const PAPER_000_TABLE_1: Gains = Gains {
         xy_kp: 2.25,
         xy_ki: 0.05,
         xy_kd: 2.4,
+        xy_i_velocity_weight: 0.0,
         z_kp: 1.5,
         z_ki: 1.0,
         z_kd: 1.8,
+        z_i_velocity_weight: 0.0,
         tilt_kp: 10.0,
         tilt_ki: 0.05,
         yaw_kp: 3.0,
@@ -65,11 +90,57 @@ impl Gains {
         max_vertical_accel: 5.0,
         integral_limit: 2.0,
     };
+
+    /// The default, tuned by measurement on the closed loop with the plant
+    /// (paper 002 airframe, 0.01 s communication step, 5 ms sample period).
+    ///
+    /// Altitude and position loops: the velocity-weighted integrator (`w`
+    /// below) makes the closed loop `(s + a)(s² + 2ζω s + ω²)` with
+    /// `kd = a + 2ζω`, `kp = ω²`, `ki = a ω²`, `w = 2ζ/ω`; the zero of the
+    /// reference path (`kp s + ki`, at −a) cancels the real pole, so a
+    /// reference step sees the second-order `ω²/(s² + 2ζω s + ω²)` alone and
+    /// `a` only sets how fast disturbances (a rotor loss) are integrated
+    /// away. Altitude ω = 2.5 rad/s, ζ = 0.9, a = 1.6; position ω = 1.8,
+    /// ζ = 0.9, a = 1 (the P kick of a 1 m x step, ω² = 3.24 m/s², tilts
+    /// ≈ 18°). Roll/pitch keep Table 1's Kp 10 with Ki 4 so the angle
+    /// integrator absorbs a lost rotor's torque; `integral_limit` 0.5 lets
+    /// the altitude integral command at most ki·0.5 = 5 m/s² (=
+    /// `max_vertical_accel`), which keeps 5–10 m steps free of windup
+    /// overshoot. Inner rate loops, yaw and limits as Table 1's preset.
+    pub const TUNED: Gains = Gains {
+        xy_kp: 3.24,
+        xy_ki: 3.24,
+        xy_kd: 4.24,
+        xy_i_velocity_weight: 1.0,
+        z_kp: 6.25,
+        z_ki: 10.0,
+        z_kd: 6.1,
+        z_i_velocity_weight: 0.72,
+        tilt_kp: 10.0,
+        tilt_ki: 4.0,
+        yaw_kp: 3.0,
+        rate_kp: 25.0,
+        yaw_rate_kp: 8.0,
+        max_tilt: 0.5,
+        max_tilt_rate: 4.0,
+        max_yaw_rate: 2.0,
+        max_vertical_accel: 5.0,
+        integral_limit: 0.5,
+    };
+
+    /// Gains of a `gain_preset` code: 1 tuned, 2 paper 000 Table 1.
+    pub fn preset(code: i32) -> Option<Gains> {
+        match code {
+            1 => Some(Gains::TUNED),
+            2 => Some(Gains::PAPER_000_TABLE_1),
+            _ => None,
+        }
+    }
 }
 
 impl Default for Gains {
     fn default() -> Self {
-        Gains::DEFAULT
+        Gains::TUNED
     }
 }
 
@@ -205,15 +276,17 @@ impl CascadedPid {
         let e = [r.position[0] - m.position[0], r.position[1] - m.position[1], r.position[2] - m.position[2]];
         let tilt_saturated = last.attitude_ref[0].abs() >= g.max_tilt || last.attitude_ref[1].abs() >= g.max_tilt;
         for k in 0..2 {
-            self.integral_xy[k].update(e[k], dt, g.integral_limit, tilt_saturated, tilt_saturated);
+            let integrand = e[k] - g.xy_i_velocity_weight * m.velocity[k];
+            self.integral_xy[k].update(integrand, dt, g.integral_limit, tilt_saturated, tilt_saturated);
         }
         let ax = g.xy_kp * e[0] + g.xy_ki * self.integral_xy[0].value - g.xy_kd * m.velocity[0];
         let ay = g.xy_kp * e[1] + g.xy_ki * self.integral_xy[1].value - g.xy_kd * m.velocity[1];
 
-        // --- altitude loop (Table 1 gains), derivative on the measurement
+        // --- altitude loop, derivative on the measurement
         let thrust_high = last.thrust >= 4.0 * p.max_rotor_thrust * 0.999;
         let thrust_low = last.thrust <= 0.0;
-        self.integral_z.update(e[2], dt, g.integral_limit, thrust_high, thrust_low);
+        let integrand_z = e[2] - g.z_i_velocity_weight * m.velocity[2];
+        self.integral_z.update(integrand_z, dt, g.integral_limit, thrust_high, thrust_low);
         let az = (g.z_kp * e[2] + g.z_ki * self.integral_z.value - g.z_kd * m.velocity[2])
             .clamp(-g.max_vertical_accel, g.max_vertical_accel);
 
@@ -224,7 +297,8 @@ impl CascadedPid {
         let (sy, cy) = yaw.sin_cos();
         let ax_h = cy * ax + sy * ay;
         let ay_h = -sy * ax + cy * ay;
-        let vertical = (p.gravity + az).max(0.1 * p.gravity);
+        // Floor: a tenth of gravity, and never 0 (gravity = 0 is in range).
+        let vertical = (p.gravity + az).max(0.1 * p.gravity.max(1.0));
         let pitch_ref = (ax_h / vertical).atan().clamp(-g.max_tilt, g.max_tilt);
         let roll_ref = (-ay_h * pitch_ref.cos() / vertical).atan().clamp(-g.max_tilt, g.max_tilt);
 
