@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{b6f4d08e-7c3b-4d20-1d4b-651d18c3dc19}" description="6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{d3176d43-0714-826e-c550-f5e507d968d7}" description="6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -254,11 +254,11 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="touchdown_speed" valueReference="57" description="Speed at the last touch-down on the ground plane (0 before any)" causality="output" variability="continuous">
+    <ScalarVariable name="touchdown_speed" valueReference="57" description="Full speed (horizontal included) at the last touch-down on the ground plane (0 before any). A lift-off is not a touch-down: returns to z = 0 within 1e-6 m of a lift-off leave it unchanged" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="crashed" valueReference="58" description="Latched: touched down faster than crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground" causality="output" variability="discrete">
+    <ScalarVariable name="crashed" valueReference="58" description="Latched: touched down with a full speed (horizontal included) above crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground; a touch-down that does not crash settles level, keeping its heading" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
     <!-- index 60 -->
@@ -334,7 +334,7 @@
       <Real unit="N.m.s/rad" min="0.0" start="0.014"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="rotor_inertia" valueReference="77" description="Moment of inertia of one rotor about its axis (gyroscopic torque)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotor_inertia" valueReference="77" description="Moment of inertia J_r of one rotor about its axis: rotor gyroscopic torque, and the spin-up reaction torque J_r*dOmega_i/dt about body z (a clockwise rotor spinning up pushes the body +z, like its drag reaction)" causality="parameter" variability="fixed">
       <Real unit="kg.m2" min="0.0" start="6e-5"/>
     </ScalarVariable>
     <!-- index 79 -->
@@ -390,7 +390,7 @@
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="initial_rotor_thrust" valueReference="91" description="Initial thrust of each rotor; -1 = automatic (mass*gravity/4 in the air, 0 on the ground)" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial_rotor_thrust" valueReference="91" description="Initial thrust of each rotor, at most max_rotor_thrust; negative (-1) = automatic (mass*gravity/4, at most max_rotor_thrust, in the air; 0 on the ground)" causality="parameter" variability="fixed">
       <Real unit="N" min="-1.0" start="-1.0"/>
     </ScalarVariable>
     <!-- index 93 -->
@@ -402,47 +402,51 @@
       <Real unit="rad" min="0.0" max="3.141592653589793" start="1.0471975511965979"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="integration_step" valueReference="94" description="Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point" causality="parameter" variability="fixed">
+    <ScalarVariable name="integration_step" valueReference="94" description="Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point. The plant also keeps sub-steps at most half its fastest time constant (rotor_time_constant, inertia/rotational_damping, mass/translational_drag), so RK4 stays stable for any parameter values (not binding for the presets unless integration_step &gt; 0.01 s)" causality="parameter" variability="fixed">
       <Real unit="s" min="1e-6" max="0.1" start="0.001"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="noise_seed" valueReference="95" description="Seed of the sensor-noise generator (same seed, same noise)" causality="parameter" variability="fixed">
-      <Integer start="0"/>
+    <ScalarVariable name="max_substeps" valueReference="95" description="Most RK4 sub-steps one communication step may take; a longer step is refused with an error naming this parameter (a 1e6 s step at 1 ms would otherwise run 1e9 sub-steps)" causality="parameter" variability="fixed">
+      <Integer min="1" max="1000000000" start="1000000"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="position_noise_std" valueReference="96" description="Standard deviation of position_measured noise" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.0"/>
+    <ScalarVariable name="noise_seed" valueReference="96" description="Seed of the sensor-noise generator (same seed, same noise)" causality="parameter" variability="fixed">
+      <Integer start="0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="velocity_noise_std" valueReference="97" description="Standard deviation of velocity_measured noise" causality="parameter" variability="fixed">
-      <Real unit="m/s" min="0.0" start="0.0"/>
+    <ScalarVariable name="position_noise_std" valueReference="97" description="Standard deviation of position_measured noise" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="attitude_noise_std" valueReference="98" description="Standard deviation of attitude_measured noise" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" start="0.0"/>
+    <ScalarVariable name="velocity_noise_std" valueReference="98" description="Standard deviation of velocity_measured noise" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="gyro_noise_std" valueReference="99" description="Standard deviation of gyro noise" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="0.0"/>
+    <ScalarVariable name="attitude_noise_std" valueReference="99" description="Standard deviation of attitude_measured noise" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="accelerometer_noise_std" valueReference="100" description="Standard deviation of accelerometer noise" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="0.0"/>
+    <ScalarVariable name="gyro_noise_std" valueReference="100" description="Standard deviation of gyro noise" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="fault_rotor" valueReference="101" description="Rotor whose effectiveness drops to fault_effectiveness at fault_time (0 = no scheduled fault)" causality="parameter" variability="fixed">
-      <Integer min="0" max="4" start="0"/>
+    <ScalarVariable name="accelerometer_noise_std" valueReference="101" description="Standard deviation of accelerometer noise" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="fault_time" valueReference="102" description="Time of the scheduled rotor fault (paper 000: 12 s)" causality="parameter" variability="fixed">
-      <Real unit="s" start="12.0"/>
+    <ScalarVariable name="fault_rotor" valueReference="102" description="Rotor whose effectiveness drops to fault_effectiveness at fault_time (0 = no scheduled fault)" causality="parameter" variability="fixed">
+      <Integer min="0" max="4" start="0"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="fault_effectiveness" valueReference="103" description="Effectiveness of fault_rotor after fault_time (multiplies rotor_effectiveness); 0 = complete loss" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="fault_time" valueReference="103" description="Time of the scheduled rotor fault (paper 000: 12 s)" causality="parameter" variability="fixed">
+      <Real unit="s" start="12.0"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="gyro_fault_time" valueReference="104" description="Time from which gyro_bias, gyro_drift and gyro_scale act" causality="parameter" variability="fixed">
+    <ScalarVariable name="fault_effectiveness" valueReference="104" description="Effectiveness of fault_rotor after fault_time (multiplies rotor_effectiveness); 0 = complete loss" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="gyro_fault_time" valueReference="105" description="Time from which gyro_bias, gyro_drift and gyro_scale act" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>

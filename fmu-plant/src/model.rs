@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use fmi2_cs::{Context, DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
 
+use airframe::PAPER_002;
+
 use crate::physics::{self, Input, Layout, Params, State, Vec3};
 use crate::sensors::{self, GyroFault, Rng};
 
@@ -43,8 +45,11 @@ fmi2_cs::variables! {
     Gyro => V::output("gyro", 3, "Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)").unit("rad/s"),
     Accelerometer => V::output("accelerometer", 3, "Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise").unit("m/s2"),
     RotorThrust => V::output("rotor_thrust", 4, "Actual thrust of each rotor after the motor lag, saturation and effectiveness").unit("N"),
-    TouchdownSpeed => V::output("touchdown_speed", 1, "Speed at the last touch-down on the ground plane (0 before any)").unit("m/s"),
-    Crashed => V::boolean_output("crashed", "Latched: touched down faster than crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground"),
+    TouchdownSpeed => V::output("touchdown_speed", 1,
+        "Full speed (horizontal included) at the last touch-down on the ground plane (0 before any). A lift-off is not a touch-down: returns to z = 0 within 1e-6 m of a lift-off leave it unchanged")
+        .unit("m/s"),
+    Crashed => V::boolean_output("crashed",
+        "Latched: touched down with a full speed (horizontal included) above crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground; a touch-down that does not crash settles level, keeping its heading"),
     // ---- parameters: airframe
     Airframe => V::integer_parameter("airframe", 1,
         "Airframe preset: 1 = paper 002 (1.776 kg), 2 = paper 001 (1.2 kg). Sets the defaults of mass, inertia, arm_length, max_rotor_thrust, translational_drag, rotational_damping and rotor_inertia; parameters set explicitly keep their value")
@@ -52,24 +57,26 @@ fmi2_cs::variables! {
     RotorLayout => V::integer_parameter("rotor_layout", 1,
         "1 = plus (1 front, 2 right, 3 rear, 4 left), 2 = X (the plus cross turned 45 deg clockwise: 1 front-right, 2 rear-right, 3 rear-left, 4 front-left)")
         .range(1.0, 2.0),
-    Mass => V::parameter("mass", 1, &[1.776], "Flying mass").unit("kg").min(1e-3),
-    Gravity => V::parameter("gravity", 1, &[9.81], "Gravitational acceleration (acts along world -z)").unit("m/s2").min(0.0),
-    Inertia => V::parameter("inertia", 3, &[0.0296, 0.0296, 0.0566], "Principal moments of inertia Jx, Jy, Jz (body axes)").unit("kg.m2").min(1e-6),
-    ArmLength => V::parameter("arm_length", 1, &[0.30], "Distance from the centre to each rotor axis").unit("m").min(1e-3),
-    MaxRotorThrust => V::parameter("max_rotor_thrust", 1, &[9.5], "Thrust of one rotor at motor_cmd = 1 (saturation)").unit("N").min(1e-3),
-    RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[0.02], "Motor lag time constant 1/w (paper 000 eq. 2)").unit("s").min(1e-4),
-    ThrustCurveQuadratic => V::parameter("thrust_curve_quadratic", 1, &[0.0],
+    Mass => V::parameter("mass", 1, &[PAPER_002.mass], "Flying mass").unit("kg").min(1e-3),
+    Gravity => V::parameter("gravity", 1, &[PAPER_002.gravity], "Gravitational acceleration (acts along world -z)").unit("m/s2").min(0.0),
+    Inertia => V::parameter("inertia", 3, &PAPER_002.inertia, "Principal moments of inertia Jx, Jy, Jz (body axes)").unit("kg.m2").min(1e-6),
+    ArmLength => V::parameter("arm_length", 1, &[PAPER_002.arm_length], "Distance from the centre to each rotor axis").unit("m").min(1e-3),
+    MaxRotorThrust => V::parameter("max_rotor_thrust", 1, &[PAPER_002.max_rotor_thrust], "Thrust of one rotor at motor_cmd = 1 (saturation)").unit("N").min(1e-3),
+    RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[PAPER_002.rotor_time_constant], "Motor lag time constant 1/w (paper 000 eq. 2)").unit("s").min(1e-4),
+    ThrustCurveQuadratic => V::parameter("thrust_curve_quadratic", 1, &[PAPER_002.thrust_curve_quadratic],
         "Thrust curve shape a: thrust = max_rotor_thrust*((1-a)*cmd + a*cmd^2); 0 linear (paper 000), 1 quadratic")
         .range(0.0, 1.0),
-    YawMomentCoefficient => V::parameter("yaw_moment_coefficient", 1, &[0.016],
+    YawMomentCoefficient => V::parameter("yaw_moment_coefficient", 1, &[PAPER_002.yaw_moment_coefficient],
         "Rotor reaction torque per newton of thrust; a clockwise rotor pushes the body counter-clockwise (+z)").unit("m").min(0.0),
-    TranslationalDrag => V::parameter("translational_drag", 3, &[0.25],
+    TranslationalDrag => V::parameter("translational_drag", 3, &PAPER_002.translational_drag,
         "Linear translational drag coefficients per world axis, on the velocity relative to the wind").unit("N.s/m").min(0.0),
-    RotationalDamping => V::parameter("rotational_damping", 3, &[0.005, 0.005, 0.014],
+    RotationalDamping => V::parameter("rotational_damping", 3, &PAPER_002.rotational_damping,
         "Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)")
         .unit("N.m.s/rad").min(0.0),
-    RotorInertia => V::parameter("rotor_inertia", 1, &[6.0e-5], "Moment of inertia of one rotor about its axis (gyroscopic torque)").unit("kg.m2").min(0.0),
-    MaxRotorSpeed => V::parameter("max_rotor_speed", 1, &[1000.0], "Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)").unit("rad/s").min(0.0),
+    RotorInertia => V::parameter("rotor_inertia", 1, &[PAPER_002.rotor_inertia],
+        "Moment of inertia J_r of one rotor about its axis: rotor gyroscopic torque, and the spin-up reaction torque J_r*dOmega_i/dt about body z (a clockwise rotor spinning up pushes the body +z, like its drag reaction)")
+        .unit("kg.m2").min(0.0),
+    MaxRotorSpeed => V::parameter("max_rotor_speed", 1, &[PAPER_002.max_rotor_speed], "Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)").unit("rad/s").min(0.0),
     // ---- parameters: initial conditions
     InitialPosition => V::parameter("initial_position", 3, &[0.0, 0.0, 1.0],
         "Initial position, world frame (z up). z <= 0 starts on the ground with rotors stopped; z > 0 starts in the air at hover thrust").unit("m"),
@@ -77,12 +84,16 @@ fmi2_cs::variables! {
     InitialAttitude => V::parameter("initial_attitude", 3, &[0.0], "Initial roll, pitch, yaw (ZYX; signs as attitude)").unit("rad"),
     InitialBodyRate => V::parameter("initial_body_rate", 3, &[0.0], "Initial body rates p, q, r").unit("rad/s"),
     InitialRotorThrust => V::parameter("initial_rotor_thrust", 1, &[-1.0],
-        "Initial thrust of each rotor; -1 = automatic (mass*gravity/4 in the air, 0 on the ground)").unit("N").min(-1.0),
+        "Initial thrust of each rotor, at most max_rotor_thrust; negative (-1) = automatic (mass*gravity/4, at most max_rotor_thrust, in the air; 0 on the ground)").unit("N").min(-1.0),
     // ---- parameters: ground, integration
     CrashSpeed => V::parameter("crash_speed", 1, &[1.0], "Touch-down speed above which crashed latches").unit("m/s").min(0.0),
     CrashTilt => V::parameter("crash_tilt", 1, &[std::f64::consts::FRAC_PI_3], "Tilt at touch-down above which crashed latches (default 60 deg)").unit("rad").range(0.0, std::f64::consts::PI),
     IntegrationStep => V::parameter("integration_step", 1, &[0.001],
-        "Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point").unit("s").range(1e-6, 0.1),
+        "Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point. The plant also keeps sub-steps at most half its fastest time constant (rotor_time_constant, inertia/rotational_damping, mass/translational_drag), so RK4 stays stable for any parameter values (not binding for the presets unless integration_step > 0.01 s)")
+        .unit("s").range(1e-6, 0.1),
+    MaxSubsteps => V::integer_parameter("max_substeps", 1,
+        "Most RK4 sub-steps one communication step may take; a longer step is refused with an error naming this parameter (a 1e6 s step at 1 ms would otherwise run 1e9 sub-steps)")
+        .start(&[1_000_000.0]).range(1.0, 1e9),
     // ---- parameters: sensors
     NoiseSeed => V::integer_parameter("noise_seed", 0, "Seed of the sensor-noise generator (same seed, same noise)"),
     PositionNoiseStd => V::parameter("position_noise_std", 1, &[0.0], "Standard deviation of position_measured noise").unit("m").min(0.0),
@@ -98,6 +109,13 @@ fmi2_cs::variables! {
 }
 
 use PlantVar as P;
+
+/// Height the vehicle must have exceeded since its last lift-off before a
+/// return to z ≤ 0 counts as a touch-down. Far above the numerical noise of
+/// z just after a lift-off (the net force there is zero to round-off, so z
+/// is ~1e-20 m after one sub-step), far below any physical hop (from 1 µm
+/// the vehicle lands at ≤ 4.5 mm/s).
+pub const LIFTOFF_CLEARANCE: f64 = 1e-6;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 struct NoiseStd {
@@ -115,9 +133,13 @@ pub struct QuadrotorPlant {
     pub on_ground: bool,
     pub crashed: bool,
     pub touchdown_speed: f64,
+    /// Lifted off and not yet higher than [`LIFTOFF_CLEARANCE`] since.
+    pub lifting_off: bool,
     rng: Rng,
     noise: NoiseStd,
+    /// Largest sub-step: integration_step, capped by [`physics::stable_step`].
     integration_step: f64,
+    max_substeps: f64,
     crash_speed: f64,
     crash_tilt: f64,
     fault_rotor: usize,
@@ -182,30 +204,91 @@ impl QuadrotorPlant {
 
     /// Advances one sub-step of length `dt`, with the ground plane.
     fn advance(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
+        if self.on_ground {
+            self.advance_on_ground(u, dt, time, log);
+        } else {
+            self.fly(u, dt, time, log);
+        }
+    }
+
+    /// Resting on the ground with friction: the body does not move or turn;
+    /// only the motors spin up or down (the lag in closed form under the
+    /// sub-step's constant demand). When the net vertical force at rest
+    /// turns positive inside the sub-step, the crossing time is solved for
+    /// exactly — it is `a ΣT(t) + b` with `ΣT(t) = ΣTc + (ΣT0 − ΣTc)
+    /// e^(−t/τ)`, monotone in t — the ground phase ends there, and the rest
+    /// of the sub-step is free flight from z = 0, v = 0, ω = 0 with the
+    /// attitude the vehicle rested at (a tilted ground start keeps its tilt).
+    fn advance_on_ground(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
+        let p = &self.params;
+        let demanded = physics::demanded_thrust(p, u);
+        let t0 = self.state.rotor_thrust;
+        let end = physics::lag_exact(p, &t0, &demanded, dt);
+        let (a, b) = physics::vertical_force_at_rest(p, self.state.attitude, u);
+        let lift = |t: &[f64; 4]| a * t.iter().sum::<f64>() + b;
+        let (lift0, lift_end, lift_c) = (lift(&t0), lift(&end), lift(&demanded));
+        if self.crashed || (lift0 <= 0.0 && lift_end <= 0.0) {
+            self.state.rotor_thrust = end;
+            return;
+        }
+        // Lifting already at the start (e.g. initial_rotor_thrust above the
+        // weight), or lift(t) = lift_c + (lift0 − lift_c) e^(−t/τ) crosses 0
+        // at t = τ ln((lift_c − lift0) / lift_c); lift_c ≥ lift_end > 0 then.
+        let crossing =
+            if lift0 > 0.0 { 0.0 } else { (p.rotor_time_constant * ((lift_c - lift0) / lift_c).ln()).clamp(0.0, dt) };
+        self.state.rotor_thrust = physics::lag_exact(p, &t0, &demanded, crossing);
+        self.state.velocity = [0.0; 3];
+        self.state.body_rate = [0.0; 3];
+        self.on_ground = false;
+        self.lifting_off = true;
+        log.event(format_args!("lift-off at t = {:.9} s", time + crossing));
+        if dt - crossing > 0.0 {
+            self.fly(u, dt - crossing, time + crossing, log);
+        }
+    }
+
+    /// Free flight over `dt`, with touch-down detection.
+    fn fly(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
         let p = &self.params;
         let next = physics::rk4_step(p, &self.state, u, dt);
-        if self.on_ground {
-            // Resting on the ground with friction: the body does not move
-            // or turn; only the motors spin up or down.
-            let r = physics::rotation(self.state.attitude);
-            let (thrust, _) = physics::rotor_wrench(p, &next.rotor_thrust);
-            let lift = r[2][2] * thrust + u.force_disturbance[2] - p.mass * p.gravity;
-            if lift > 0.0 && !self.crashed {
-                self.on_ground = false;
-                self.state = next;
-                log.event(format_args!("lift-off at t = {:.4} s", time + dt));
-            } else {
-                self.state.rotor_thrust = next.rotor_thrust;
+        if next.position[2] > 0.0 {
+            self.state = next;
+            if self.lifting_off && next.position[2] > LIFTOFF_CLEARANCE {
+                self.lifting_off = false;
             }
             return;
         }
-        if next.position[2] > 0.0 {
+        if self.lifting_off {
+            // z ≤ 0 before the vehicle has ever been more than
+            // LIFTOFF_CLEARANCE above the ground since its lift-off. Right
+            // after the crossing the net upward force is zero up to
+            // round-off (~1e-15 N) and z grows like t³, so such a z is
+            // numerical noise or the thrust falling back below the weight
+            // before the vehicle left: not a touch-down (no log, no
+            // touchdown_speed, no crash check, no levelling).
             self.state = next;
+            self.state.position[2] = 0.0;
+            let (a, b) = physics::vertical_force_at_rest(p, next.attitude, u);
+            if a * next.rotor_thrust.iter().sum::<f64>() + b > 0.0 {
+                // Still lifting: keep flying, without the downward speed.
+                self.state.velocity[2] = self.state.velocity[2].max(0.0);
+            } else {
+                // Resting again where it stands (it moved < 1 µm).
+                self.state.velocity = [0.0; 3];
+                self.state.body_rate = [0.0; 3];
+                self.on_ground = true;
+                self.lifting_off = false;
+                log.event(format_args!(
+                    "back on the ground at t = {:.9} s: thrust fell below the weight within {LIFTOFF_CLEARANCE:e} m of lift-off",
+                    time + dt
+                ));
+            }
             return;
         }
         // Touch-down inside this sub-step. The vertical speed at the
         // crossing, with the sub-step's mean vertical acceleration a:
-        // v_end² = v_c² + 2 a z_end.
+        // v_end² = v_c² + 2 a z_end. The touch-down speed is the full speed
+        // (horizontal included), and so is the crash check.
         let az = (next.velocity[2] - self.state.velocity[2]) / dt;
         let vz_c2 = (next.velocity[2].powi(2) - 2.0 * az * next.position[2]).max(0.0);
         let vh2 = next.velocity[0].powi(2) + next.velocity[1].powi(2);
@@ -272,7 +355,7 @@ impl QuadrotorPlant {
 impl Model for QuadrotorPlant {
     const MODEL_IDENTIFIER: &'static str = "QuadrotorPlant";
     const MODEL_NAME: &'static str = "QuadrotorPlant";
-    const GUID: &'static str = "{b6f4d08e-7c3b-4d20-1d4b-651d18c3dc19}";
+    const GUID: &'static str = "{d3176d43-0714-826e-c550-f5e507d968d7}";
     const DESCRIPTION: &'static str = "6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down.";
     const VARIABLES: &'static [fmi2_cs::Variable] = PlantVar::TABLE;
     const DEFAULT_EXPERIMENT: DefaultExperiment =
@@ -285,9 +368,11 @@ impl Model for QuadrotorPlant {
             on_ground: false,
             crashed: false,
             touchdown_speed: 0.0,
+            lifting_off: false,
             rng: Rng::new(0),
             noise: NoiseStd::default(),
             integration_step: 0.001,
+            max_substeps: 1e6,
             crash_speed: 1.0,
             crash_tilt: std::f64::consts::FRAC_PI_3,
             fault_rotor: 0,
@@ -334,7 +419,7 @@ impl Model for QuadrotorPlant {
                 if self.on_ground {
                     0.0
                 } else {
-                    hover
+                    hover.min(p.max_rotor_thrust)
                 }
             }
             t => t.min(p.max_rotor_thrust),
@@ -354,7 +439,15 @@ impl Model for QuadrotorPlant {
             gyro: vars.scalar(P::GyroNoiseStd),
             accelerometer: vars.scalar(P::AccelerometerNoiseStd),
         };
-        self.integration_step = vars.scalar(P::IntegrationStep);
+        let stable = physics::stable_step(&self.params);
+        self.integration_step = vars.scalar(P::IntegrationStep).min(stable);
+        if self.integration_step < vars.scalar(P::IntegrationStep) {
+            log.event(format_args!(
+                "sub-steps of at most {stable} s (half the fastest time constant of rotor_time_constant, inertia/rotational_damping, mass/translational_drag), below integration_step = {} s",
+                vars.scalar(P::IntegrationStep)
+            ));
+        }
+        self.max_substeps = f64::from(vars.integer(P::MaxSubsteps));
         self.crash_speed = vars.scalar(P::CrashSpeed);
         self.crash_tilt = vars.scalar(P::CrashTilt);
         self.fault_rotor = vars.integer(P::FaultRotor) as usize;
@@ -374,7 +467,7 @@ impl Model for QuadrotorPlant {
 
     fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult {
         let base = Self::input_from(vars);
-        let n = physics::substeps(step, self.integration_step);
+        let n = fmi2_cs::step_pieces(step, self.integration_step, self.max_substeps, "max_substeps")?;
         let dt = step / n as f64;
         for k in 0..n {
             let t = time + k as f64 * dt;

@@ -15,7 +15,7 @@
 //! ṗ = v
 //! m v̇ = R(q) [0 0 ΣTᵢ]ᵀ + F_dist − D_t ⊙ (v − wind) − [0 0 m g]ᵀ
 //! q̇ = ½ q ⊗ [0 ω]
-//! J ω̇ = τ_rotors + τ_dist − D_r ⊙ ω − ω × (J ω) − ω × h_rotors
+//! J ω̇ = τ_rotors + τ_spin + τ_dist − D_r ⊙ ω − ω × (J ω) − ω × h_rotors
 //! Ṫᵢ = (Tcmdᵢ − Tᵢ) / τ_m                      (paper 000 eq. 2, K w/(s+w))
 //! Tcmdᵢ = lᵢ · T_max · ((1 − a) uᵢ + a uᵢ²)     (paper 000 eq. 5-6, u_f = L_f u)
 //! ```
@@ -23,6 +23,22 @@
 //! `ω × (J ω)` is the Coriolis (gyroscopic rigid-body) term; `ω × h_rotors`
 //! the rotors' gyroscopic effect with `h_rotors = J_r Σ(−sᵢ Ωᵢ) e_z`, rotor
 //! speed `Ωᵢ = Ω_max √(Tᵢ/T_max)` (thrust ∝ speed²).
+//!
+//! `τ_spin = J_r Σ sᵢ Ω̇ᵢ e_z` is the rotors' spin-up reaction torque. The
+//! rotors' angular momentum is `h_rotors` (a clockwise rotor, s = +1, spins
+//! about −z), so the body-frame balance `d(J ω + h_rotors)/dt + ω × (J ω +
+//! h_rotors) = τ_ext` puts `−ḣ_rotors = J_r Σ sᵢ Ω̇ᵢ e_z` on the body:
+//! spinning a clockwise rotor faster takes a torque on the rotor about −z,
+//! so the body gets +z — the same sign as that rotor's drag reaction
+//! `k sᵢ Tᵢ` (`τ_rotors`). `Ω̇ᵢ = Ω_max Ṫᵢ / (2 √(Tᵢ T_max))` follows from
+//! the lag; it is infinite for a spin-up from Tᵢ = 0, though its integral
+//! (the momentum `J_r Ωᵢ` handed to the body) is finite. So [`rk4_step`]
+//! never evaluates it: it integrates the total yaw momentum, `r̃ = r −
+//! (J_r/J_z) Σ sᵢ Ωᵢ` in place of r (`J_z dr̃/dt` is the yaw torque without
+//! `τ_spin`), and recovers `r = r̃ + (J_r/J_z) Σ sᵢ Ωᵢ` after the step — the
+//! same ODE in other coordinates, finite for every T ≥ 0, and the momentum
+//! exchange is exact. [`derivatives`] reports `τ_spin` with `Ω̇ᵢ`
+//! evaluated at `max(Tᵢ, SPIN_UP_THRUST_FLOOR · T_max)` so it stays finite.
 
 use serde::{Deserialize, Serialize};
 
@@ -175,8 +191,53 @@ pub fn rotor_wrench(p: &Params, t: &[f64; 4]) -> (f64, Vec3) {
     (row(0), [row(1), row(2), row(3)])
 }
 
-/// The state derivative: a pure function of parameters, state and input.
+/// Rotor speed `Ω = Ω_max √(T/T_max)` of a rotor making thrust `t` (thrust
+/// ∝ speed²); 0 for `t ≤ 0`.
+pub fn rotor_speed(p: &Params, t: f64) -> f64 {
+    p.max_rotor_speed * (t.max(0.0) / p.max_rotor_thrust).sqrt()
+}
+
+/// `(J_r/J_z) Σ sᵢ Ωᵢ`: the rotors' yaw momentum in body-rate units, the
+/// offset between r and the integrated total-momentum rate `r̃`.
+pub fn spin_rate_offset(p: &Params, t: &[f64; 4]) -> f64 {
+    if p.rotor_inertia == 0.0 {
+        return 0.0;
+    }
+    let sum: f64 = (0..4).map(|i| SPIN[i] * rotor_speed(p, t[i])).sum();
+    p.rotor_inertia / p.inertia[2] * sum
+}
+
+/// Thrust floor, as a fraction of `T_max`, at which [`spin_up_torque`]
+/// evaluates `dΩ/dT = Ω_max / (2 √(T T_max))` (infinite at T = 0). Only the
+/// reported derivative uses it; the integrator does not (see the module
+/// documentation).
+pub const SPIN_UP_THRUST_FLOOR: f64 = 1e-6;
+
+/// Spin-up reaction torque on the body about body z, `J_r Σ sᵢ Ω̇ᵢ`, for
+/// thrust rates `thrust_dot` (N/s) at thrusts `t`.
+pub fn spin_up_torque(p: &Params, t: &[f64; 4], thrust_dot: &[f64; 4]) -> f64 {
+    let floor = SPIN_UP_THRUST_FLOOR * p.max_rotor_thrust;
+    let sum: f64 = (0..4)
+        .map(|i| {
+            let speed_per_thrust = p.max_rotor_speed / (2.0 * (t[i].max(floor) * p.max_rotor_thrust).sqrt());
+            SPIN[i] * speed_per_thrust * thrust_dot[i]
+        })
+        .sum();
+    p.rotor_inertia * sum
+}
+
+/// The state derivative: a pure function of parameters, state and input,
+/// including the spin-up reaction torque (regularised at T = 0, see
+/// [`SPIN_UP_THRUST_FLOOR`]).
 pub fn derivatives(p: &Params, s: &State, u: &Input) -> State {
+    let mut d = derivatives_without_spin_up(p, s, u);
+    d.body_rate[2] += spin_up_torque(p, &s.rotor_thrust, &d.rotor_thrust) / p.inertia[2];
+    d
+}
+
+/// The state derivative without the spin-up reaction torque: with body
+/// rate r, the derivative of the total-momentum rate r̃ (module docs).
+fn derivatives_without_spin_up(p: &Params, s: &State, u: &Input) -> State {
     let r = rotation(s.attitude);
     let (thrust, rotor_torque) = rotor_wrench(p, &s.rotor_thrust);
 
@@ -200,9 +261,8 @@ pub fn derivatives(p: &Params, s: &State, u: &Input) -> State {
     let coriolis = cross(s.body_rate, j_omega);
     let rotor_momentum: f64 = (0..4)
         .map(|i| {
-            let speed = p.max_rotor_speed * (s.rotor_thrust[i].max(0.0) / p.max_rotor_thrust).sqrt();
             // A clockwise rotor (s = +1) spins about −z.
-            -SPIN[i] * speed
+            -SPIN[i] * rotor_speed(p, s.rotor_thrust[i])
         })
         .sum::<f64>()
         * p.rotor_inertia;
@@ -211,10 +271,8 @@ pub fn derivatives(p: &Params, s: &State, u: &Input) -> State {
     let torque = sub(sub(sub(add(rotor_torque, u.torque_disturbance), damping), coriolis), rotor_gyro);
     let omega_dot = [torque[0] / j[0], torque[1] / j[1], torque[2] / j[2]];
 
-    let thrust_dot: [f64; 4] = std::array::from_fn(|i| {
-        let demanded = u.rotor_effectiveness[i].clamp(0.0, 1.0) * p.thrust_curve(u.motor_cmd[i]);
-        (demanded - s.rotor_thrust[i]) / p.rotor_time_constant
-    });
+    let demanded = demanded_thrust(p, u);
+    let thrust_dot: [f64; 4] = std::array::from_fn(|i| (demanded[i] - s.rotor_thrust[i]) / p.rotor_time_constant);
 
     State { position: s.velocity, velocity: accel, attitude: q_dot, body_rate: omega_dot, rotor_thrust: thrust_dot }
 }
@@ -226,12 +284,25 @@ pub fn acceleration(p: &Params, s: &State, u: &Input) -> Vec3 {
 
 /// One classical Runge–Kutta step of length `h`; renormalizes the
 /// quaternion and keeps thrusts within [0, T_max] (motor saturation).
+///
+/// The yaw rate is integrated as the total-momentum rate `r̃ = r −
+/// (J_r/J_z) Σ sᵢ Ωᵢ` (module docs), so the spin-up reaction torque enters
+/// as the exact momentum exchange and stays finite at T = 0. With
+/// `rotor_inertia = 0` this is the plain RK4 step of [`derivatives`].
 pub fn rk4_step(p: &Params, s: &State, u: &Input, h: f64) -> State {
-    let k1 = derivatives(p, s, u);
-    let k2 = derivatives(p, &s.add_scaled(&k1, 0.5 * h), u);
-    let k3 = derivatives(p, &s.add_scaled(&k2, 0.5 * h), u);
-    let k4 = derivatives(p, &s.add_scaled(&k3, h), u);
-    let mut next = *s;
+    // State with r̃ in place of r → derivative of that state.
+    let f = |y: &State| {
+        let mut x = *y;
+        x.body_rate[2] += spin_rate_offset(p, &y.rotor_thrust);
+        derivatives_without_spin_up(p, &x, u)
+    };
+    let mut y = *s;
+    y.body_rate[2] -= spin_rate_offset(p, &s.rotor_thrust);
+    let k1 = f(&y);
+    let k2 = f(&y.add_scaled(&k1, 0.5 * h));
+    let k3 = f(&y.add_scaled(&k2, 0.5 * h));
+    let k4 = f(&y.add_scaled(&k3, h));
+    let mut next = y;
     next = next.add_scaled(&k1, h / 6.0);
     next = next.add_scaled(&k2, h / 3.0);
     next = next.add_scaled(&k3, h / 3.0);
@@ -240,10 +311,51 @@ pub fn rk4_step(p: &Params, s: &State, u: &Input, h: f64) -> State {
     for t in &mut next.rotor_thrust {
         *t = t.clamp(0.0, p.max_rotor_thrust);
     }
+    next.body_rate[2] += spin_rate_offset(p, &next.rotor_thrust);
     next
 }
 
-/// Number of equal sub-steps of at most `max_step` that cover `h` exactly.
-pub fn substeps(h: f64, max_step: f64) -> usize {
-    ((h / max_step) * (1.0 - 1e-12)).ceil().max(1.0) as usize
+/// Largest RK4 sub-step the plant takes for parameters `p`: half the
+/// fastest linear time constant among the rotor lag (`τ_m`), the
+/// rotational damping (`J_k / D_r,k`) and the translational drag
+/// (`m / D_t,k`). RK4 is stable for `h λ` up to ≈ 2.79 on a decaying mode;
+/// `h λ ≤ 0.5` keeps every such mode stable (and within 3e-4 per step of
+/// its exact decay) for any parameter values, e.g. `rotor_time_constant =
+/// 1e-4 s` or `inertia = 1e-6 kg m²` with the default `integration_step`.
+/// For the presets this is ≥ 0.01 s, above the default 1 ms step.
+pub fn stable_step(p: &Params) -> f64 {
+    let mut fastest = p.rotor_time_constant;
+    for k in 0..3 {
+        if p.rotational_damping[k] > 0.0 {
+            fastest = fastest.min(p.inertia[k] / p.rotational_damping[k]);
+        }
+        if p.translational_drag[k] > 0.0 {
+            fastest = fastest.min(p.mass / p.translational_drag[k]);
+        }
+    }
+    0.5 * fastest
+}
+
+/// Thrusts after time `t` of the exact first-order lag from `t0` toward
+/// the constant demand `demanded`, `T(t) = Tc + (T0 − Tc) e^(−t/τ_m)`
+/// (the ground phase, where nothing else moves).
+pub fn lag_exact(p: &Params, t0: &[f64; 4], demanded: &[f64; 4], t: f64) -> [f64; 4] {
+    let decay = (-t / p.rotor_time_constant).exp();
+    std::array::from_fn(|i| demanded[i] + (t0[i] - demanded[i]) * decay)
+}
+
+/// Thrust each rotor is demanded for input `u` (after the thrust curve and
+/// the rotor's effectiveness): the lag's target.
+pub fn demanded_thrust(p: &Params, u: &Input) -> [f64; 4] {
+    std::array::from_fn(|i| u.rotor_effectiveness[i].clamp(0.0, 1.0) * p.thrust_curve(u.motor_cmd[i]))
+}
+
+/// `(a, b)` such that the net upward force on the vehicle at rest (v = 0,
+/// ω = 0) with attitude `q` and rotor thrusts T is `a ΣTᵢ + b`: thrust's
+/// world-z component, the vertical force disturbance, the vertical wind's
+/// drag on the resting body, and the weight — the same terms as
+/// [`derivatives`]' `m v̇_z` at v = 0.
+pub fn vertical_force_at_rest(p: &Params, q: Quat, u: &Input) -> (f64, f64) {
+    let r = rotation(q);
+    (r[2][2], u.force_disturbance[2] + p.translational_drag[2] * u.wind[2] - p.mass * p.gravity)
 }

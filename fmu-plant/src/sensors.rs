@@ -87,3 +87,61 @@ pub fn gyro_reading(body_rate: Vec3, fault: &GyroFault, time: f64, fault_time: f
 pub fn specific_force(r: &[[f64; 3]; 3], accel_world: Vec3, gravity: f64) -> Vec3 {
     crate::physics::rotate_inv(r, add(accel_world, [0.0, 0.0, gravity]))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Rng;
+
+    /// Known-answer test, so the noise stream can never change silently.
+    /// The expected words were computed independently of this code: the
+    /// reference C algorithms (splitmix64.c seeding four words, then
+    /// xoshiro256plusplus.c's next(), by Blackman and Vigna) transcribed to
+    /// Python with explicit 64-bit masking and run by hand. The seeding is
+    /// checked against splitmix64's published first output for seed 0,
+    /// 0xe220a8397b1dcdaf.
+    #[test]
+    fn xoshiro256plusplus_matches_the_reference_stream() {
+        let cases: [(u64, [u64; 6]); 3] = [
+            (
+                0,
+                [
+                    0x53175d61490b23df,
+                    0x61da6f3dc380d507,
+                    0x5c0fdf91ec9a7bfc,
+                    0x02eebf8c3bbe5e1a,
+                    0x7eca04ebaf4a5eea,
+                    0x0543c37757f08d9a,
+                ],
+            ),
+            (
+                42,
+                [
+                    0xd0764d4f4476689f,
+                    0x519e4174576f3791,
+                    0xfbe07cfb0c24ed8c,
+                    0xb37d9f600cd835b8,
+                    0xcb231c3874846a73,
+                    0x968d9f004e50de7d,
+                ],
+            ),
+            // noise_seed = -1 (an FMI Integer) maps to u64::MAX.
+            (
+                u64::MAX,
+                [
+                    0x56ccf8ce948e27b2,
+                    0xe68588432e5a5b90,
+                    0xe3e9b5a48119ca8b,
+                    0x460f19495532ae73,
+                    0xa7d62040ea9263e1,
+                    0x66f1fb2ac9402c14,
+                ],
+            ),
+        ];
+        for (seed, expected) in cases {
+            let mut rng = Rng::new(seed);
+            let got: [u64; 6] = std::array::from_fn(|_| rng.next_u64());
+            assert_eq!(got, expected, "seed {seed}");
+        }
+        assert_eq!(Rng::new(0).s[0], 0xe220a8397b1dcdaf, "splitmix64 seeding");
+    }
+}

@@ -333,3 +333,125 @@ fn complete_rotor_loss_settles_into_a_bounded_yaw_spin() {
     // (≈ 0.2 m/s sink, then decaying through drag: about 1.4 m in all).
     assert!((h.get("position[3]") - 50.0).abs() < 2.0);
 }
+
+/// Rotor speed Ω = Ω_max √(T/T_max) of the default airframe.
+fn rotor_speed(t: f64) -> f64 {
+    1000.0 * (t / T_MAX).sqrt()
+}
+
+#[test]
+fn spinning_up_one_clockwise_rotor_from_hover_gives_its_reaction_torque() {
+    // Rotor 1 (clockwise, s = +1) from hover thrust T_h to the demand
+    // Tc = 0.7 T_max. At t = 0 the thrust has not changed yet (lag), so the
+    // drag reaction k s ΔT is still 0 and the whole yaw torque is the
+    // spin-up reaction J_r Ω̇ = J_r Ω_max Ṫ / (2 √(T_h T_max)), Ṫ = (Tc −
+    // T_h)/τ, on the body about +z.
+    let (j_r, jz, tau, k) = (6.0e-5, 0.0566, 0.02, 0.016);
+    let th = MASS * G / 4.0;
+    let tc = 0.7 * T_MAX;
+    let thrust_dot = (tc - th) / tau;
+    let omega_dot = 1000.0 / (2.0 * (th * T_MAX).sqrt()) * thrust_dot;
+    let spin_torque = j_r * omega_dot;
+    println!(
+        "rotor 1, hover -> 0.7: spin-up reaction torque {spin_torque:.4} N m per rotor (Omega_dot {omega_dot:.1} rad/s^2), \
+         steady drag reaction at 0.7 k*Tc = {:.4} N m, its change k*(Tc - T_h) = {:.4} N m",
+        k * tc,
+        k * (tc - th)
+    );
+    assert!((spin_torque - 0.5).abs() < 0.05, "the issue's ≈ 0.5 N m: {spin_torque}");
+
+    let p = airframe::PAPER_002;
+    let state = physics::State {
+        position: [0.0, 0.0, 10.0],
+        attitude: [1.0, 0.0, 0.0, 0.0],
+        rotor_thrust: [th; 4],
+        ..Default::default()
+    };
+    let hover = hover_cmd();
+    let input = physics::Input { motor_cmd: [0.7, hover, hover, hover], ..Default::default() };
+    let d = physics::derivatives(&p, &state, &input);
+    let expected = spin_torque / jz;
+    println!("initial yaw acceleration {:.9} rad/s^2, hand-computed {expected:.9}", d.body_rate[2]);
+    assert!((d.body_rate[2] - expected).abs() < 1e-12 * expected, "{} vs {expected}", d.body_rate[2]);
+    // Counter-clockwise rotor 2 the same step: the opposite sign.
+    let input2 = physics::Input { motor_cmd: [hover, 0.7, hover, hover], ..Default::default() };
+    assert!((physics::derivatives(&p, &state, &input2).body_rate[2] + expected).abs() < 1e-12 * expected);
+
+    // Integrated: with no damping, Jz r(t) = k (Tc − T_h)(t − τ(1 − e^(−t/τ)))
+    // + J_r (Ω(T(t)) − Ω(T_h)), T(t) = Tc + (T_h − Tc) e^(−t/τ). Jx = Jy, so
+    // the pitch and the gyroscopic roll it causes add no yaw torque.
+    let mut h = plant();
+    h.set_array("rotational_damping", &[0.0; 3]).set("initial_position[3]", 10.0);
+    h.set_array("motor_cmd", &[0.7, hover, hover, hover]);
+    h.init(0.0);
+    for t_end in [0.002, 0.01, 0.05, 0.2] {
+        h.run_until(t_end, 0.001);
+        let t = h.time();
+        let e = (-t / tau).exp();
+        let thrust = tc + (th - tc) * e;
+        let jz_r = k * (tc - th) * (t - tau * (1.0 - e)) + j_r * (rotor_speed(thrust) - rotor_speed(th));
+        let r = h.get("body_rate[3]");
+        println!(
+            "t = {t:.3} s: r = {r:.12} rad/s, analytic {:.12} (spin-up share {:.12})",
+            jz_r / jz,
+            j_r * (rotor_speed(thrust) - rotor_speed(th)) / jz
+        );
+        // RK4's lag error (h/τ = 0.05: ~1e-9 of ΔT) bounds the difference.
+        assert!((r - jz_r / jz).abs() < 1e-8, "t = {t}: {r} vs {}", jz_r / jz);
+    }
+}
+
+#[test]
+fn spin_up_from_zero_thrust_hands_the_rotor_momentum_to_the_body_exactly() {
+    // Rotors 1 and 3 (both clockwise) from T = 0 to 0.7 T_max in the air,
+    // 2 and 4 off; no drag reaction (k = 0), no damping: pitch and roll
+    // torques cancel, and yaw momentum is conserved, so Jz r = J_r (Ω1 + Ω3)
+    // at every instant. dΩ/dT is infinite at T = 0: this is the case the
+    // momentum form of the integrator exists for.
+    let (j_r, jz, tau) = (6.0e-5, 0.0566, 0.02);
+    let mut h = plant();
+    no_aero(&mut h);
+    h.set("rotor_inertia", j_r).set("yaw_moment_coefficient", 0.0);
+    h.set("initial_position[3]", 100.0).set("initial_rotor_thrust", 0.0);
+    h.set_array("motor_cmd", &[0.7, 0.0, 0.7, 0.0]);
+    h.init(0.0);
+    // Its reported derivative at T = 0 is finite (regularised).
+    let p = &h.model().params;
+    let d = physics::derivatives(
+        p,
+        &h.model().state,
+        &physics::Input { motor_cmd: [0.7, 0.0, 0.7, 0.0], ..Default::default() },
+    );
+    assert!(d.is_finite() && d.body_rate[2] > 0.0, "{d:?}");
+    for t_end in [0.001, 0.005, 0.02, 0.1, 0.5] {
+        h.run_until(t_end, 0.001);
+        let thrust = h.get("rotor_thrust[1]");
+        let analytic = 0.7 * T_MAX * (1.0 - (-h.time() / tau).exp());
+        let expected = j_r * 2.0 * rotor_speed(thrust) / jz;
+        let r = h.get("body_rate[3]");
+        println!(
+            "t = {:.3} s: T = {thrust:.9} N (exact lag {analytic:.9}), r = {r:.12}, J_r(Ω1+Ω3)/Jz = {expected:.12}",
+            h.time()
+        );
+        assert!(h.get_array::<3>("body_rate").iter().all(|x| x.is_finite()));
+        assert!((r - expected).abs() < 1e-12, "{r} vs {expected}");
+        assert!(h.get("body_rate[1]").abs() < 1e-12 && h.get("body_rate[2]").abs() < 1e-12);
+    }
+}
+
+#[test]
+fn spin_up_from_a_ground_start_at_zero_thrust_stays_finite() {
+    // Ground start, rotors at 0, a full-throttle step on rotors 1 and 3 and
+    // 0.5 on 2 and 4: spin-up at T = 0 on the ground (the ground takes the
+    // reaction), lift-off, then yaw from the unbalanced rotors.
+    let mut h = plant();
+    h.set("initial_position[3]", 0.0).set_array("motor_cmd", &[1.0, 0.5, 1.0, 0.5]);
+    h.init(0.0);
+    for _ in 0..100 {
+        h.step(0.01);
+        for name in ["position", "velocity", "attitude", "body_rate", "accelerometer"] {
+            assert!(h.get_array::<3>(name).iter().all(|x| x.is_finite()), "{name}");
+        }
+    }
+    assert!(!h.model().on_ground && h.get("body_rate[3]") > 0.0);
+}
