@@ -1,19 +1,16 @@
 //! `QuadPID`: the baseline cascaded PID controller FMU.
 //!
-//! * [`interface`] — the variables every controller FMU shares.
-//! * [`pid`] — the controller itself (pure Rust).
-//! * [`model`] — its variable table and the glue to the FMI layer.
+//! Everything but its identity lives in `controller-core` (the shared rows,
+//! the cascaded PID with its presets, the mixer, the sampling); [`model`]
+//! only names the FMU and picks the law.
 #![deny(unsafe_code)]
 #![allow(non_snake_case)] // the library (and so the crate) is named after the modelIdentifier
 
 #[forbid(unsafe_code)]
-pub mod interface;
-#[forbid(unsafe_code)]
 pub mod model;
-#[forbid(unsafe_code)]
-pub mod pid;
 
-pub use model::{PidVar, QuadPid};
+pub use controller_core::{interface, pid};
+pub use model::{PidLaw, PidVar, QuadPid};
 
 #[cfg(feature = "fmi-export")]
 #[allow(unsafe_code)]

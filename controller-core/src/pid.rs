@@ -244,6 +244,35 @@ impl Integrator {
     }
 }
 
+/// The gains of one loop a scheduler may change at each update.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LoopGains {
+    pub kp: f64,
+    pub ki: f64,
+    pub kd: f64,
+}
+
+/// The gains of the three loops paper 000 schedules — altitude, roll and
+/// pitch — for one update. [`Gains::base_schedule`] is the fixed-gain PID;
+/// a gain-scheduling controller (`QuadFuzzyPID`) adds its increments to it.
+/// Altitude: `kd` multiplies the measured vertical velocity. Roll, pitch:
+/// the angle loop's output is a body-rate reference, and `kd` multiplies
+/// the measured body rate (Table 1's Kd = 0 in both presets).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Schedule {
+    pub altitude: LoopGains,
+    pub roll: LoopGains,
+    pub pitch: LoopGains,
+}
+
+impl Gains {
+    /// The fixed gains as a [`Schedule`].
+    pub fn base_schedule(&self) -> Schedule {
+        let tilt = LoopGains { kp: self.tilt_kp, ki: self.tilt_ki, kd: 0.0 };
+        Schedule { altitude: LoopGains { kp: self.z_kp, ki: self.z_ki, kd: self.z_kd }, roll: tilt, pitch: tilt }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CascadedPid {
     pub gains: Gains,
@@ -266,8 +295,15 @@ impl CascadedPid {
         })
     }
 
-    /// One controller update with sample time `dt`.
+    /// One controller update with sample time `dt` and the fixed gains.
     pub fn update(&mut self, m: &Measurement, r: &Reference, dt: f64) -> Diagnostics {
+        let schedule = self.gains.base_schedule();
+        self.update_scheduled(m, r, dt, &schedule)
+    }
+
+    /// One controller update with the altitude, roll and pitch gains of
+    /// `s` (the other gains and every limit from [`CascadedPid::gains`]).
+    pub fn update_scheduled(&mut self, m: &Measurement, r: &Reference, dt: f64, s: &Schedule) -> Diagnostics {
         let g = &self.gains;
         let p = &self.mixer.airframe;
         let last = self.last;
@@ -287,7 +323,8 @@ impl CascadedPid {
         let thrust_low = last.thrust <= 0.0;
         let integrand_z = e[2] - g.z_i_velocity_weight * m.velocity[2];
         self.integral_z.update(integrand_z, dt, g.integral_limit, thrust_high, thrust_low);
-        let az = (g.z_kp * e[2] + g.z_ki * self.integral_z.value - g.z_kd * m.velocity[2])
+        let z = s.altitude;
+        let az = (z.kp * e[2] + z.ki * self.integral_z.value - z.kd * m.velocity[2])
             .clamp(-g.max_vertical_accel, g.max_vertical_accel);
 
         // --- attitude references from the horizontal acceleration, in the
@@ -308,13 +345,15 @@ impl CascadedPid {
 
         // --- angle loops → rate references (Table 1 roll/pitch Kp, Ki)
         let angle_ref = [roll_ref, pitch_ref];
+        let tilt = [s.roll, s.pitch];
         let mut rate_ref = [0.0; 3];
         for k in 0..2 {
             let err = angle_ref[k] - m.attitude[k];
             let rate_sat = last.rate_ref[k].abs() >= g.max_tilt_rate;
             self.integral_tilt[k].update(err, dt, g.integral_limit, rate_sat, rate_sat);
-            rate_ref[k] =
-                (g.tilt_kp * err + g.tilt_ki * self.integral_tilt[k].value).clamp(-g.max_tilt_rate, g.max_tilt_rate);
+            let l = tilt[k];
+            rate_ref[k] = (l.kp * err + l.ki * self.integral_tilt[k].value - l.kd * m.gyro[k])
+                .clamp(-g.max_tilt_rate, g.max_tilt_rate);
         }
         rate_ref[2] = (g.yaw_kp * wrap_angle(r.yaw - yaw)).clamp(-g.max_yaw_rate, g.max_yaw_rate);
 

@@ -1,0 +1,130 @@
+//! The generic FMI model of a sampled controller. A controller crate
+//! supplies its law ([`ControlLaw`]); [`Sampled`] does what every
+//! controller FMU does the same way: sample instants at
+//! `start_time + k·sample_period` inside each `fmi2DoStep` (any
+//! communication step works; outputs hold between updates), the bound on
+//! updates per step, reading the measurements and references from the
+//! [`Common`] rows, and writing `motor_cmd` and the diagnostics.
+
+use fmi2_cs::{Context, DefaultExperiment, Log, Model, ModelResult, Variable, Vars};
+use serde::{Deserialize, Serialize, de::DeserializeOwned};
+
+use crate::pid::{Diagnostics, Measurement, Reference};
+use crate::{Common as C, airframe_from};
+
+/// A controller's law, in its own terms: no FMI types, no sampling logic.
+pub trait ControlLaw: Clone + Send + Serialize + DeserializeOwned + 'static {
+    const MODEL_IDENTIFIER: &'static str;
+    /// Changes whenever the variable table changes (a test checks it).
+    const GUID: &'static str;
+    const DESCRIPTION: &'static str;
+    /// The whole table, declared with [`crate::controller_variables!`].
+    const VARIABLES: &'static [Variable];
+
+    /// The law before initialization.
+    fn new(ctx: &Context) -> Self;
+
+    /// After the master set `row` before initialization ends (presets;
+    /// [`crate::on_set_gain_preset`] for tables with PID gains).
+    fn on_set(&mut self, _vars: &mut Vars, _row: usize) -> ModelResult {
+        Ok(())
+    }
+
+    /// Reads the law's parameters (the assumed airframe is already read
+    /// into `airframe`), loads its resources from `ctx.resource_dir`.
+    fn initialize(&mut self, vars: &Vars, ctx: &Context, airframe: airframe::Params, log: &mut Log) -> ModelResult;
+
+    /// One update with sample time `dt` (0 at initialization: the outputs
+    /// before the first step, nothing integrated). Writes the law's own
+    /// outputs into `vars`; returns the common ones. Must not allocate.
+    fn update(&mut self, m: &Measurement, r: &Reference, dt: f64, vars: &mut Vars) -> Diagnostics;
+}
+
+/// A sampled controller FMU: `fmi2_cs::export_fmi2!(Sampled<MyLaw>)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Sampled<L: ControlLaw> {
+    pub law: L,
+    sample_period: f64,
+    /// `max_samples_per_step` (a count, kept as the f64 step_pieces takes).
+    max_samples_per_step: f64,
+    start_time: f64,
+    /// Index of the next sample instant: start_time + k·sample_period.
+    next_sample: u64,
+    initialized: bool,
+}
+
+impl<L: ControlLaw> Sampled<L> {
+    fn update(&mut self, vars: &mut Vars, dt: f64) {
+        let m = Measurement {
+            position: vars.array::<3>(C::PositionMeasured),
+            velocity: vars.array::<3>(C::VelocityMeasured),
+            attitude: vars.array::<3>(C::AttitudeMeasured),
+            gyro: vars.array::<3>(C::Gyro),
+        };
+        let r = Reference { position: vars.array::<3>(C::PositionRef), yaw: vars.scalar(C::YawRef) };
+        let d = self.law.update(&m, &r, dt, vars);
+        vars.set(C::MotorCmd, &d.motor_cmd);
+        vars.set_scalar(C::ThrustCmd, d.thrust);
+        vars.set(C::TorqueCmd, &d.torque);
+        vars.set(C::AttitudeRef, &d.attitude_ref);
+        vars.set_scalar(C::MixerSaturated, f64::from(u8::from(d.saturated)));
+    }
+}
+
+impl<L: ControlLaw> Model for Sampled<L> {
+    const MODEL_IDENTIFIER: &'static str = L::MODEL_IDENTIFIER;
+    const MODEL_NAME: &'static str = L::MODEL_IDENTIFIER;
+    const GUID: &'static str = L::GUID;
+    const DESCRIPTION: &'static str = L::DESCRIPTION;
+    const VARIABLES: &'static [Variable] = L::VARIABLES;
+    const DEFAULT_EXPERIMENT: DefaultExperiment =
+        DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
+
+    fn new(ctx: &Context) -> Self {
+        Sampled {
+            law: L::new(ctx),
+            sample_period: 0.005,
+            max_samples_per_step: 1e6,
+            start_time: 0.0,
+            next_sample: 0,
+            initialized: false,
+        }
+    }
+
+    fn on_set(&mut self, vars: &mut Vars, row: usize) -> ModelResult {
+        self.law.on_set(vars, row)
+    }
+
+    fn initialize(&mut self, vars: &mut Vars, ctx: &Context, start_time: f64, log: &mut Log) -> ModelResult {
+        self.law.initialize(vars, ctx, airframe_from(vars), log)?;
+        self.sample_period = vars.scalar(C::SamplePeriod);
+        self.max_samples_per_step = vars.scalar(C::MaxSamplesPerStep);
+        self.start_time = start_time;
+        self.next_sample = 0;
+        self.initialized = true;
+        // Outputs valid before the first step: the command for the initial
+        // measurements, with no integration (dt = 0).
+        self.update(vars, 0.0);
+        log.event(format_args!("{} initialized: sample period {} s", L::MODEL_IDENTIFIER, self.sample_period));
+        Ok(())
+    }
+
+    fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, _log: &mut Log) -> ModelResult {
+        if !self.initialized {
+            return Err("the controller is not initialized".into());
+        }
+        let end = time + step;
+        let ts = self.sample_period;
+        // Refuse before doing any work: at most ceil(step / ts) sample
+        // instants fall inside [time, end).
+        fmi2_cs::step_pieces(step, ts, self.max_samples_per_step, "max_samples_per_step")?;
+        // Sample instants in [time, end): each uses the inputs held over
+        // this communication step.
+        while self.start_time + self.next_sample as f64 * ts < end - 1e-9 * ts {
+            self.update(vars, ts);
+            self.next_sample += 1;
+        }
+        Ok(())
+    }
+}
