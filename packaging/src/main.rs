@@ -11,7 +11,10 @@
 //! Each FMU holds `modelDescription.xml` (generated from the model's
 //! variable table, and checked against the committed copy in
 //! `modelDescription/`), `binaries/linux64/<modelIdentifier>.so`,
-//! `documentation/index.html` and `resources/variables.json`. It also writes
+//! `documentation/index.html`, `resources/variables.json` and every file
+//! under the model crate's own `resources/` folder (e.g. the fuzzy
+//! controllers' `.fis` rule bases), read at instantiation from the resource
+//! location the master passes. It also writes
 //! `dist/QuadrotorClosedLoop.ssp` (SSP 1.0: both FMUs wired by name). Zips are
 //! deterministic: entries sorted, fixed timestamps and permissions, so the
 //! same inputs give the same bytes.
@@ -49,6 +52,8 @@ fn fmu<M: Model>(package: &'static str) -> Fmu {
     }
 }
 
+/// Every FMU of the project: adding one is one line here (the crate's
+/// folder is named like its package).
 fn fmus() -> Vec<Fmu> {
     vec![fmu::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"), fmu::<QuadPID::QuadPid>("fmu-controller")]
 }
@@ -171,6 +176,32 @@ fn extra_binaries(dir: &Path, identifier: &str) -> Result<Vec<(String, Vec<u8>)>
     Ok(found)
 }
 
+/// The files of `<crate>/resources/` (relative names with `/`), sorted; none
+/// when the folder does not exist.
+fn crate_resources(crate_dir: &Path) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let dir = crate_dir.join("resources");
+    let mut found = Vec::new();
+    let mut pending = vec![dir.clone()];
+    while let Some(d) = pending.pop() {
+        let Ok(read) = std::fs::read_dir(&d) else { continue };
+        for entry in read {
+            let path = entry.map_err(|e| format!("{}: {e}", d.display()))?.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                let rel = path.strip_prefix(&dir).map_err(|e| e.to_string())?;
+                let name = rel.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/");
+                if name == "variables.json" {
+                    return Err(format!("{}: variables.json is generated; rename the file", path.display()));
+                }
+                found.push((name, std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?));
+            }
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
 fn run() -> Result<(), String> {
     let root = workspace_root();
     let options = parse_args(&root)?;
@@ -214,6 +245,9 @@ fn run() -> Result<(), String> {
         entries.insert("documentation/index.html".into(), (f.index_html)().into_bytes());
         let json = serde_json::to_string_pretty(&(f.variables_json)()).map_err(|e| e.to_string())?;
         entries.insert("resources/variables.json".into(), json.into_bytes());
+        for (name, bytes) in crate_resources(&root.join(f.package))? {
+            entries.insert(format!("resources/{name}"), bytes);
+        }
 
         let path = options.out.join(format!("{}.fmu", f.identifier));
         write_zip(&path, &entries)?;
