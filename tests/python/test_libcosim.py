@@ -9,12 +9,11 @@ happens in a subprocess (libcosim_run.py, which prints JSON): a crash is a
 test failure that names the return code, not a dead pytest.
 
 libcosim's initialization transfers the plant's outputs while both FMUs are in
-initialization mode, where the plant still reports position_measured = 0; the
-controller therefore starts with motor_cmd = 0.5286 for z = 0 instead of the
-hover value 0.4585, for the first 10 ms step. Measured result (10 s): z rises
-to 1.0052 m at t = 0.81 s, dips to 0.9962 m at t = 3.8 s and is back within
-0.7 mm of 1 m over the last second; x = y = 0 exactly. That transient is
-libcosim's initialization, not the FMUs' (cosim.py holds z = 1 m exactly).
+initialization mode. The FMUs report their initial values there (FMI 2.0.4
+§4.2.4), so the controller starts from the hover command and the hover holds
+exactly: |z - 1| < 1e-6 m throughout. (When the outputs were still 0 in
+initialization mode, the controller started with motor_cmd = 0.5286 for z = 0
+instead of the hover value 0.4585 and z swung by 5.2 mm; the test guards that.)
 
 No fmpy in this file, on purpose (fmpy keeps one global logger); the SSD and the
 FMUs' modelDescription.xml are read straight from the zip.
@@ -115,15 +114,15 @@ def test_libcosim_runs_the_shipped_ssp_at_the_annotated_step():
 
 
 def test_libcosim_closed_loop_holds_hover():
-    """|z - 1| < 0.02 m throughout (measured 5.3 mm, see the module docstring), < 0.005 m
-    over the last second (measured 0.7 mm); x, y stay 0; no crash."""
+    """|z - 1| < 1e-6 m throughout (the initial outputs are right, see the module
+    docstring; a zero initial measurement gave 5.2 mm); x, y stay 0; no crash."""
     r = libcosim_run()
     t, z = np.array(r["time"]), np.array(r["z"])
     xy = np.hypot(r["x"], r["y"])
     late = t >= STOP_TIME - 1.0
     print(f"\nlibcosim hover: z in [{z.min():.4f}, {z.max():.4f}] m, max|z-1| = {np.abs(z - 1).max():.2e} m, "
           f"last 1 s max|z-1| = {np.abs(z[late] - 1).max():.2e} m, final {z[-1]:.5f} m, max |xy| {xy.max():.2e} m")
-    assert np.all(np.abs(z - 1.0) < 0.02)
-    assert np.all(np.abs(z[late] - 1.0) < 0.005)
+    assert np.all(np.abs(z - 1.0) < 1e-6)
+    assert np.all(np.abs(z[late] - 1.0) < 1e-6)
     assert xy.max() < 1e-6
     assert not any(r["crashed"])
