@@ -3,7 +3,7 @@
 # missing ones when run as root on a Debian/Ubuntu machine; otherwise it
 # names the package to install and fails.
 #
-#   scripts/system-deps.sh libclang valgrind
+#   scripts/system-deps.sh libclang valgrind octave-fuzzy
 #
 # libclang: the `fmi` importer crate (tests/fmi-import) runs bindgen, which
 # loads libclang at build time through clang-sys. The check looks for the
@@ -12,6 +12,11 @@
 # library folders -- so a machine with only LLVM's C++ library
 # (libclang-cpp.so.N, which bindgen cannot use) is not mistaken for one
 # that has it.
+#
+# octave-fuzzy: Octave's fuzzy-logic-toolkit, the oracle the Mamdani engine's
+# Octave-convention mode is tested against (tests/python/test_fuzzy_engine.py
+# runs `pkg load fuzzy-logic-toolkit`, which loads readfis.m from the
+# package folder checked here).
 set -euo pipefail
 
 find_libclang() {
@@ -33,6 +38,9 @@ have() {
   case "$1" in
     libclang) find_libclang >/dev/null ;;
     valgrind) command -v valgrind >/dev/null 2>&1 ;;
+    octave-fuzzy)
+      command -v octave-cli >/dev/null 2>&1 &&
+        compgen -G "/usr/share/octave/packages/fuzzy-logic-toolkit-*/readfis.m" >/dev/null ;;
     *) echo "system-deps: unknown dependency $1" >&2; exit 2 ;;
   esac
 }
@@ -41,6 +49,7 @@ package_of() {
   case "$1" in
     libclang) echo libclang-dev ;;
     valgrind) echo valgrind ;;
+    octave-fuzzy) echo octave-fuzzy-logic-toolkit ;;
   esac
 }
 
