@@ -55,7 +55,11 @@ fn fmu<M: Model>(package: &'static str) -> Fmu {
 /// Every FMU of the project: adding one is one line here (the crate's
 /// folder is named like its package).
 fn fmus() -> Vec<Fmu> {
-    vec![fmu::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"), fmu::<QuadPID::QuadPid>("fmu-controller")]
+    vec![
+        fmu::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"),
+        fmu::<QuadPID::QuadPid>("fmu-controller"),
+        fmu::<QuadFuzzyPID::QuadFuzzyPid>("fmu-fuzzy-pid"),
+    ]
 }
 
 struct Options {
