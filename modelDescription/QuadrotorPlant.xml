@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{d3176d43-0714-826e-c550-f5e507d968d7}" description="6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{96e30d90-a845-9ffb-a96f-e4cdee4e9c08}" description="6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale/dead/stuck faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -95,39 +95,39 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="force_disturbance[1]" valueReference="17" description="External force on the vehicle, world frame (z up)" causality="input" variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="force_disturbance[2]" valueReference="18" description="External force on the vehicle, world frame (z up)" causality="input" variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="force_disturbance[3]" valueReference="19" description="External force on the vehicle, world frame (z up)" causality="input" variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real unit="N" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="torque_disturbance[1]" valueReference="20" description="External torque on the vehicle, body frame (x forward, y left, z up)" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="torque_disturbance[2]" valueReference="21" description="External torque on the vehicle, body frame (x forward, y left, z up)" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="torque_disturbance[3]" valueReference="22" description="External torque on the vehicle, body frame (x forward, y left, z up)" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+      <Real unit="N.m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="wind[1]" valueReference="23" description="Wind velocity, world frame (z up); drag acts on the velocity relative to it" causality="input" variability="continuous">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="wind[2]" valueReference="24" description="Wind velocity, world frame (z up); drag acts on the velocity relative to it" causality="input" variability="continuous">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="wind[3]" valueReference="25" description="Wind velocity, world frame (z up); drag acts on the velocity relative to it" causality="input" variability="continuous">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="position[1]" valueReference="26" description="True position, world frame (z up, altitude above the ground plane)" causality="output" variability="continuous">
@@ -254,199 +254,243 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="touchdown_speed" valueReference="57" description="Full speed (horizontal included) at the last touch-down on the ground plane (0 before any). A lift-off is not a touch-down: returns to z = 0 within 1e-6 m of a lift-off leave it unchanged" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+    <ScalarVariable name="rotor_health[1]" valueReference="57" description="Rotor effectiveness actually applied in the last sub-step (rotor_effectiveness times the fault schedule), clamped to [0, 1]: 1 healthy, 0 complete loss. Ground truth for fault detection studies; a controller&apos;s input of the same name connects by name" causality="output" variability="continuous">
+      <Real/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="crashed" valueReference="58" description="Latched: touched down with a full speed (horizontal included) above crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground; a touch-down that does not crash settles level, keeping its heading" causality="output" variability="discrete">
-      <Boolean/>
+    <ScalarVariable name="rotor_health[2]" valueReference="58" description="Rotor effectiveness actually applied in the last sub-step (rotor_effectiveness times the fault schedule), clamped to [0, 1]: 1 healthy, 0 complete loss. Ground truth for fault detection studies; a controller&apos;s input of the same name connects by name" causality="output" variability="continuous">
+      <Real/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="airframe" valueReference="59" description="Airframe preset: 1 = paper 002 (1.776 kg), 2 = paper 001 (1.2 kg). Sets the defaults of mass, inertia, arm_length, max_rotor_thrust, translational_drag, rotational_damping and rotor_inertia; parameters set explicitly keep their value" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="rotor_health[3]" valueReference="59" description="Rotor effectiveness actually applied in the last sub-step (rotor_effectiveness times the fault schedule), clamped to [0, 1]: 1 healthy, 0 complete loss. Ground truth for fault detection studies; a controller&apos;s input of the same name connects by name" causality="output" variability="continuous">
+      <Real/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="rotor_layout" valueReference="60" description="1 = plus (1 front, 2 right, 3 rear, 4 left), 2 = X (the plus cross turned 45 deg clockwise: 1 front-right, 2 rear-right, 3 rear-left, 4 front-left)" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="rotor_health[4]" valueReference="60" description="Rotor effectiveness actually applied in the last sub-step (rotor_effectiveness times the fault schedule), clamped to [0, 1]: 1 healthy, 0 complete loss. Ground truth for fault detection studies; a controller&apos;s input of the same name connects by name" causality="output" variability="continuous">
+      <Real/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="mass" valueReference="61" description="Flying mass" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.001" start="1.776"/>
+    <ScalarVariable name="touchdown_speed" valueReference="61" description="Full speed (horizontal included) at the last touch-down on the ground plane (0 before any). A lift-off is not a touch-down: returns to z = 0 within 1e-6 m of a lift-off leave it unchanged" causality="output" variability="continuous">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="gravity" valueReference="62" description="Gravitational acceleration (acts along world -z)" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="9.81"/>
+    <ScalarVariable name="crashed" valueReference="62" description="Latched: touched down with a full speed (horizontal included) above crash_speed or tilted more than crash_tilt. A crashed vehicle stays on the ground; a touch-down that does not crash settles level, keeping its heading" causality="output" variability="discrete">
+      <Boolean/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="inertia[1]" valueReference="63" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    <ScalarVariable name="airframe" valueReference="63" description="Airframe preset: 1 = paper 002 (1.776 kg), 2 = paper 001 (1.2 kg). Sets the defaults of mass, inertia, arm_length, max_rotor_thrust, translational_drag, rotational_damping and rotor_inertia; parameters set explicitly keep their value" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="inertia[2]" valueReference="64" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-6" start="0.0296"/>
+    <ScalarVariable name="rotor_layout" valueReference="64" description="1 = plus (1 front, 2 right, 3 rear, 4 left), 2 = X (the plus cross turned 45 deg clockwise: 1 front-right, 2 rear-right, 3 rear-left, 4 front-left)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="inertia[3]" valueReference="65" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="1e-6" start="0.0566"/>
+    <ScalarVariable name="mass" valueReference="65" description="Flying mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.001" max="10000.0" start="1.776"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="arm_length" valueReference="66" description="Distance from the centre to each rotor axis" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.001" start="0.3"/>
+    <ScalarVariable name="gravity" valueReference="66" description="Gravitational acceleration (acts along world -z)" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="100.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="max_rotor_thrust" valueReference="67" description="Thrust of one rotor at motor_cmd = 1 (saturation)" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.001" start="9.5"/>
+    <ScalarVariable name="inertia[1]" valueReference="67" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0296"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="rotor_time_constant" valueReference="68" description="Motor lag time constant 1/w (paper 000 eq. 2)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0001" start="0.02"/>
+    <ScalarVariable name="inertia[2]" valueReference="68" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0296"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="thrust_curve_quadratic" valueReference="69" description="Thrust curve shape a: thrust = max_rotor_thrust*((1-a)*cmd + a*cmd^2); 0 linear (paper 000), 1 quadratic" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="inertia[3]" valueReference="69" description="Principal moments of inertia Jx, Jy, Jz (body axes)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0566"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="yaw_moment_coefficient" valueReference="70" description="Rotor reaction torque per newton of thrust; a clockwise rotor pushes the body counter-clockwise (+z)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.016"/>
+    <ScalarVariable name="arm_length" valueReference="70" description="Distance from the centre to each rotor axis" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="100.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="translational_drag[1]" valueReference="71" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.25"/>
+    <ScalarVariable name="max_rotor_thrust" valueReference="71" description="Thrust of one rotor at motor_cmd = 1 (saturation)" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.001" max="1000.0" start="9.5"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="translational_drag[2]" valueReference="72" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.25"/>
+    <ScalarVariable name="rotor_time_constant" valueReference="72" description="Motor lag time constant 1/w (paper 000 eq. 2)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0001" max="10.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="translational_drag[3]" valueReference="73" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.25"/>
-    </ScalarVariable>
-    <!-- index 75 -->
-    <ScalarVariable name="rotational_damping[1]" valueReference="74" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" start="0.005"/>
-    </ScalarVariable>
-    <!-- index 76 -->
-    <ScalarVariable name="rotational_damping[2]" valueReference="75" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" start="0.005"/>
-    </ScalarVariable>
-    <!-- index 77 -->
-    <ScalarVariable name="rotational_damping[3]" valueReference="76" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" start="0.014"/>
-    </ScalarVariable>
-    <!-- index 78 -->
-    <ScalarVariable name="rotor_inertia" valueReference="77" description="Moment of inertia J_r of one rotor about its axis: rotor gyroscopic torque, and the spin-up reaction torque J_r*dOmega_i/dt about body z (a clockwise rotor spinning up pushes the body +z, like its drag reaction)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="6e-5"/>
-    </ScalarVariable>
-    <!-- index 79 -->
-    <ScalarVariable name="max_rotor_speed" valueReference="78" description="Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="1000.0"/>
-    </ScalarVariable>
-    <!-- index 80 -->
-    <ScalarVariable name="initial_position[1]" valueReference="79" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 81 -->
-    <ScalarVariable name="initial_position[2]" valueReference="80" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 82 -->
-    <ScalarVariable name="initial_position[3]" valueReference="81" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
-      <Real unit="m" start="1.0"/>
-    </ScalarVariable>
-    <!-- index 83 -->
-    <ScalarVariable name="initial_velocity[1]" valueReference="82" description="Initial velocity, world frame" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 84 -->
-    <ScalarVariable name="initial_velocity[2]" valueReference="83" description="Initial velocity, world frame" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 85 -->
-    <ScalarVariable name="initial_velocity[3]" valueReference="84" description="Initial velocity, world frame" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 86 -->
-    <ScalarVariable name="initial_attitude[1]" valueReference="85" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 87 -->
-    <ScalarVariable name="initial_attitude[2]" valueReference="86" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 88 -->
-    <ScalarVariable name="initial_attitude[3]" valueReference="87" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 89 -->
-    <ScalarVariable name="initial_body_rate[1]" valueReference="88" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 90 -->
-    <ScalarVariable name="initial_body_rate[2]" valueReference="89" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 91 -->
-    <ScalarVariable name="initial_body_rate[3]" valueReference="90" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 92 -->
-    <ScalarVariable name="initial_rotor_thrust" valueReference="91" description="Initial thrust of each rotor, at most max_rotor_thrust; negative (-1) = automatic (mass*gravity/4, at most max_rotor_thrust, in the air; 0 on the ground)" causality="parameter" variability="fixed">
-      <Real unit="N" min="-1.0" start="-1.0"/>
-    </ScalarVariable>
-    <!-- index 93 -->
-    <ScalarVariable name="crash_speed" valueReference="92" description="Touch-down speed above which crashed latches" causality="parameter" variability="fixed">
-      <Real unit="m/s" min="0.0" start="1.0"/>
-    </ScalarVariable>
-    <!-- index 94 -->
-    <ScalarVariable name="crash_tilt" valueReference="93" description="Tilt at touch-down above which crashed latches (default 60 deg)" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="3.141592653589793" start="1.0471975511965979"/>
-    </ScalarVariable>
-    <!-- index 95 -->
-    <ScalarVariable name="integration_step" valueReference="94" description="Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point. The plant also keeps sub-steps at most half its fastest time constant (rotor_time_constant, inertia/rotational_damping, mass/translational_drag), so RK4 stays stable for any parameter values (not binding for the presets unless integration_step &gt; 0.01 s)" causality="parameter" variability="fixed">
-      <Real unit="s" min="1e-6" max="0.1" start="0.001"/>
-    </ScalarVariable>
-    <!-- index 96 -->
-    <ScalarVariable name="max_substeps" valueReference="95" description="Most RK4 sub-steps one communication step may take; a longer step is refused with an error naming this parameter (a 1e6 s step at 1 ms would otherwise run 1e9 sub-steps)" causality="parameter" variability="fixed">
-      <Integer min="1" max="1000000000" start="1000000"/>
-    </ScalarVariable>
-    <!-- index 97 -->
-    <ScalarVariable name="noise_seed" valueReference="96" description="Seed of the sensor-noise generator (same seed, same noise)" causality="parameter" variability="fixed">
-      <Integer start="0"/>
-    </ScalarVariable>
-    <!-- index 98 -->
-    <ScalarVariable name="position_noise_std" valueReference="97" description="Standard deviation of position_measured noise" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 99 -->
-    <ScalarVariable name="velocity_noise_std" valueReference="98" description="Standard deviation of velocity_measured noise" causality="parameter" variability="fixed">
-      <Real unit="m/s" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 100 -->
-    <ScalarVariable name="attitude_noise_std" valueReference="99" description="Standard deviation of attitude_measured noise" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 101 -->
-    <ScalarVariable name="gyro_noise_std" valueReference="100" description="Standard deviation of gyro noise" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 102 -->
-    <ScalarVariable name="accelerometer_noise_std" valueReference="101" description="Standard deviation of accelerometer noise" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 103 -->
-    <ScalarVariable name="fault_rotor" valueReference="102" description="Rotor whose effectiveness drops to fault_effectiveness at fault_time (0 = no scheduled fault)" causality="parameter" variability="fixed">
-      <Integer min="0" max="4" start="0"/>
-    </ScalarVariable>
-    <!-- index 104 -->
-    <ScalarVariable name="fault_time" valueReference="103" description="Time of the scheduled rotor fault (paper 000: 12 s)" causality="parameter" variability="fixed">
-      <Real unit="s" start="12.0"/>
-    </ScalarVariable>
-    <!-- index 105 -->
-    <ScalarVariable name="fault_effectiveness" valueReference="104" description="Effectiveness of fault_rotor after fault_time (multiplies rotor_effectiveness); 0 = complete loss" causality="parameter" variability="fixed">
+    <ScalarVariable name="thrust_curve_quadratic" valueReference="73" description="Thrust curve shape a: thrust = max_rotor_thrust*((1-a)*cmd + a*cmd^2); 0 linear (paper 000), 1 quadratic" causality="parameter" variability="fixed">
       <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="yaw_moment_coefficient" valueReference="74" description="Rotor reaction torque per newton of thrust; a clockwise rotor pushes the body counter-clockwise (+z)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="10.0" start="0.016"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="translational_drag[1]" valueReference="75" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" max="10000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="translational_drag[2]" valueReference="76" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" max="10000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="translational_drag[3]" valueReference="77" description="Linear translational drag coefficients per world axis, on the velocity relative to the wind" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" max="10000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="rotational_damping[1]" valueReference="78" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="1000.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="rotational_damping[2]" valueReference="79" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="1000.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="rotational_damping[3]" valueReference="80" description="Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="1000.0" start="0.014"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="rotor_inertia" valueReference="81" description="Moment of inertia J_r of one rotor about its axis: rotor gyroscopic torque, and the spin-up reaction torque J_r*dOmega_i/dt about body z (a clockwise rotor spinning up pushes the body +z, like its drag reaction)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="max_rotor_speed" valueReference="82" description="Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="initial_position[1]" valueReference="83" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
+      <Real unit="m" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="initial_position[2]" valueReference="84" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
+      <Real unit="m" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="initial_position[3]" valueReference="85" description="Initial position, world frame (z up). z &lt;= 0 starts on the ground with rotors stopped; z &gt; 0 starts in the air at hover thrust" causality="parameter" variability="fixed">
+      <Real unit="m" min="-100000.0" max="100000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="initial_velocity[1]" valueReference="86" description="Initial velocity, world frame" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="initial_velocity[2]" valueReference="87" description="Initial velocity, world frame" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="initial_velocity[3]" valueReference="88" description="Initial velocity, world frame" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="initial_attitude[1]" valueReference="89" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="-7.0" max="7.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="initial_attitude[2]" valueReference="90" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="-7.0" max="7.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="initial_attitude[3]" valueReference="91" description="Initial roll, pitch, yaw (ZYX; signs as attitude)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="-7.0" max="7.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="initial_body_rate[1]" valueReference="92" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="initial_body_rate[2]" valueReference="93" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="initial_body_rate[3]" valueReference="94" description="Initial body rates p, q, r" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="initial_rotor_thrust" valueReference="95" description="Initial thrust of each rotor, at most max_rotor_thrust; negative (-1) = automatic (mass*gravity/4, at most max_rotor_thrust, in the air; 0 on the ground)" causality="parameter" variability="fixed">
+      <Real unit="N" min="-1.0" start="-1.0"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="crash_speed" valueReference="96" description="Touch-down speed above which crashed latches" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" max="1000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="crash_tilt" valueReference="97" description="Tilt at touch-down above which crashed latches (default 60 deg)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="3.141592653589793" start="1.0471975511965979"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="integration_step" valueReference="98" description="Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point. The plant also keeps sub-steps at most half its fastest time constant (rotor_time_constant, inertia/rotational_damping, mass/translational_drag), so RK4 stays stable for any parameter values (not binding for the presets unless integration_step &gt; 0.01 s)" causality="parameter" variability="fixed">
+      <Real unit="s" min="1e-6" max="0.1" start="0.001"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="max_substeps" valueReference="99" description="Most RK4 sub-steps one communication step may take; a longer step is refused with an error naming this parameter (a 1e6 s step at 1 ms would otherwise run 1e9 sub-steps)" causality="parameter" variability="fixed">
+      <Integer min="1" max="1000000000" start="1000000"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="noise_seed" valueReference="100" description="Seed of the sensor-noise generator (same seed, same noise)" causality="parameter" variability="fixed">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="position_noise_std" valueReference="101" description="Standard deviation of position_measured noise" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="velocity_noise_std" valueReference="102" description="Standard deviation of velocity_measured noise" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="attitude_noise_std" valueReference="103" description="Standard deviation of attitude_measured noise" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="3.2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="gyro_noise_std" valueReference="104" description="Standard deviation of gyro noise" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="gyro_fault_time" valueReference="105" description="Time from which gyro_bias, gyro_drift and gyro_scale act" causality="parameter" variability="fixed">
+    <ScalarVariable name="accelerometer_noise_std" valueReference="105" description="Standard deviation of accelerometer noise" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="fault_rotor" valueReference="106" description="Rotor whose effectiveness drops to fault_effectiveness at fault_time (0 = no scheduled fault)" causality="parameter" variability="fixed">
+      <Integer min="0" max="4" start="0"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="fault_time" valueReference="107" description="Time of the scheduled rotor fault (paper 000: 12 s)" causality="parameter" variability="fixed">
+      <Real unit="s" start="12.0"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="fault_effectiveness" valueReference="108" description="Effectiveness of fault_rotor after fault_time (multiplies rotor_effectiveness); 0 = complete loss" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="gyro_fault_time" valueReference="109" description="Time from which gyro_bias, gyro_drift and gyro_scale act" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="gyro_axis_fault[1]" valueReference="110" description="Scheduled gyro axis failure from gyro_axis_fault_time on, per body axis (p, q, r): 0 healthy, 1 dead (senses no rate, as gyro_scale = 0: reads gyro_bias + gyro_drift*(t - gyro_fault_time) once those act, plus noise), 2 stuck (reads gyro_stuck_value exactly: no bias, drift, scale or noise). Takes precedence over the gyro_* inputs" causality="parameter" variability="fixed">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="gyro_axis_fault[2]" valueReference="111" description="Scheduled gyro axis failure from gyro_axis_fault_time on, per body axis (p, q, r): 0 healthy, 1 dead (senses no rate, as gyro_scale = 0: reads gyro_bias + gyro_drift*(t - gyro_fault_time) once those act, plus noise), 2 stuck (reads gyro_stuck_value exactly: no bias, drift, scale or noise). Takes precedence over the gyro_* inputs" causality="parameter" variability="fixed">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="gyro_axis_fault[3]" valueReference="112" description="Scheduled gyro axis failure from gyro_axis_fault_time on, per body axis (p, q, r): 0 healthy, 1 dead (senses no rate, as gyro_scale = 0: reads gyro_bias + gyro_drift*(t - gyro_fault_time) once those act, plus noise), 2 stuck (reads gyro_stuck_value exactly: no bias, drift, scale or noise). Takes precedence over the gyro_* inputs" causality="parameter" variability="fixed">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="gyro_stuck_value[1]" valueReference="113" description="Reading of an axis with gyro_axis_fault = 2 (stuck)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="gyro_stuck_value[2]" valueReference="114" description="Reading of an axis with gyro_axis_fault = 2 (stuck)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="gyro_stuck_value[3]" valueReference="115" description="Reading of an axis with gyro_axis_fault = 2 (stuck)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="-100.0" max="100.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="gyro_axis_fault_time" valueReference="116" description="Time from which gyro_axis_fault acts (separate from gyro_fault_time, so e.g. a bias from t = 0 and a dead roll axis from t = 5 s combine)" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -485,6 +529,10 @@
       <Unknown index="57" dependencies=""/>
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="27"/>
@@ -520,6 +568,10 @@
       <Unknown index="57"/>
       <Unknown index="58"/>
       <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -129,6 +129,11 @@ impl Variable {
         Self::base(name, len, VarType::Real, Causality::Output, Variability::Continuous, &[], description)
     }
 
+    /// A discrete Integer output.
+    pub const fn integer_output(name: &'static str, description: &'static str) -> Self {
+        Self::base(name, 1, VarType::Integer, Causality::Output, Variability::Discrete, &[], description)
+    }
+
     /// A discrete Boolean output.
     pub const fn boolean_output(name: &'static str, description: &'static str) -> Self {
         Self::base(name, 1, VarType::Boolean, Causality::Output, Variability::Discrete, &[], description)

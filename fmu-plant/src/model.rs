@@ -9,7 +9,7 @@ use fmi2_cs::{Context, DefaultExperiment, Log, Model, ModelResult, Variable as V
 use airframe::PAPER_002;
 
 use crate::physics::{self, Input, Layout, Params, State, Vec3};
-use crate::sensors::{self, GyroFault, Rng};
+use crate::sensors::{self, GyroAxisFault, GyroFault, Rng};
 
 fmi2_cs::variables! {
     pub enum PlantVar;
@@ -27,11 +27,11 @@ fmi2_cs::variables! {
     GyroScale => V::input("gyro_scale", 3, &[1.0],
         "Gyro scale factor K_h per body axis (paper 001): 1 healthy, 0 dead axis; applied from gyro_fault_time on"),
     ForceDisturbance => V::input("force_disturbance", 3, &[0.0],
-        "External force on the vehicle, world frame (z up)").unit("N"),
+        "External force on the vehicle, world frame (z up)").unit("N").range(-1e4, 1e4),
     TorqueDisturbance => V::input("torque_disturbance", 3, &[0.0],
-        "External torque on the vehicle, body frame (x forward, y left, z up)").unit("N.m"),
+        "External torque on the vehicle, body frame (x forward, y left, z up)").unit("N.m").range(-1e3, 1e3),
     Wind => V::input("wind", 3, &[0.0],
-        "Wind velocity, world frame (z up); drag acts on the velocity relative to it").unit("m/s"),
+        "Wind velocity, world frame (z up); drag acts on the velocity relative to it").unit("m/s").range(-100.0, 100.0),
     // ---- outputs
     Position => V::output("position", 3, "True position, world frame (z up, altitude above the ground plane)").unit("m"),
     Velocity => V::output("velocity", 3, "True velocity, world frame (z up)").unit("m/s"),
@@ -45,6 +45,8 @@ fmi2_cs::variables! {
     Gyro => V::output("gyro", 3, "Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)").unit("rad/s"),
     Accelerometer => V::output("accelerometer", 3, "Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise").unit("m/s2"),
     RotorThrust => V::output("rotor_thrust", 4, "Actual thrust of each rotor after the motor lag, saturation and effectiveness").unit("N"),
+    RotorHealth => V::output("rotor_health", 4,
+        "Rotor effectiveness actually applied in the last sub-step (rotor_effectiveness times the fault schedule), clamped to [0, 1]: 1 healthy, 0 complete loss. Ground truth for fault detection studies; a controller's input of the same name connects by name"),
     TouchdownSpeed => V::output("touchdown_speed", 1,
         "Full speed (horizontal included) at the last touch-down on the ground plane (0 before any). A lift-off is not a touch-down: returns to z = 0 within 1e-6 m of a lift-off leave it unchanged")
         .unit("m/s"),
@@ -57,36 +59,36 @@ fmi2_cs::variables! {
     RotorLayout => V::integer_parameter("rotor_layout", 1,
         "1 = plus (1 front, 2 right, 3 rear, 4 left), 2 = X (the plus cross turned 45 deg clockwise: 1 front-right, 2 rear-right, 3 rear-left, 4 front-left)")
         .range(1.0, 2.0),
-    Mass => V::parameter("mass", 1, &[PAPER_002.mass], "Flying mass").unit("kg").min(1e-3),
-    Gravity => V::parameter("gravity", 1, &[PAPER_002.gravity], "Gravitational acceleration (acts along world -z)").unit("m/s2").min(0.0),
-    Inertia => V::parameter("inertia", 3, &PAPER_002.inertia, "Principal moments of inertia Jx, Jy, Jz (body axes)").unit("kg.m2").min(1e-6),
-    ArmLength => V::parameter("arm_length", 1, &[PAPER_002.arm_length], "Distance from the centre to each rotor axis").unit("m").min(1e-3),
-    MaxRotorThrust => V::parameter("max_rotor_thrust", 1, &[PAPER_002.max_rotor_thrust], "Thrust of one rotor at motor_cmd = 1 (saturation)").unit("N").min(1e-3),
-    RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[PAPER_002.rotor_time_constant], "Motor lag time constant 1/w (paper 000 eq. 2)").unit("s").min(1e-4),
+    Mass => V::parameter("mass", 1, &[PAPER_002.mass], "Flying mass").unit("kg").range(1e-3, 1e4),
+    Gravity => V::parameter("gravity", 1, &[PAPER_002.gravity], "Gravitational acceleration (acts along world -z)").unit("m/s2").range(0.0, 100.0),
+    Inertia => V::parameter("inertia", 3, &PAPER_002.inertia, "Principal moments of inertia Jx, Jy, Jz (body axes)").unit("kg.m2").range(1e-6, 1e4),
+    ArmLength => V::parameter("arm_length", 1, &[PAPER_002.arm_length], "Distance from the centre to each rotor axis").unit("m").range(1e-3, 100.0),
+    MaxRotorThrust => V::parameter("max_rotor_thrust", 1, &[PAPER_002.max_rotor_thrust], "Thrust of one rotor at motor_cmd = 1 (saturation)").unit("N").range(1e-3, 1e3),
+    RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[PAPER_002.rotor_time_constant], "Motor lag time constant 1/w (paper 000 eq. 2)").unit("s").range(1e-4, 10.0),
     ThrustCurveQuadratic => V::parameter("thrust_curve_quadratic", 1, &[PAPER_002.thrust_curve_quadratic],
         "Thrust curve shape a: thrust = max_rotor_thrust*((1-a)*cmd + a*cmd^2); 0 linear (paper 000), 1 quadratic")
         .range(0.0, 1.0),
     YawMomentCoefficient => V::parameter("yaw_moment_coefficient", 1, &[PAPER_002.yaw_moment_coefficient],
-        "Rotor reaction torque per newton of thrust; a clockwise rotor pushes the body counter-clockwise (+z)").unit("m").min(0.0),
+        "Rotor reaction torque per newton of thrust; a clockwise rotor pushes the body counter-clockwise (+z)").unit("m").range(0.0, 10.0),
     TranslationalDrag => V::parameter("translational_drag", 3, &PAPER_002.translational_drag,
-        "Linear translational drag coefficients per world axis, on the velocity relative to the wind").unit("N.s/m").min(0.0),
+        "Linear translational drag coefficients per world axis, on the velocity relative to the wind").unit("N.s/m").range(0.0, 1e4),
     RotationalDamping => V::parameter("rotational_damping", 3, &PAPER_002.rotational_damping,
         "Linear rotational damping per body axis. Yaw default 0.014 gives a bounded ~20 rad/s yaw spin after complete loss of one rotor (unbalanced torque ~ yaw_moment_coefficient*m*g = 0.28 N m)")
-        .unit("N.m.s/rad").min(0.0),
+        .unit("N.m.s/rad").range(0.0, 1e3),
     RotorInertia => V::parameter("rotor_inertia", 1, &[PAPER_002.rotor_inertia],
         "Moment of inertia J_r of one rotor about its axis: rotor gyroscopic torque, and the spin-up reaction torque J_r*dOmega_i/dt about body z (a clockwise rotor spinning up pushes the body +z, like its drag reaction)")
-        .unit("kg.m2").min(0.0),
-    MaxRotorSpeed => V::parameter("max_rotor_speed", 1, &[PAPER_002.max_rotor_speed], "Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)").unit("rad/s").min(0.0),
+        .unit("kg.m2").range(0.0, 1.0),
+    MaxRotorSpeed => V::parameter("max_rotor_speed", 1, &[PAPER_002.max_rotor_speed], "Rotor speed at max_rotor_thrust; speed = max_rotor_speed*sqrt(thrust/max_rotor_thrust)").unit("rad/s").range(0.0, 1e5),
     // ---- parameters: initial conditions
     InitialPosition => V::parameter("initial_position", 3, &[0.0, 0.0, 1.0],
-        "Initial position, world frame (z up). z <= 0 starts on the ground with rotors stopped; z > 0 starts in the air at hover thrust").unit("m"),
-    InitialVelocity => V::parameter("initial_velocity", 3, &[0.0], "Initial velocity, world frame").unit("m/s"),
-    InitialAttitude => V::parameter("initial_attitude", 3, &[0.0], "Initial roll, pitch, yaw (ZYX; signs as attitude)").unit("rad"),
-    InitialBodyRate => V::parameter("initial_body_rate", 3, &[0.0], "Initial body rates p, q, r").unit("rad/s"),
+        "Initial position, world frame (z up). z <= 0 starts on the ground with rotors stopped; z > 0 starts in the air at hover thrust").unit("m").range(-1e5, 1e5),
+    InitialVelocity => V::parameter("initial_velocity", 3, &[0.0], "Initial velocity, world frame").unit("m/s").range(-100.0, 100.0),
+    InitialAttitude => V::parameter("initial_attitude", 3, &[0.0], "Initial roll, pitch, yaw (ZYX; signs as attitude)").unit("rad").range(-7.0, 7.0),
+    InitialBodyRate => V::parameter("initial_body_rate", 3, &[0.0], "Initial body rates p, q, r").unit("rad/s").range(-100.0, 100.0),
     InitialRotorThrust => V::parameter("initial_rotor_thrust", 1, &[-1.0],
         "Initial thrust of each rotor, at most max_rotor_thrust; negative (-1) = automatic (mass*gravity/4, at most max_rotor_thrust, in the air; 0 on the ground)").unit("N").min(-1.0),
     // ---- parameters: ground, integration
-    CrashSpeed => V::parameter("crash_speed", 1, &[1.0], "Touch-down speed above which crashed latches").unit("m/s").min(0.0),
+    CrashSpeed => V::parameter("crash_speed", 1, &[1.0], "Touch-down speed above which crashed latches").unit("m/s").range(0.0, 1e3),
     CrashTilt => V::parameter("crash_tilt", 1, &[std::f64::consts::FRAC_PI_3], "Tilt at touch-down above which crashed latches (default 60 deg)").unit("rad").range(0.0, std::f64::consts::PI),
     IntegrationStep => V::parameter("integration_step", 1, &[0.001],
         "Largest internal RK4 step; each communication step is split into equal sub-steps that end exactly on the communication point. The plant also keeps sub-steps at most half its fastest time constant (rotor_time_constant, inertia/rotational_damping, mass/translational_drag), so RK4 stays stable for any parameter values (not binding for the presets unless integration_step > 0.01 s)")
@@ -96,16 +98,22 @@ fmi2_cs::variables! {
         .start(&[1_000_000.0]).range(1.0, 1e9),
     // ---- parameters: sensors
     NoiseSeed => V::integer_parameter("noise_seed", 0, "Seed of the sensor-noise generator (same seed, same noise)"),
-    PositionNoiseStd => V::parameter("position_noise_std", 1, &[0.0], "Standard deviation of position_measured noise").unit("m").min(0.0),
-    VelocityNoiseStd => V::parameter("velocity_noise_std", 1, &[0.0], "Standard deviation of velocity_measured noise").unit("m/s").min(0.0),
-    AttitudeNoiseStd => V::parameter("attitude_noise_std", 1, &[0.0], "Standard deviation of attitude_measured noise").unit("rad").min(0.0),
-    GyroNoiseStd => V::parameter("gyro_noise_std", 1, &[0.0], "Standard deviation of gyro noise").unit("rad/s").min(0.0),
-    AccelerometerNoiseStd => V::parameter("accelerometer_noise_std", 1, &[0.0], "Standard deviation of accelerometer noise").unit("m/s2").min(0.0),
+    PositionNoiseStd => V::parameter("position_noise_std", 1, &[0.0], "Standard deviation of position_measured noise").unit("m").range(0.0, 100.0),
+    VelocityNoiseStd => V::parameter("velocity_noise_std", 1, &[0.0], "Standard deviation of velocity_measured noise").unit("m/s").range(0.0, 100.0),
+    AttitudeNoiseStd => V::parameter("attitude_noise_std", 1, &[0.0], "Standard deviation of attitude_measured noise").unit("rad").range(0.0, 3.2),
+    GyroNoiseStd => V::parameter("gyro_noise_std", 1, &[0.0], "Standard deviation of gyro noise").unit("rad/s").range(0.0, 100.0),
+    AccelerometerNoiseStd => V::parameter("accelerometer_noise_std", 1, &[0.0], "Standard deviation of accelerometer noise").unit("m/s2").range(0.0, 1000.0),
     // ---- parameters: fault schedule (so simulate_fmu alone can inject faults)
     FaultRotor => V::integer_parameter("fault_rotor", 0, "Rotor whose effectiveness drops to fault_effectiveness at fault_time (0 = no scheduled fault)").range(0.0, 4.0),
     FaultTime => V::parameter("fault_time", 1, &[12.0], "Time of the scheduled rotor fault (paper 000: 12 s)").unit("s"),
     FaultEffectiveness => V::parameter("fault_effectiveness", 1, &[0.0], "Effectiveness of fault_rotor after fault_time (multiplies rotor_effectiveness); 0 = complete loss").range(0.0, 1.0),
     GyroFaultTime => V::parameter("gyro_fault_time", 1, &[0.0], "Time from which gyro_bias, gyro_drift and gyro_scale act").unit("s"),
+    GyroAxisFault => V { len: 3, ..V::integer_parameter("gyro_axis_fault", 0,
+        "Scheduled gyro axis failure from gyro_axis_fault_time on, per body axis (p, q, r): 0 healthy, 1 dead (senses no rate, as gyro_scale = 0: reads gyro_bias + gyro_drift*(t - gyro_fault_time) once those act, plus noise), 2 stuck (reads gyro_stuck_value exactly: no bias, drift, scale or noise). Takes precedence over the gyro_* inputs") }
+        .range(0.0, 2.0),
+    GyroStuckValue => V::parameter("gyro_stuck_value", 3, &[0.0], "Reading of an axis with gyro_axis_fault = 2 (stuck)").unit("rad/s").range(-100.0, 100.0),
+    GyroAxisFaultTime => V::parameter("gyro_axis_fault_time", 1, &[0.0],
+        "Time from which gyro_axis_fault acts (separate from gyro_fault_time, so e.g. a bias from t = 0 and a dead roll axis from t = 5 s combine)").unit("s"),
 }
 
 use PlantVar as P;
@@ -146,6 +154,7 @@ pub struct QuadrotorPlant {
     fault_time: f64,
     fault_effectiveness: f64,
     gyro_fault_time: f64,
+    gyro_axis_fault: GyroAxisFault,
     rotor_fault_announced: bool,
     gyro_fault_announced: bool,
     /// Input of the last sub-step (for the accelerometer at the step end).
@@ -328,12 +337,14 @@ impl QuadrotorPlant {
         vars.set(P::Attitude, &attitude);
         vars.set(P::BodyRate, &s.body_rate);
         vars.set(P::RotorThrust, &s.rotor_thrust);
+        vars.set(P::RotorHealth, &self.last_input.rotor_effectiveness.map(|e| e.clamp(0.0, 1.0)));
         vars.set_scalar(P::TouchdownSpeed, self.touchdown_speed);
         vars.set_scalar(P::Crashed, f64::from(u8::from(self.crashed)));
 
         let fault =
             GyroFault { bias: v3(vars, P::GyroBias), drift: v3(vars, P::GyroDrift), scale: v3(vars, P::GyroScale) };
-        let gyro_true = sensors::gyro_reading(s.body_rate, &fault, time, self.gyro_fault_time);
+        let sensed = self.gyro_axis_fault.sensed_rate(s.body_rate, time);
+        let gyro_true = sensors::gyro_reading(sensed, &fault, time, self.gyro_fault_time);
         let accel_world = if self.on_ground { [0.0; 3] } else { physics::acceleration(p, &s, &self.last_input) };
         let specific_force = sensors::specific_force(&physics::rotation(s.attitude), accel_world, p.gravity);
 
@@ -342,7 +353,7 @@ impl QuadrotorPlant {
         let velocity = self.rng.perturb(s.velocity, n.velocity);
         let mut attitude_m = self.rng.perturb(attitude, n.attitude);
         attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-        let gyro = self.rng.perturb(gyro_true, n.gyro);
+        let gyro = self.gyro_axis_fault.hold_stuck(self.rng.perturb(gyro_true, n.gyro), time);
         let accel = self.rng.perturb(specific_force, n.accelerometer);
         vars.set(P::PositionMeasured, &position);
         vars.set(P::VelocityMeasured, &velocity);
@@ -355,8 +366,8 @@ impl QuadrotorPlant {
 impl Model for QuadrotorPlant {
     const MODEL_IDENTIFIER: &'static str = "QuadrotorPlant";
     const MODEL_NAME: &'static str = "QuadrotorPlant";
-    const GUID: &'static str = "{d3176d43-0714-826e-c550-f5e507d968d7}";
-    const DESCRIPTION: &'static str = "6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down.";
+    const GUID: &'static str = "{96e30d90-a845-9ffb-a96f-e4cdee4e9c08}";
+    const DESCRIPTION: &'static str = "6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale/dead/stuck faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down.";
     const VARIABLES: &'static [fmi2_cs::Variable] = PlantVar::TABLE;
     const DEFAULT_EXPERIMENT: DefaultExperiment =
         DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
@@ -379,6 +390,7 @@ impl Model for QuadrotorPlant {
             fault_time: 12.0,
             fault_effectiveness: 0.0,
             gyro_fault_time: 0.0,
+            gyro_axis_fault: GyroAxisFault::default(),
             rotor_fault_announced: false,
             gyro_fault_announced: false,
             last_input: Input::default(),
@@ -454,6 +466,12 @@ impl Model for QuadrotorPlant {
         self.fault_time = vars.scalar(P::FaultTime);
         self.fault_effectiveness = vars.scalar(P::FaultEffectiveness);
         self.gyro_fault_time = vars.scalar(P::GyroFaultTime);
+        let mode = vars.array::<3>(P::GyroAxisFault);
+        self.gyro_axis_fault = GyroAxisFault {
+            mode: mode.map(|m| m as i32),
+            stuck_value: v3(vars, P::GyroStuckValue),
+            time: vars.scalar(P::GyroAxisFaultTime),
+        };
         self.last_input = Self::input_from(vars);
         log.event(format_args!(
             "initialized at t = {start_time}: {} kg, {} layout, {}, rotor thrust {initial_thrust} N",

@@ -81,6 +81,39 @@ pub fn gyro_reading(body_rate: Vec3, fault: &GyroFault, time: f64, fault_time: f
     add(add(mul(fault.scale, body_rate), fault.bias), scale(fault.drift, time - fault_time))
 }
 
+/// Per-axis gyro failures scheduled by the parameters `gyro_axis_fault[k]`
+/// (0 healthy, [`GyroAxisFault::DEAD`], [`GyroAxisFault::STUCK`]),
+/// `gyro_stuck_value[k]` and `gyro_axis_fault_time`, active from that time
+/// on. They take precedence over the inputs: a dead axis senses no rate
+/// (as `gyro_scale = 0`: it reads `gyro_bias + gyro_drift·(t −
+/// gyro_fault_time)` once those are active, plus noise); a stuck axis reads
+/// `gyro_stuck_value` exactly (no bias, drift, scale or noise).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct GyroAxisFault {
+    pub mode: [i32; 3],
+    pub stuck_value: Vec3,
+    pub time: f64,
+}
+
+impl GyroAxisFault {
+    pub const DEAD: i32 = 1;
+    pub const STUCK: i32 = 2;
+
+    fn active(&self, k: usize, time: f64) -> i32 {
+        if time >= self.time { self.mode[k] } else { 0 }
+    }
+
+    /// The rate the sensing elements see: the body rate, 0 on a dead axis.
+    pub fn sensed_rate(&self, body_rate: Vec3, time: f64) -> Vec3 {
+        std::array::from_fn(|k| if self.active(k, time) == Self::DEAD { 0.0 } else { body_rate[k] })
+    }
+
+    /// The final reading (after noise): stuck axes replaced by their value.
+    pub fn hold_stuck(&self, reading: Vec3, time: f64) -> Vec3 {
+        std::array::from_fn(|k| if self.active(k, time) == Self::STUCK { self.stuck_value[k] } else { reading[k] })
+    }
+}
+
 /// Specific force in body axes: `Rᵀ (a − g)`, with g = [0 0 −g] world, so
 /// an accelerometer at rest (or in hover) reads +g on body z and 0 in free
 /// fall.

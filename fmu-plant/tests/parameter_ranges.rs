@@ -36,7 +36,8 @@ fn fly(name: &str, value: f64, cmds: [f64; 4], height: f64) -> (f64, bool) {
         // 1e4 sub-steps per 0.01 s step: 0.5 s (25 rotor time constants)
         // is plenty to show it works.
         "integration_step" if value < 1e-5 => (0.01, 0.5),
-        _ => (0.01, 1.0),
+        // Long enough for the lag to settle (≥ 25 time constants).
+        _ => (0.01, (25.0 * h.get("rotor_time_constant")).max(1.0)),
     };
     h.run_until(duration, step);
     for (n, x) in outputs(&h) {
@@ -49,7 +50,7 @@ fn fly(name: &str, value: f64, cmds: [f64; 4], height: f64) -> (f64, bool) {
     assert!(landing < 100.0, "{name} = {value}, commands {cmds:?}: touch-down at {landing} m/s");
     // And the rotor lag has settled on its demand after ≥ 25 time constants
     // (a lag integrated unstably chatters between 0 and max_rotor_thrust).
-    assert!(h.time() >= 25.0 * h.get("rotor_time_constant"));
+    assert!(h.time() >= 25.0 * h.get("rotor_time_constant") * (1.0 - 1e-9), "{name} = {value}: ran {} s", h.time());
     let (t_max, a) = (h.get("max_rotor_thrust"), h.get("thrust_curve_quadratic"));
     for (i, u) in cmds.iter().enumerate() {
         let demand = t_max * ((1.0 - a) * u + a * u * u);

@@ -59,6 +59,8 @@ fn fmus() -> Vec<Fmu> {
         fmu::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"),
         fmu::<QuadPID::QuadPid>("fmu-controller"),
         fmu::<QuadFuzzyPID::QuadFuzzyPid>("fmu-fuzzy-pid"),
+        fmu::<QuadKalmanPID::QuadKalmanPid>("fmu-kalman-pid"),
+        fmu::<QuadAdaptiveFuzzy::QuadAdaptiveFuzzy>("fmu-adaptive-fuzzy"),
     ]
 }
 

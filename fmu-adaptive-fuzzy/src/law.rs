@@ -1,0 +1,341 @@
+//! The controller, pure Rust, no FMI. Paper 001's two inner loops as
+//! implemented here (per axis k = roll, pitch, yaw; `⊙` elementwise;
+//! η = `attitude_measured`, Ω_h = `gyro`, the faulty reading):
+//!
+//! **Attitude loop** (backstepping, fuzzy approximator of `E h(t)`):
+//! * `η̃ = η − η_d` (yaw wrapped), `ξ1 = ξ(η̃)` ([`crate::fuzzy`]),
+//! * virtual control `Ω_a = E⁻¹(η) (−D1 η̃ + Ŵ1ᵀ ξ1 + η̇_d)`,
+//! * adaptation `Ŵ1' = N1 (−ξ1 η̃ᵀ − C1 Ŵ1)`,
+//! * command filter `τ1 Ω̄_a' + Ω̄_a = Ω_a`, `e1 = Ω̄_a − Ω_a`.
+//!
+//! **Rate loop** (sliding mode, fuzzy approximator of `Δ_h − a E h`):
+//! * `Ω̃ = Ω_h − Ω̄_a`, `S = a ⊙ η̃ + Ω̃`, `ξ2 = ξ(S)`,
+//! * `Γ = J ⊙ [−a ⊙ (−D1 η̃ + Ŵ1ᵀξ1 + E Ω̃ + E e1) − h_h − D1 S
+//!   − D2 sw(S) − Ŵ2ᵀ ξ2 + Ω̄_a']`, with `g_f = J⁻¹` and
+//!   `h_h = −J⁻¹ (Ω_h × J Ω_h)` (the rigid-body term of the plant),
+//!   `Ω̄_a' = (Ω_a − Ω̄_a)/τ1`,
+//! * `sw(S) = sign(S)` (boundary layer φ = 0, the paper) or `sat(S/φ)`,
+//! * adaptation `Ŵ2' = N2 (ξ2 Sᵀ − C2 Ŵ2)` (C2 = 0 is the paper's law).
+//!
+//! Weights are integrated by explicit Euler at the sample time and then
+//! projected onto the box `|Ŵᵢₖ| ≤ weight_limit`; with the leakage C1 > 0
+//! (σ-modification) and that projection the weights stay bounded, and
+//! they cannot go NaN: ξ is finite and normalized, η̃ and S are finite (the
+//! FMI layer refuses non-finite inputs), and any non-finite increment is
+//! dropped.
+//!
+//! **Position loop** (the paper is silent; chosen here): the tuned PID of
+//! `QuadPID` (velocity-weighted integrators, same gains) plus reference
+//! feed-forward — `position_ref` passes a critically damped second-order
+//! filter (bandwidth ω_f) whose velocity and acceleration enter as
+//! `v_ref` in the derivative term and `a_ref` added to the command,
+//! scaled by `reference_feedforward` (0 = plain PID). World acceleration
+//! → roll/pitch references in the heading frame and thrust
+//! `m (g + a_z) / (cos φ cos θ)`, as `QuadPID`. `η̇_d` is the difference
+//! of η_d over one sample, low-passed with τ1.
+//!
+//! What it uses: `position_measured`, `velocity_measured`,
+//! `attitude_measured`, `gyro`. Not the accelerometer.
+
+use airframe::{Params, Vec3, wrap_angle};
+use controller_core::{Diagnostics, Measurement, Mixer, Reference};
+use serde::{Deserialize, Serialize};
+
+use crate::fuzzy::{self, RULES, Weights};
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    // ---- position loop
+    pub xy_kp: f64,
+    pub xy_ki: f64,
+    pub xy_kd: f64,
+    pub xy_i_velocity_weight: f64,
+    pub z_kp: f64,
+    pub z_ki: f64,
+    pub z_kd: f64,
+    pub z_i_velocity_weight: f64,
+    pub max_tilt: f64,
+    pub max_vertical_accel: f64,
+    pub integral_limit: f64,
+    pub reference_feedforward: f64,
+    pub reference_bandwidth: f64,
+    // ---- attitude and rate loops (paper 001)
+    pub d1: Vec3,
+    pub d2: Vec3,
+    pub n1: Vec3,
+    pub n2: Vec3,
+    pub a: Vec3,
+    pub c1: f64,
+    pub c2: f64,
+    pub tau1: f64,
+    pub boundary_layer: f64,
+    pub weight_limit: f64,
+    pub width1: f64,
+    pub width2: f64,
+}
+
+impl Config {
+    /// Paper 001 where it gives numbers (D1 = D2 = diag(5,5,5), N1 = N2 =
+    /// diag(0.1,0.1,0.1), sign(S)); the rest chosen here: a = 5 (attitude
+    /// error decays at D1 + a = 10 1/s on the sliding surface), C1 = 0.01,
+    /// C2 = 0, τ1 = 0.1 s (at 0.02 s, the rotor time constant, the loop limit-cycles on the circle; 0.05–0.2 s all track within 2 cm), weight box 10, basis widths 0.5 rad and
+    /// 1 rad/s; position loop = QuadPID's tuned gains with full reference
+    /// feed-forward through a 20 rad/s filter.
+    pub const DEFAULT: Config = Config {
+        xy_kp: 3.24,
+        xy_ki: 3.24,
+        xy_kd: 4.24,
+        xy_i_velocity_weight: 1.0,
+        z_kp: 6.25,
+        z_ki: 10.0,
+        z_kd: 6.1,
+        z_i_velocity_weight: 0.72,
+        max_tilt: 0.5,
+        max_vertical_accel: 5.0,
+        integral_limit: 0.5,
+        reference_feedforward: 1.0,
+        reference_bandwidth: 20.0,
+        d1: [5.0; 3],
+        d2: [5.0; 3],
+        n1: [0.1; 3],
+        n2: [0.1; 3],
+        a: [5.0; 3],
+        c1: 0.01,
+        c2: 0.0,
+        tau1: 0.1,
+        boundary_layer: 0.0,
+        weight_limit: 10.0,
+        width1: 0.5,
+        width2: 1.0,
+    };
+}
+
+/// Everything the law decided in one update, beyond [`Diagnostics`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Internals {
+    pub sliding_surface: Vec3,
+    pub approximation1: Vec3,
+    pub approximation2: Vec3,
+    pub virtual_rate: Vec3,
+    pub attitude_error: Vec3,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdaptiveFuzzy {
+    pub cfg: Config,
+    pub mixer: Mixer,
+    pub w1: Weights,
+    pub w2: Weights,
+    /// Command-filter output Ω̄_a.
+    pub omega_bar: Vec3,
+    pub eta_d_prev: Vec3,
+    pub eta_d_dot: Vec3,
+    /// Reference filter: position, velocity.
+    pub ref_pos: Vec3,
+    pub ref_vel: Vec3,
+    /// Low-passed reference acceleration.
+    pub ref_acc: Vec3,
+    pub integral_xy: [f64; 2],
+    pub integral_z: f64,
+    pub tilt_saturated: bool,
+    pub last: Diagnostics,
+    pub internals: Internals,
+}
+
+fn sat(x: f64) -> f64 {
+    x.clamp(-1.0, 1.0)
+}
+
+fn finite_or(x: f64, fallback: f64) -> f64 {
+    if x.is_finite() { x } else { fallback }
+}
+
+impl AdaptiveFuzzy {
+    pub fn new(cfg: Config, airframe: Params) -> Result<Self, String> {
+        Ok(AdaptiveFuzzy {
+            cfg,
+            mixer: Mixer::new(airframe)?,
+            w1: [[0.0; 3]; RULES],
+            w2: [[0.0; 3]; RULES],
+            omega_bar: [0.0; 3],
+            eta_d_prev: [0.0; 3],
+            eta_d_dot: [0.0; 3],
+            ref_pos: [0.0; 3],
+            ref_vel: [0.0; 3],
+            ref_acc: [0.0; 3],
+            integral_xy: [0.0; 2],
+            integral_z: 0.0,
+            tilt_saturated: false,
+            last: Diagnostics::default(),
+            internals: Internals::default(),
+        })
+    }
+
+    /// One update with sample time `dt` (0: initialization — filters start
+    /// at the current values, nothing is integrated).
+    pub fn update(&mut self, m: &Measurement, r: &Reference, dt: f64) -> Diagnostics {
+        let c = self.cfg;
+        let p = self.mixer.airframe.clone(); // plain numbers: no allocation
+        let init = dt == 0.0;
+
+        // ---- reference filter: critically damped second order at ω_f
+        // (capped at 0.5/dt so any sample period integrates stably) for the
+        // velocity; its acceleration low-passed with τ_a = 2/ω_f (a
+        // reference held over each communication step is a staircase: the
+        // raw acceleration ripples by ≈ ω_f²·step); the velocity is
+        // advanced by the filter's group delay 2/ω_f: v_f + (2/ω_f)·a_f.
+        if init {
+            self.ref_pos = r.position;
+            self.ref_vel = [0.0; 3];
+            self.ref_acc = [0.0; 3];
+        }
+        let wf = if init { c.reference_bandwidth } else { c.reference_bandwidth.min(0.5 / dt) };
+        if !init {
+            let alpha_a = 1.0 - (-dt * wf / 2.0).exp();
+            for k in 0..3 {
+                let acc = wf * wf * (r.position[k] - self.ref_pos[k]) - 2.0 * wf * self.ref_vel[k];
+                self.ref_vel[k] += acc * dt;
+                self.ref_pos[k] += self.ref_vel[k] * dt;
+                self.ref_acc[k] += alpha_a * (acc - self.ref_acc[k]);
+            }
+        }
+        let ff = c.reference_feedforward;
+        let a_lim = p.gravity.max(1.0) * c.max_tilt.tan();
+        let v_ref: Vec3 = std::array::from_fn(|k| ff * (self.ref_vel[k] + 2.0 / wf * self.ref_acc[k]));
+        let a_ref = [
+            (ff * self.ref_acc[0]).clamp(-a_lim, a_lim),
+            (ff * self.ref_acc[1]).clamp(-a_lim, a_lim),
+            (ff * self.ref_acc[2]).clamp(-c.max_vertical_accel, c.max_vertical_accel),
+        ];
+
+        // ---- position loop → world acceleration command
+        let e = [r.position[0] - m.position[0], r.position[1] - m.position[1], r.position[2] - m.position[2]];
+        let ev = [v_ref[0] - m.velocity[0], v_ref[1] - m.velocity[1], v_ref[2] - m.velocity[2]];
+        if !init {
+            if !self.tilt_saturated {
+                for k in 0..2 {
+                    let integrand = e[k] + c.xy_i_velocity_weight * ev[k];
+                    self.integral_xy[k] =
+                        (self.integral_xy[k] + integrand * dt).clamp(-c.integral_limit, c.integral_limit);
+                }
+            }
+            let thrust_high = self.last.thrust >= 4.0 * p.max_rotor_thrust * 0.999;
+            let thrust_low = self.last.thrust <= 0.0;
+            let integrand = e[2] + c.z_i_velocity_weight * ev[2];
+            if !((thrust_high && integrand > 0.0) || (thrust_low && integrand < 0.0)) {
+                self.integral_z = (self.integral_z + integrand * dt).clamp(-c.integral_limit, c.integral_limit);
+            }
+        }
+        let ax = a_ref[0] + c.xy_kp * e[0] + c.xy_ki * self.integral_xy[0] + c.xy_kd * ev[0];
+        let ay = a_ref[1] + c.xy_kp * e[1] + c.xy_ki * self.integral_xy[1] + c.xy_kd * ev[1];
+        let az = (a_ref[2] + c.z_kp * e[2] + c.z_ki * self.integral_z + c.z_kd * ev[2])
+            .clamp(-c.max_vertical_accel, c.max_vertical_accel);
+
+        // ---- desired attitude (heading frame; +pitch nose down → +x) and
+        // thrust with tilt compensation, as QuadPID
+        let yaw = m.attitude[2];
+        let (sy, cy) = yaw.sin_cos();
+        let ax_h = cy * ax + sy * ay;
+        let ay_h = -sy * ax + cy * ay;
+        let vertical = (p.gravity + az).max(0.1 * p.gravity.max(1.0));
+        let pitch_raw = (ax_h / vertical).atan();
+        let pitch_d = pitch_raw.clamp(-c.max_tilt, c.max_tilt);
+        let roll_raw = (-ay_h * pitch_d.cos() / vertical).atan();
+        let roll_d = roll_raw.clamp(-c.max_tilt, c.max_tilt);
+        self.tilt_saturated = pitch_raw.abs() > c.max_tilt || roll_raw.abs() > c.max_tilt;
+        let eta_d = [roll_d, pitch_d, r.yaw];
+        let tilt_cos = (m.attitude[0].cos() * m.attitude[1].cos()).max(0.5);
+        let thrust = (p.mass * (p.gravity + az) / tilt_cos).clamp(0.0, 4.0 * p.max_rotor_thrust);
+
+        // ---- η̇_d: one-sample difference, low-passed with τ1
+        let alpha = if init { 0.0 } else { 1.0 - (-dt / c.tau1).exp() };
+        if init {
+            self.eta_d_dot = [0.0; 3];
+        } else {
+            for k in 0..3 {
+                let d = if k == 2 { wrap_angle(eta_d[k] - self.eta_d_prev[k]) } else { eta_d[k] - self.eta_d_prev[k] };
+                let raw = (d / dt).clamp(-10.0, 10.0);
+                self.eta_d_dot[k] += alpha * (raw - self.eta_d_dot[k]);
+            }
+        }
+        self.eta_d_prev = eta_d;
+
+        // ---- attitude loop
+        let eta = m.attitude;
+        let eta_e = [eta[0] - eta_d[0], eta[1] - eta_d[1], wrap_angle(eta[2] - eta_d[2])];
+        let xi1 = fuzzy::basis(eta_e, c.width1);
+        let w1xi = fuzzy::output(&self.w1, &xi1);
+        let (sphi, cphi) = eta[0].sin_cos();
+        let (sth, cth_raw) = eta[1].sin_cos();
+        // E is singular at pitch ±90°: |cos θ| kept ≥ 0.1.
+        let cth = if cth_raw.abs() < 0.1 { 0.1_f64.copysign(cth_raw) } else { cth_raw };
+        let tth = sth / cth;
+        // η̇ = E Ω and Ω = E⁻¹ η̇ (the standard ZYX kinematics).
+        let e_mul = |w: Vec3| {
+            [w[0] + sphi * tth * w[1] + cphi * tth * w[2], cphi * w[1] - sphi * w[2], (sphi * w[1] + cphi * w[2]) / cth]
+        };
+        let e_inv_mul =
+            |v: Vec3| [v[0] - sth * v[2], cphi * v[1] + sphi * cth * v[2], -sphi * v[1] + cphi * cth * v[2]];
+        let inner1: Vec3 = std::array::from_fn(|k| -c.d1[k] * eta_e[k] + w1xi[k] + self.eta_d_dot[k]);
+        let omega_a = e_inv_mul(inner1);
+        if init {
+            self.omega_bar = omega_a;
+        } else {
+            for k in 0..3 {
+                self.omega_bar[k] += alpha * (omega_a[k] - self.omega_bar[k]);
+            }
+        }
+        let omega_bar_dot: Vec3 = std::array::from_fn(|k| (omega_a[k] - self.omega_bar[k]) / c.tau1);
+        let e1: Vec3 = std::array::from_fn(|k| self.omega_bar[k] - omega_a[k]);
+
+        // ---- rate loop
+        let w = m.gyro;
+        let omega_e: Vec3 = std::array::from_fn(|k| w[k] - self.omega_bar[k]);
+        let s: Vec3 = std::array::from_fn(|k| c.a[k] * eta_e[k] + omega_e[k]);
+        let xi2 = fuzzy::basis(s, c.width2);
+        let w2xi = fuzzy::output(&self.w2, &xi2);
+        let e_oe = e_mul(omega_e);
+        let e_e1 = e_mul(e1);
+        let j = p.inertia;
+        let jw = [j[0] * w[0], j[1] * w[1], j[2] * w[2]];
+        let gyroscopic = [w[1] * jw[2] - w[2] * jw[1], w[2] * jw[0] - w[0] * jw[2], w[0] * jw[1] - w[1] * jw[0]];
+        let torque_limit = 4.0 * p.max_rotor_thrust * p.arm_length.max(p.yaw_moment_coefficient);
+        let mut torque = [0.0; 3];
+        for k in 0..3 {
+            let h_h = -gyroscopic[k] / j[k];
+            let switching = if c.boundary_layer > 0.0 { sat(s[k] / c.boundary_layer) } else { s[k].signum() };
+            let switching = if s[k] == 0.0 { 0.0 } else { switching };
+            let accel = -c.a[k] * (-c.d1[k] * eta_e[k] + w1xi[k] + e_oe[k] + e_e1[k])
+                - h_h
+                - c.d1[k] * s[k]
+                - c.d2[k] * switching
+                - w2xi[k]
+                + omega_bar_dot[k];
+            torque[k] = finite_or(j[k] * accel, 0.0).clamp(-torque_limit, torque_limit);
+        }
+
+        // ---- adaptation (Euler, then projection onto the weight box)
+        if !init {
+            let lim = c.weight_limit;
+            for i in 0..RULES {
+                for k in 0..3 {
+                    let d1 = c.n1[k] * (-xi1[i] * eta_e[k] - c.c1 * self.w1[i][k]) * dt;
+                    let d2 = c.n2[k] * (xi2[i] * s[k] - c.c2 * self.w2[i][k]) * dt;
+                    self.w1[i][k] = (self.w1[i][k] + finite_or(d1, 0.0)).clamp(-lim, lim);
+                    self.w2[i][k] = (self.w2[i][k] + finite_or(d2, 0.0)).clamp(-lim, lim);
+                }
+            }
+        }
+
+        let (motor_cmd, saturated) = self.mixer.mix(thrust, torque);
+        self.internals = Internals {
+            sliding_surface: s,
+            approximation1: w1xi,
+            approximation2: w2xi,
+            virtual_rate: self.omega_bar,
+            attitude_error: eta_e,
+        };
+        self.last = Diagnostics { motor_cmd, thrust, torque, attitude_ref: eta_d, rate_ref: self.omega_bar, saturated };
+        self.last
+    }
+}

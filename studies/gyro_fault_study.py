@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+"""Paper 001's gyro-fault study: QuadAdaptiveFuzzy vs QuadKalmanPID vs QuadPID.
+
+Scenario (paper 001): circle x_d = 2 sin(0.5 t + 4), y_d = 2 cos(0.5 t + 4) at a
+constant 2 m altitude (paper silent; chosen), start at (4, 6, 2), 20 s, fed as
+the controllers' ``position_ref``; 0.01 s communication step (fmpy master
+``tests/python/cosim.py``). Faults: none; gyro bias [0.5, 0.5, 0.5] rad/s from
+t = 0; bias + drift lambda = 0.05 rad/s^2 on every axis; bias + dead roll-rate
+gyro from t = 5 s (``gyro_axis_fault[1] = 1``); bias + sensor noise. Airframes:
+paper 002's (default) and paper 001's (``airframe = 2``; the controllers get
+its mass, inertia, arm and thrust). ``QuadAdaptiveFuzzy (ff 0)`` is the adaptive
+controller with its reference feed-forward off, to separate what the position
+loop's feed-forward buys from what the inner loops do; ``QuadKalmanPID (bias
+walk 1)`` the filter with ``kf_bias_walk = 1`` instead of 0.05: the bias state
+then follows fast changes, so with a dead gyro axis the filter estimates that
+rate from the attitude measurements (noisier bias estimate otherwise).
+
+Metrics: 3-D position error |p - p_ref| at the communication points: mean and
+RMS over the 20 s and over the last 10 s, max; crash time if any.
+
+Usage (from the repository root, FMUs packaged into dist/ or $QUAD_FMU_DIR):
+
+    cargo run --release -p packaging
+    .venv/bin/python studies/gyro_fault_study.py     # writes studies/out/
+
+Writes studies/out/gyro_fault_table.md (printed too) and PNGs:
+gyro_fault_xy_<airframe>_<fault>.png (xy path against the circle),
+gyro_fault_error_<airframe>_<fault>.png (error against time),
+gyro_fault_bias_estimate_<fault>.png (QuadKalmanPID's bias estimate against
+the truth, and QuadAdaptiveFuzzy's approximator output W1^T xi1).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+import cosim  # noqa: E402
+
+OUT = Path(__file__).resolve().parent / "out"
+T_END = 20.0
+H = 0.01
+BIAS = 0.5
+DRIFT = 0.05
+START = {"initial_position": [4.0, 6.0, 2.0]}
+AIRFRAME_001_CTRL = {"mass": 1.2, "inertia": [0.01, 0.01, 0.02], "arm_length": 0.2, "max_rotor_thrust": 6.0}
+NOISE = {"noise_seed": 1, "position_noise_std": 0.02, "velocity_noise_std": 0.05, "attitude_noise_std": 0.005,
+         "gyro_noise_std": 0.01, "accelerometer_noise_std": 0.05}
+
+FAULTS = {
+    "none": {},
+    "bias": {"gyro_bias": [BIAS] * 3},
+    "bias+drift": {"gyro_bias": [BIAS] * 3, "gyro_drift": [DRIFT] * 3},
+    "bias+dead roll gyro at 5 s": {"gyro_bias": [BIAS] * 3, "gyro_axis_fault[1]": 1, "gyro_axis_fault_time": 5.0},
+    "bias+noise": {"gyro_bias": [BIAS] * 3, **NOISE},
+}
+CONTROLLERS = [
+    ("QuadAdaptiveFuzzy", "QuadAdaptiveFuzzy.fmu", {}),
+    ("QuadAdaptiveFuzzy (ff 0)", "QuadAdaptiveFuzzy.fmu", {"reference_feedforward": 0.0}),
+    ("QuadKalmanPID", "QuadKalmanPID.fmu", {}),
+    ("QuadKalmanPID (bias walk 1)", "QuadKalmanPID.fmu", {"kf_bias_walk": 1.0}),
+    ("QuadPID", "QuadPID.fmu", {}),
+]
+COLORS = {"QuadAdaptiveFuzzy": "tab:green", "QuadAdaptiveFuzzy (ff 0)": "tab:olive",
+          "QuadKalmanPID": "tab:blue", "QuadKalmanPID (bias walk 1)": "tab:cyan", "QuadPID": "tab:red"}
+
+
+def reference(t: float) -> dict:
+    return {"position_ref": [2.0 * math.sin(0.5 * t + 4.0), 2.0 * math.cos(0.5 * t + 4.0), 2.0], "yaw_ref": 0.0}
+
+
+def slug(s: str) -> str:
+    return "".join(c if c.isalnum() else "_" for c in s).strip("_")
+
+
+def run(models: dict, file: str, plant_params: dict, ctrl_params: dict):
+    if file not in models:
+        models[file] = cosim.Model(cosim.fmu_path(file))
+    if "plant" not in models:
+        models["plant"] = cosim.Model(cosim.fmu_path(cosim.PLANT_FILE))
+    record = ["position", "crashed", "gyro_bias_estimate", "approximation1"]
+    res = cosim.run_closed_loop(T_END, H, plant=models["plant"], controller=models[file],
+                                plant_parameters={**START, **plant_params}, controller_parameters=ctrl_params,
+                                reference=reference, record=record, stop_on_crash=True)
+    ref = np.array([reference(t)["position_ref"] for t in res.t])
+    err = np.linalg.norm(res["position"] - ref, axis=1)
+    crashed = res.stop_reason if res.stopped_early else ""
+    late = res.t > 10.0
+    m = {"mean": err.mean(), "rms": math.sqrt(np.mean(err ** 2)), "max": err.max(),
+         "mean_late": err[late].mean() if late.any() else float("nan"),
+         "rms_late": math.sqrt(np.mean(err[late] ** 2)) if late.any() else float("nan"),
+         "crashed": crashed}
+    return res, ref, err, m
+
+
+def main() -> int:
+    OUT.mkdir(parents=True, exist_ok=True)
+    models: dict = {}
+    rows = []
+    runs = {}
+    for airframe in (1, 2):
+        for fault, fp in FAULTS.items():
+            plant_params = dict(fp)
+            extra_ctrl = {}
+            if airframe == 2:
+                plant_params["airframe"] = 2
+                extra_ctrl = AIRFRAME_001_CTRL
+            for name, file, cp in CONTROLLERS:
+                res, ref, err, m = run(models, file, plant_params, {**extra_ctrl, **cp})
+                runs[(airframe, fault, name)] = (res, ref, err)
+                rows.append((airframe, fault, name, m))
+                print(f"airframe {airframe}, {fault}, {name}: mean {m['mean']:.3f} m, last 10 s {m['mean_late']:.3f} m"
+                      f"{', ' + m['crashed'] if m['crashed'] else ''}", flush=True)
+
+    lines = ["# Gyro-fault study (paper 001 circle, 20 s, 0.01 s communication step)", "",
+             "Paper 001 reports mean position error 0.85 m (Kalman-filter approach) vs 0.49 m "
+             "(adaptive fuzzy): 42 % improvement.", "",
+             "| airframe | fault | controller | mean 20 s (m) | RMS 20 s (m) | mean last 10 s (m) | "
+             "RMS last 10 s (m) | max (m) | crashed |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for airframe, fault, name, m in rows:
+        lines.append(f"| {airframe} | {fault} | {name} | {m['mean']:.3f} | {m['rms']:.3f} | {m['mean_late']:.3f} | "
+                     f"{m['rms_late']:.3f} | {m['max']:.3f} | {m['crashed'] or '-'} |")
+    lines += ["", "| airframe | fault | Kalman PID mean 20 s | adaptive mean 20 s | improvement | "
+              "Kalman PID last 10 s | adaptive last 10 s | improvement |", "| --- | --- | --- | --- | --- | --- | --- | --- |",
+              "| paper 001 | bias | 0.85 | 0.49 | 42 % | | | |"]
+    by = {(a, f, n): m for a, f, n, m in rows}
+    for airframe in (1, 2):
+        for fault in FAULTS:
+            k, a = by[(airframe, fault, "QuadKalmanPID")], by[(airframe, fault, "QuadAdaptiveFuzzy")]
+            if k["crashed"] or a["crashed"]:
+                lines.append(f"| {airframe} | {fault} | {k['mean']:.3f} | {a['mean']:.3f} | (crash) | | | |")
+                continue
+            lines.append(f"| {airframe} | {fault} | {k['mean']:.3f} | {a['mean']:.3f} | "
+                         f"{100 * (1 - a['mean'] / k['mean']):.0f} % | {k['mean_late']:.3f} | {a['mean_late']:.3f} | "
+                         f"{100 * (1 - a['mean_late'] / k['mean_late']):.0f} % |")
+    table = "\n".join(lines) + "\n"
+    (OUT / "gyro_fault_table.md").write_text(table)
+    print()
+    print(table)
+
+    # ---- plots
+    tt = np.linspace(0, T_END, 400)
+    circle = np.array([reference(t)["position_ref"] for t in tt])
+    for airframe in (1, 2):
+        for fault in FAULTS:
+            fig, ax = plt.subplots(figsize=(6, 6))
+            ax.plot(circle[:, 0], circle[:, 1], "k--", lw=1, label="reference circle")
+            for name, _, _ in CONTROLLERS:
+                res, _, _ = runs[(airframe, fault, name)]
+                p = res["position"]
+                ax.plot(p[:, 0], p[:, 1], color=COLORS[name], lw=1.2, label=name)
+            ax.plot([4.0], [6.0], "ko", ms=4)
+            ax.set_aspect("equal")
+            ax.set_xlabel("x (m)")
+            ax.set_ylabel("y (m)")
+            ax.set_title(f"xy path, airframe {airframe}, {fault}")
+            ax.legend(fontsize=8)
+            fig.tight_layout()
+            fig.savefig(OUT / f"gyro_fault_xy_{airframe}_{slug(fault)}.png", dpi=110)
+            plt.close(fig)
+
+            fig, ax = plt.subplots(figsize=(8, 4))
+            for name, _, _ in CONTROLLERS:
+                res, _, err = runs[(airframe, fault, name)]
+                ax.plot(res.t, err, color=COLORS[name], lw=1.2, label=name)
+            ax.set_yscale("log")
+            ax.set_xlabel("t (s)")
+            ax.set_ylabel("|position error| (m)")
+            ax.set_title(f"position error, airframe {airframe}, {fault}")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=8)
+            fig.tight_layout()
+            fig.savefig(OUT / f"gyro_fault_error_{airframe}_{slug(fault)}.png", dpi=110)
+            plt.close(fig)
+
+    for fault in ("bias", "bias+drift", "bias+noise"):
+        res, _, _ = runs[(1, fault, "QuadKalmanPID")]
+        ra, _, _ = runs[(1, fault, "QuadAdaptiveFuzzy")]
+        b = res["gyro_bias_estimate"]
+        truth = BIAS + (DRIFT * res.t if fault == "bias+drift" else 0.0 * res.t)
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for k, axis in enumerate("pqr"):
+            ax.plot(res.t, b[:, k], lw=1.2, label=f"Kalman bias estimate {axis}")
+        ax.plot(res.t, truth, "k--", lw=1, label="true bias (every axis)")
+        w = ra["approximation1"]
+        for k, axis in enumerate("pqr"):
+            ax.plot(ra.t, w[:, k], lw=1, ls=":", label=f"adaptive W1^T xi1 {axis}")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("rad/s")
+        ax.set_title(f"gyro bias: estimate vs truth (airframe 1, {fault})")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+        fig.tight_layout()
+        fig.savefig(OUT / f"gyro_fault_bias_estimate_{slug(fault)}.png", dpi=110)
+        plt.close(fig)
+
+    for m in models.values():
+        m.cleanup()
+    print(f"wrote {OUT}/gyro_fault_table.md and PNGs")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
