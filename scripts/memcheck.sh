@@ -5,10 +5,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || { echo "memcheck: valgrind not installed" >&2; exit 1; }
-bin=$(cargo test -p fmi-import-test --test closed_loop --no-run 2>&1 | grep -o 'target/[^ )]*/closed_loop-[0-9a-f]*' | tail -1)
-[ -x "$bin" ] || { echo "memcheck: test binary not found" >&2; exit 1; }
-root=$(pwd)
+# The test executable as cargo reports it (honours CARGO_TARGET_DIR).
+bin=$(cargo test -p fmi-import-test --test closed_loop --no-run --message-format=json 2>/dev/null |
+  grep -o '"executable":"[^"]*closed_loop[^"]*"' | tail -1 | cut -d'"' -f4 || true)
+[ -n "$bin" ] && [ -x "$bin" ] || { echo "memcheck: test binary not found (cargo test -p fmi-import-test --no-run failed?)" >&2; exit 1; }
 cd tests/fmi-import
 valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite --show-possibly-lost=no --error-exitcode=9 \
-  "$root/$bin" --test-threads=1
+  "$bin" --test-threads=1
 echo "memcheck: no memory errors, no definite leaks"
