@@ -61,6 +61,7 @@ fn fmus() -> Vec<Fmu> {
         fmu::<QuadFuzzyPID::QuadFuzzyPid>("fmu-fuzzy-pid"),
         fmu::<QuadKalmanPID::QuadKalmanPid>("fmu-kalman-pid"),
         fmu::<QuadAdaptiveFuzzy::QuadAdaptiveFuzzy>("fmu-adaptive-fuzzy"),
+        fmu::<QuadFaultTolerant::QuadFaultTolerant>("fmu-fault-tolerant"),
     ]
 }
 

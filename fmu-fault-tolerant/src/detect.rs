@@ -1,0 +1,247 @@
+//! Rotor fault detection and isolation from the measurements alone: a
+//! model-based residual of the body torque and the thrust.
+//!
+//! The controller knows what it commanded; an internal first-order model of
+//! the rotor lag gives the thrusts `T̂ᵢ` the rotors should make (three
+//! models, for commands reaching the plant 0, 1 or 2 samples late; the
+//! residual is taken against the closest, see [`DELAYS`]). The gyro,
+//! differentiated between two fresh readings, gives the angular
+//! acceleration, and the Euler equations turn it into the torque that acted:
+//! `τ_m = J ω̇ + ω × (J ω + h_r e_z) + D ω`. The accelerometer's body-z
+//! specific force gives the thrust that acted, `m a_z`. The residual
+//! `ρ = [(τ_m − τ(T̂))_x / l, (τ_m − τ(T̂))_y / l, m a_z − Σ T̂]` is low-pass
+//! filtered. A rotor that lost `δ` newton of thrust makes `ρ = −δ cᵢ` with
+//! `cᵢ = [yᵢ/l, −xᵢ/l, 1]` (its roll/pitch lever and its share of the
+//! thrust): the rotor whose column explains ρ best (least squares, one
+//! fault at a time) is isolated, its effectiveness estimated as
+//! `1 − δ/T̂ᵢ`, and a fault declared when that estimate stays below
+//! `detection_threshold` for `detection_persistence`. Yaw is left out: the
+//! rotors' spin-up reaction torque dominates it in transients.
+//!
+//! This is the residual form of the incremental (INDI) idea of Sun, de
+//! Visser et al.: the measured angular acceleration carries what the model
+//! does not know.
+
+use airframe::{Params, SPIN, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::ftc::cross;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DetectorConfig {
+    /// Declare a fault when the isolated rotor's effectiveness estimate stays below this.
+    pub threshold: f64,
+    /// ... for this long (s).
+    pub persistence: f64,
+    /// Time constant of the residual low-pass filter (s).
+    pub filter: f64,
+    /// Rotors expected to make less than this (N) are not judged.
+    pub min_thrust: f64,
+}
+
+/// Command delays (in samples) the rotor models assume: 0, 1 and 2. How
+/// long a command takes to reach the plant depends on the master's
+/// exchange and the communication step, which the controller does not
+/// know; the residual is taken against the model closest to the
+/// measurement, so a healthy manoeuvre with fast-changing commands is not
+/// mistaken for a fault, while a lost rotor is far from all of them.
+pub const DELAYS: usize = 3;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Detector {
+    pub cfg: DetectorConfig,
+    airframe: Params,
+    columns: [Vec3; 4],
+    last_gyro: Vec3,
+    /// Thrust commands (N) of the last samples, most recent first.
+    history: [[f64; 4]; DELAYS],
+    /// Rotor thrust models (first-order lag), one per command delay, now
+    /// and at the last fresh gyro reading.
+    models: [[f64; 4]; DELAYS],
+    last_models: [[f64; 4]; DELAYS],
+    have_last: bool,
+    since_fresh: f64,
+    residual: Vec3,
+    /// Effectiveness estimates (1 for the rotors not isolated).
+    pub health: [f64; 4],
+    candidate: Option<usize>,
+    below_for: f64,
+    /// Isolated rotor (0-based) once declared, and when.
+    pub detected: Option<usize>,
+    pub detection_time: f64,
+}
+
+impl Detector {
+    pub fn new(cfg: DetectorConfig, airframe: Params) -> Self {
+        let pos = airframe.layout.rotor_positions(airframe.arm_length);
+        let l = airframe.arm_length;
+        let columns = std::array::from_fn(|i| [pos[i][1] / l, -pos[i][0] / l, 1.0]);
+        let hover = airframe.hover_thrust_per_rotor().min(airframe.max_rotor_thrust);
+        Detector {
+            cfg,
+            airframe,
+            columns,
+            last_gyro: [0.0; 3],
+            history: [[hover; 4]; DELAYS],
+            models: [[hover; 4]; DELAYS],
+            last_models: [[hover; 4]; DELAYS],
+            have_last: false,
+            since_fresh: 0.0,
+            residual: [0.0; 3],
+            health: [1.0; 4],
+            candidate: None,
+            below_for: 0.0,
+            detected: None,
+            detection_time: -1.0,
+        }
+    }
+
+    pub fn residual(&self) -> Vec3 {
+        self.residual
+    }
+
+    /// Starts the rotor models at `thrust` (N).
+    pub fn reset_models(&mut self, thrust: &[f64; 4]) {
+        self.history = [*thrust; DELAYS];
+        self.models = [*thrust; DELAYS];
+        self.last_models = [*thrust; DELAYS];
+    }
+
+    /// The thrusts (N) this sample commands, as the rotors will make them
+    /// (a healthy rotor: the command); advances the rotor models by `dt`.
+    pub fn command(&mut self, cmd: &[f64; 4], dt: f64) {
+        for d in (1..DELAYS).rev() {
+            self.history[d] = self.history[d - 1];
+        }
+        self.history[0] = *cmd;
+        let decay = (-dt / self.airframe.rotor_time_constant).exp();
+        for d in 0..DELAYS {
+            for i in 0..4 {
+                let target = self.history[d][i];
+                self.models[d][i] = target + (self.models[d][i] - target) * decay;
+            }
+        }
+    }
+
+    /// One sample at `time` (dt since the last one), before this sample's
+    /// command: `accel_z` is the body-z specific force.
+    pub fn update(&mut self, gyro: Vec3, accel_z: f64, dt: f64, time: f64) {
+        self.since_fresh += dt;
+        if !self.have_last {
+            self.last_gyro = gyro;
+            self.last_models = self.models;
+            self.have_last = true;
+            self.since_fresh = 0.0;
+            return;
+        }
+        // Only a fresh gyro reading carries new information (the master
+        // holds the inputs over a communication step).
+        if gyro == self.last_gyro || self.since_fresh <= 0.0 {
+            return;
+        }
+        let elapsed = self.since_fresh;
+        let p = &self.airframe;
+        let (j, d) = (p.inertia, p.rotational_damping);
+        let w_mid = [
+            0.5 * (gyro[0] + self.last_gyro[0]),
+            0.5 * (gyro[1] + self.last_gyro[1]),
+            0.5 * (gyro[2] + self.last_gyro[2]),
+        ];
+        let w_dot = [
+            (gyro[0] - self.last_gyro[0]) / elapsed,
+            (gyro[1] - self.last_gyro[1]) / elapsed,
+            (gyro[2] - self.last_gyro[2]) / elapsed,
+        ];
+        let b = p.layout.allocation(p.arm_length, p.yaw_moment_coefficient);
+        let l = p.arm_length;
+        let mut rho = [0.0; 3];
+        let mut best_norm = f64::INFINITY;
+        let mut best_d = 0;
+        for m in 0..DELAYS {
+            let now = &self.models[m];
+            let t_avg: [f64; 4] = std::array::from_fn(|i| 0.5 * (now[i] + self.last_models[m][i]));
+            let h_r = p.rotor_inertia
+                * (0..4)
+                    .map(|i| -SPIN[i] * p.max_rotor_speed * (t_avg[i].max(0.0) / p.max_rotor_thrust).sqrt())
+                    .sum::<f64>();
+            let momentum = [j[0] * w_mid[0], j[1] * w_mid[1], j[2] * w_mid[2] + h_r];
+            let gyroscopic = cross(w_mid, momentum);
+            let mut r = [0.0; 3];
+            for k in 0..2 {
+                let modelled: f64 = (0..4).map(|i| b[k + 1][i] * t_avg[i]).sum();
+                let measured = j[k] * w_dot[k] + gyroscopic[k] + d[k] * w_mid[k];
+                r[k] = (measured - modelled) / l;
+            }
+            r[2] = p.mass * accel_z - now.iter().sum::<f64>();
+            let n = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+            if n < best_norm {
+                best_norm = n;
+                best_d = m;
+                rho = r;
+            }
+        }
+        let thrust = self.models[best_d];
+        let alpha = 1.0 - (-elapsed / self.cfg.filter).exp();
+        for k in 0..3 {
+            self.residual[k] += alpha * (rho[k] - self.residual[k]);
+        }
+        self.last_gyro = gyro;
+        self.last_models = self.models;
+        self.since_fresh = 0.0;
+
+        let res = self.residual;
+        if let Some(i) = self.detected {
+            // Declared: keep refining the isolated rotor's estimate while it
+            // is still driven (the fault-tolerant law stops driving a lost rotor).
+            if thrust[i] >= self.cfg.min_thrust {
+                let c = self.columns[i];
+                let lost = -(c[0] * res[0] + c[1] * res[1] + c[2] * res[2]) / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+                self.health[i] = (1.0 - lost / thrust[i]).clamp(0.0, 1.0);
+            }
+            return;
+        }
+        // isolation: the single rotor whose column explains the residual best
+        let mut best: Option<(usize, f64, f64)> = None;
+        for i in 0..4 {
+            if thrust[i] < self.cfg.min_thrust {
+                continue;
+            }
+            let c = self.columns[i];
+            let lost = -(c[0] * res[0] + c[1] * res[1] + c[2] * res[2]) / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+            if lost <= 0.0 {
+                continue;
+            }
+            let e = [res[0] + lost * c[0], res[1] + lost * c[1], res[2] + lost * c[2]];
+            let fit = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+            if best.is_none_or(|(_, _, f)| fit < f) {
+                best = Some((i, lost, fit));
+            }
+        }
+        self.health = [1.0; 4];
+        match best {
+            Some((i, lost, _)) => {
+                let h = (1.0 - lost / thrust[i]).clamp(0.0, 1.0);
+                self.health[i] = h;
+                if h < self.cfg.threshold {
+                    if self.candidate == Some(i) {
+                        self.below_for += elapsed;
+                    } else {
+                        self.candidate = Some(i);
+                        self.below_for = elapsed;
+                    }
+                    if self.below_for >= self.cfg.persistence {
+                        self.detected = Some(i);
+                        self.detection_time = time;
+                    }
+                } else {
+                    self.candidate = None;
+                    self.below_for = 0.0;
+                }
+            }
+            None => {
+                self.candidate = None;
+                self.below_for = 0.0;
+            }
+        }
+    }
+}

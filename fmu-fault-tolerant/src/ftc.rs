@@ -1,0 +1,479 @@
+//! Flight on three rotors: reduced-attitude control of the spin axis with
+//! dynamic inversion of the full rigid-body model, and allocation over the
+//! remaining rotors. Pure Rust, no FMI, no allocation.
+//!
+//! After the complete loss of rotor f the yaw torque `k Σ sᵢ Tᵢ` can no
+//! longer be balanced: the vehicle spins (≈ 20 rad/s on the default
+//! airframe, set by the yaw damping). What stays controllable is the
+//! *reduced attitude*: the direction of the desired thrust vector in body
+//! axes, `n = Rᵀ n_w` (Mueller & D'Andrea, ICRA 2014 / IJRR 2015, "relaxed
+//! hover"; Sun, de Visser et al., IROS 2018 / RA-L 2019 / T-RO 2021,
+//! "reduced attitude" `h = [n_x, n_y]`). In relaxed hover the body turns
+//! at a constant rate ω about a body-fixed axis that points along n_w;
+//! the thrust (body z) cones around it and averages to n_w over a turn.
+//!
+//! The law (one sample):
+//!
+//! 1. Position: a PID gives a world acceleration `a`; the desired thrust
+//!    vector is `F = m (a + g e_z)`, `n_w = F/|F|`.
+//! 2. Reduced attitude: `n = Rᵀ n_w` with `R` predicted `prediction_time`
+//!    ahead along the measured rate (sensor hold, sampling and rotor lag
+//!    delay the torque while the body turns at 20 rad/s). With
+//!    `ṅ = n × ω`, `n̈ = ṅ × ω + n × ω̇`, the outputs `h = [n_x, n_y]` have
+//!    relative degree two and `ḧ` is affine in `ṗ, q̇` with gain `n_z`, so
+//!    `ḧ = −ω_n² (h − h_t) − 2 ζ ω_n ḣ` is inverted for `ṗ, q̇` (NDI of the
+//!    reduced attitude, Sun et al.'s outer loop written with the model
+//!    instead of the incremental form), and the torque follows from the full
+//!    Euler equations: `τ = J ω̇ + ω × (J ω + h_r e_z) + D ω` (rigid-body
+//!    Coriolis, rotor gyroscopic momentum `h_r = J_r Σ −sᵢ Ωᵢ`, damping).
+//! 3. The target `h_t` is the body direction of the spin axis at the
+//!    relaxed-hover equilibrium in which the rotor opposite the lost one
+//!    makes `opposite_rotor_thrust` (a bias that keeps its one-sided torque
+//!    usable in both directions): with constant ω the Euler equations give
+//!    the torque `τ_s` that bias makes, and `[p, q] = A⁻¹ τ_s` with
+//!    `A = [[d_x, c_y], [−c_x, d_y]]`, `c = r (J_z − J) + h_r`; the spin axis
+//!    is `h_t = [p, q]/r`. Faded in between 5 and 10 rad/s of spin.
+//! 4. Allocation: `[ΣT, τ_x, τ_y]` over the three remaining rotors (a 3×3
+//!    inverse per lost rotor; yaw is free). Torque before thrust (Sun et
+//!    al.'s priority): the total thrust is moved into the interval where the
+//!    rotors that carry it stay within [0, T_max]; if there is none the
+//!    torque is scaled down.
+//! 5. Rotor lag: a fraction `lag_compensation` of the dead-beat inverse of
+//!    the first-order lag (internal model of the rotor thrusts).
+
+use airframe::{Params, SPIN, Vec3};
+use controller_core::Measurement;
+use serde::{Deserialize, Serialize};
+
+pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+pub fn dot(a: Vec3, b: Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+pub fn norm(a: Vec3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+pub type Mat3 = [[f64; 3]; 3];
+
+/// Rotation matrix (body → world) of ZYX Euler angles `[roll, pitch,
+/// yaw]`, the plant's convention (through its quaternion formulas).
+pub fn rotation_from_euler(e: Vec3) -> Mat3 {
+    let (sr, cr) = (0.5 * e[0]).sin_cos();
+    let (sp, cp) = (0.5 * e[1]).sin_cos();
+    let (sy, cy) = (0.5 * e[2]).sin_cos();
+    let w = cr * cp * cy + sr * sp * sy;
+    let x = sr * cp * cy - cr * sp * sy;
+    let y = cr * sp * cy + sr * cp * sy;
+    let z = cr * cp * sy - sr * sp * cy;
+    [
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
+        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
+        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+    ]
+}
+
+pub fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut c = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    c
+}
+
+/// `Rᵀ v`.
+pub fn rotate_inv(r: &Mat3, v: Vec3) -> Vec3 {
+    [
+        r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+        r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+        r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
+    ]
+}
+
+/// Rotation by the rotation vector `v` (Rodrigues).
+pub fn rodrigues(v: Vec3) -> Mat3 {
+    let angle = norm(v);
+    if angle < 1e-12 {
+        return [[1.0, -v[2], v[1]], [v[2], 1.0, -v[0]], [-v[1], v[0], 1.0]];
+    }
+    let k = [v[0] / angle, v[1] / angle, v[2] / angle];
+    let (s, c) = angle.sin_cos();
+    let t = 1.0 - c;
+    [
+        [c + t * k[0] * k[0], t * k[0] * k[1] - s * k[2], t * k[0] * k[2] + s * k[1]],
+        [t * k[0] * k[1] + s * k[2], c + t * k[1] * k[1], t * k[1] * k[2] - s * k[0]],
+        [t * k[0] * k[2] - s * k[1], t * k[1] * k[2] + s * k[0], c + t * k[2] * k[2]],
+    ]
+}
+
+fn invert3(m: Mat3) -> Option<Mat3> {
+    let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    if det.abs() < 1e-12 || !det.is_finite() {
+        return None;
+    }
+    let d = 1.0 / det;
+    Some([
+        [
+            (m[1][1] * m[2][2] - m[1][2] * m[2][1]) * d,
+            (m[0][2] * m[2][1] - m[0][1] * m[2][2]) * d,
+            (m[0][1] * m[1][2] - m[0][2] * m[1][1]) * d,
+        ],
+        [
+            (m[1][2] * m[2][0] - m[1][0] * m[2][2]) * d,
+            (m[0][0] * m[2][2] - m[0][2] * m[2][0]) * d,
+            (m[0][2] * m[1][0] - m[0][0] * m[1][2]) * d,
+        ],
+        [
+            (m[1][0] * m[2][1] - m[1][1] * m[2][0]) * d,
+            (m[0][1] * m[2][0] - m[0][0] * m[2][1]) * d,
+            (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * d,
+        ],
+    ])
+}
+
+/// Gains and limits of the three-rotor law.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FtGains {
+    /// Reduced-attitude loop natural frequency (rad/s) and damping ratio.
+    pub attitude_frequency: f64,
+    pub attitude_damping: f64,
+    pub position_kp: f64,
+    pub position_ki: f64,
+    pub position_kd: f64,
+    pub altitude_kp: f64,
+    pub altitude_ki: f64,
+    pub altitude_kd: f64,
+    /// Largest angle between n_w and world up (rad).
+    pub max_tilt: f64,
+    pub max_vertical_accel: f64,
+    pub integral_limit: f64,
+    /// Thrust of the rotor opposite the lost one at the target equilibrium (N).
+    pub opposite_rotor_thrust: f64,
+    /// Attitude prediction horizon along the measured rate (s).
+    pub prediction_time: f64,
+    /// Fraction of the dead-beat rotor-lag inverse (0 off … 1 dead-beat).
+    pub lag_compensation: f64,
+    /// Descent rate when position_ref[3] ≤ 0 (m/s).
+    pub landing_speed: f64,
+    /// Spin rate (rad/s) from which the horizontal position loop has its
+    /// full gain; below it the gain is scaled by (|r|/rate)² (0 = always full).
+    pub position_fade_rate: f64,
+}
+
+/// Spin rate below which the opposite-rotor bias is not used, and above
+/// which it is fully used (rad/s): the equilibrium tilt `h_t ∝ 1/r²`.
+const BIAS_FADE: (f64, f64) = (5.0, 10.0);
+/// Largest spin-axis tilt the bias may ask for (rad).
+const MAX_TARGET_TILT: f64 = 0.2;
+/// Altitude below which a landing cuts the motors (m): the touch-down,
+/// within the measurement noise.
+pub const TOUCHDOWN_ALTITUDE: f64 = 0.02;
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FtOutput {
+    /// Rotor thrust commands (N), before the thrust curve.
+    pub thrust_cmd: [f64; 4],
+    pub total_thrust: f64,
+    pub torque: Vec3,
+    /// Desired thrust direction as roll, pitch (rad), and 0.
+    pub tilt_ref: Vec3,
+    /// Angle between the desired direction in body axes and the target spin axis (rad).
+    pub direction_error: f64,
+    pub saturated: bool,
+    pub landed: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ThreeRotorControl {
+    pub gains: FtGains,
+    pub airframe: Params,
+    /// Remaining rotors (indices) and the inverse of their [ΣT, τx, τy]
+    /// allocation, per lost rotor.
+    remaining: [[usize; 3]; 4],
+    inverse: [Mat3; 4],
+    integral_xy: [f64; 2],
+    integral_z: f64,
+    /// Internal model of the rotors' actual thrusts (N).
+    pub thrust_estimate: [f64; 4],
+    /// Attitude used last sample and the measurement it came from.
+    rotation: Mat3,
+    last_attitude: Vec3,
+    have_rotation: bool,
+    landed: bool,
+}
+
+impl ThreeRotorControl {
+    pub fn new(gains: FtGains, airframe: Params) -> Result<Self, String> {
+        let b = airframe.layout.allocation(airframe.arm_length, airframe.yaw_moment_coefficient);
+        let mut remaining = [[0usize; 3]; 4];
+        let mut inverse = [[[0.0; 3]; 3]; 4];
+        for f in 0..4 {
+            let rem = [(f + 1) % 4, (f + 2) % 4, (f + 3) % 4];
+            let mut m = [[0.0; 3]; 3];
+            for row in 0..3 {
+                for (col, &i) in rem.iter().enumerate() {
+                    m[row][col] = b[row][i];
+                }
+            }
+            remaining[f] = rem;
+            inverse[f] = invert3(m).ok_or("the three-rotor allocation of the assumed airframe is singular")?;
+        }
+        let hover = airframe.hover_thrust_per_rotor().min(airframe.max_rotor_thrust);
+        Ok(ThreeRotorControl {
+            gains,
+            airframe,
+            remaining,
+            inverse,
+            integral_xy: [0.0; 2],
+            integral_z: 0.0,
+            thrust_estimate: [hover; 4],
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            last_attitude: [0.0; 3],
+            have_rotation: false,
+            landed: false,
+        })
+    }
+
+    /// Rotor speed `Ω_max √(T/T_max)`.
+    fn rotor_speed(&self, t: f64) -> f64 {
+        let p = &self.airframe;
+        p.max_rotor_speed * (t.max(0.0) / p.max_rotor_thrust).sqrt()
+    }
+
+    /// Rotor angular momentum about body z, `J_r Σ −sᵢ Ωᵢ`.
+    pub fn rotor_momentum(&self) -> f64 {
+        let sum: f64 = (0..4).map(|i| -SPIN[i] * self.rotor_speed(self.thrust_estimate[i])).sum();
+        self.airframe.rotor_inertia * sum
+    }
+
+    /// Advances the internal rotor model by `dt` under the commands `cmd`
+    /// (N, after the effectiveness `health`).
+    pub fn advance_rotor_model(&mut self, cmd: &[f64; 4], health: &[f64; 4], dt: f64) {
+        let decay = (-dt / self.airframe.rotor_time_constant).exp();
+        for i in 0..4 {
+            let target = cmd[i] * health[i];
+            self.thrust_estimate[i] = target + (self.thrust_estimate[i] - target) * decay;
+        }
+    }
+
+    /// Starts tracking from the current rotor model (the healthy
+    /// controller's commands), without integrator state.
+    pub fn engage(&mut self, thrust_estimate: [f64; 4]) {
+        self.thrust_estimate = thrust_estimate;
+        self.integral_xy = [0.0; 2];
+        self.integral_z = 0.0;
+        self.landed = false;
+    }
+
+    /// One sample with rotor `lost` (0-based) out of use.
+    pub fn update(&mut self, lost: usize, m: &Measurement, reference: Vec3, dt: f64) -> FtOutput {
+        let (position, velocity, attitude, gyro) = (m.position, m.velocity, m.attitude, m.gyro);
+        let g = &self.gains;
+        let p = &self.airframe;
+        let t_max = p.max_rotor_thrust;
+        let mass = p.mass;
+        let gravity = p.gravity;
+
+        // --- attitude: a fresh measurement, or the last one turned on by
+        // the gyro (the master holds inputs over a communication step).
+        if !self.have_rotation || attitude != self.last_attitude {
+            self.rotation = rotation_from_euler(attitude);
+            self.last_attitude = attitude;
+            self.have_rotation = true;
+        } else {
+            self.rotation = mat_mul(&self.rotation, &rodrigues([gyro[0] * dt, gyro[1] * dt, gyro[2] * dt]));
+        }
+        let tp = g.prediction_time;
+        let rot = mat_mul(&self.rotation, &rodrigues([gyro[0] * tp, gyro[1] * tp, gyro[2] * tp]));
+
+        // --- position loop → desired thrust vector (world)
+        let landing = reference[2] <= 0.0;
+        if landing && position[2] < TOUCHDOWN_ALTITUDE {
+            self.landed = true;
+        }
+        if self.landed {
+            return FtOutput { landed: true, ..FtOutput::default() };
+        }
+        let mut a = [0.0; 3];
+        let max_h = gravity.max(1.0) * g.max_tilt.tan();
+        for k in 0..2 {
+            let e = reference[k] - position[k];
+            let out = g.position_kp * e + g.position_ki * self.integral_xy[k] - g.position_kd * velocity[k];
+            if out.abs() < max_h {
+                self.integral_xy[k] = (self.integral_xy[k] + e * dt).clamp(-g.integral_limit, g.integral_limit);
+            }
+            a[k] = out;
+        }
+        // Level first, then position: while the spin builds up the
+        // thrust direction is barely controllable (the rotor gyroscopic
+        // momentum cancels the body's coupling near 4 rad/s), so the
+        // horizontal loop is faded in with the spin rate.
+        if g.position_fade_rate > 0.0 {
+            let s = (gyro[2].abs() / g.position_fade_rate).clamp(0.0, 1.0);
+            a[0] *= s * s;
+            a[1] *= s * s;
+        }
+        let horizontal = (a[0] * a[0] + a[1] * a[1]).sqrt();
+        if horizontal > max_h {
+            a[0] *= max_h / horizontal;
+            a[1] *= max_h / horizontal;
+        }
+        a[2] = if landing {
+            // landing_speed down to 1 m, then slowing to 30 % of it.
+            let sink = g.landing_speed * position[2].clamp(0.3, 1.0);
+            g.altitude_kd * (-sink - velocity[2])
+        } else {
+            let e = reference[2] - position[2];
+            let out = g.altitude_kp * e + g.altitude_ki * self.integral_z - g.altitude_kd * velocity[2];
+            if out.abs() < g.max_vertical_accel {
+                self.integral_z = (self.integral_z + e * dt).clamp(-g.integral_limit, g.integral_limit);
+            }
+            out
+        }
+        .clamp(-g.max_vertical_accel, g.max_vertical_accel);
+        let mut f = [mass * a[0], mass * a[1], mass * (gravity + a[2])];
+        // Never ask for a thrust direction below the horizon.
+        f[2] = f[2].max(0.1 * mass * gravity.max(1.0));
+        let f_norm = norm(f);
+        let n_w = [f[0] / f_norm, f[1] / f_norm, f[2] / f_norm];
+
+        // --- reduced attitude
+        let n = rotate_inv(&rot, n_w);
+        let w = gyro;
+        let (j, d) = (p.inertia, p.rotational_damping);
+        let h_r = self.rotor_momentum();
+        let r = w[2];
+        let c_x = r * (j[2] - j[0]) + h_r;
+        let c_y = r * (j[2] - j[1]) + h_r;
+
+        // target: body direction of the spin axis at the biased equilibrium
+        let fade = ((r.abs() - BIAS_FADE.0) / (BIAS_FADE.1 - BIAS_FADE.0)).clamp(0.0, 1.0);
+        let o = (lost + 2) % 4;
+        let pos = p.layout.rotor_positions(p.arm_length);
+        let bias = fade * g.opposite_rotor_thrust.min(t_max);
+        let tau_s = [bias * pos[o][1], -bias * pos[o][0]];
+        let det = d[0] * d[1] + c_x * c_y;
+        let mut h_t = [0.0, 0.0];
+        if det.abs() > 1e-9 && r.abs() > 1e-3 {
+            let ps = (d[1] * tau_s[0] - c_y * tau_s[1]) / det;
+            let qs = (c_x * tau_s[0] + d[0] * tau_s[1]) / det;
+            h_t = [ps / r, qs / r];
+            let tilt = (h_t[0] * h_t[0] + h_t[1] * h_t[1]).sqrt();
+            if tilt > MAX_TARGET_TILT {
+                h_t = [h_t[0] * MAX_TARGET_TILT / tilt, h_t[1] * MAX_TARGET_TILT / tilt];
+            }
+        }
+
+        let n_dot = cross(n, w);
+        let n_ddot_free = cross(n_dot, w);
+        let tau_z_est = {
+            let b = p.layout.allocation(p.arm_length, p.yaw_moment_coefficient);
+            (0..4).map(|i| b[3][i] * self.thrust_estimate[i]).sum::<f64>()
+        };
+        let r_dot = (tau_z_est - d[2] * r) / j[2];
+        let (wn, zeta) = (g.attitude_frequency, g.attitude_damping);
+        let nu = [
+            -wn * wn * (n[0] - h_t[0]) - 2.0 * zeta * wn * n_dot[0],
+            -wn * wn * (n[1] - h_t[1]) - 2.0 * zeta * wn * n_dot[1],
+        ];
+        let nz = n[2].max(0.3);
+        // ḧ_x = (ṅ×ω)_x + n_y ṙ − n_z q̇ ;  ḧ_y = (ṅ×ω)_y + n_z ṗ − n_x ṙ
+        let q_dot = (n_ddot_free[0] + n[1] * r_dot - nu[0]) / nz;
+        let p_dot = (nu[1] - n_ddot_free[1] + n[0] * r_dot) / nz;
+        let tau = [j[0] * p_dot + w[1] * c_y + d[0] * w[0], j[1] * q_dot - w[0] * c_x + d[1] * w[1]];
+
+        // --- total thrust: its component along n_w carries |F|
+        let total = (f_norm / n[2].clamp(0.5, 1.0)).clamp(0.0, 3.0 * t_max);
+
+        // --- allocation over the remaining rotors, torque first
+        let inv = &self.inverse[lost];
+        let rem = self.remaining[lost];
+        let mut scale = 1.0;
+        let mut thrust_total = total;
+        let mut saturated = false;
+        let mut t_rem = [0.0; 3];
+        // The rotor opposite the lost one makes the torque along its own
+        // lever alone (it carries no share of ΣT): clamp it first and give
+        // the pair only the torque it can then make.
+        let (mut tau_x, mut tau_y) = (tau[0], tau[1]);
+        for k in 0..3 {
+            if inv[k][0].abs() <= 1e-9 {
+                let t = inv[k][1] * tau_x + inv[k][2] * tau_y;
+                let excess = t.clamp(0.0, t_max) - t;
+                let i = rem[k];
+                tau_x += excess * pos[i][1];
+                tau_y -= excess * pos[i][0];
+                saturated |= excess != 0.0;
+            }
+        }
+        for _ in 0..30 {
+            let (tx, ty) = (scale * tau_x, scale * tau_y);
+            // T_i = a_i ΣT + b_i
+            let mut lo = f64::NEG_INFINITY;
+            let mut hi = f64::INFINITY;
+            let mut ok = true;
+            let mut a_i = [0.0; 3];
+            let mut b_i = [0.0; 3];
+            for k in 0..3 {
+                a_i[k] = inv[k][0];
+                b_i[k] = inv[k][1] * tx + inv[k][2] * ty;
+                if a_i[k] > 1e-9 {
+                    lo = lo.max(-b_i[k] / a_i[k]);
+                    hi = hi.min((t_max - b_i[k]) / a_i[k]);
+                } else if a_i[k] < -1e-9 {
+                    lo = lo.max((t_max - b_i[k]) / a_i[k]);
+                    hi = hi.min(-b_i[k] / a_i[k]);
+                } else if b_i[k] > t_max {
+                    ok = false;
+                }
+            }
+            if ok && lo <= hi {
+                let t = total.clamp(lo, hi);
+                saturated |= t != total;
+                thrust_total = t;
+                for k in 0..3 {
+                    t_rem[k] = a_i[k] * t + b_i[k];
+                }
+                break;
+            }
+            saturated = true;
+            scale *= 0.8;
+            thrust_total = total;
+            for k in 0..3 {
+                t_rem[k] = a_i[k] * total + b_i[k];
+            }
+        }
+        let mut desired = [0.0; 4];
+        for k in 0..3 {
+            let t = t_rem[k];
+            saturated |= !(0.0..=t_max).contains(&t);
+            desired[rem[k]] = t.clamp(0.0, t_max);
+        }
+
+        // --- rotor lag: part of the dead-beat inverse
+        let decay = (-dt / p.rotor_time_constant).exp();
+        let lead = if dt > 0.0 { g.lag_compensation * decay / (1.0 - decay) } else { 0.0 };
+        let mut cmd = [0.0; 4];
+        for i in 0..4 {
+            if i != lost {
+                cmd[i] = (desired[i] + lead * (desired[i] - self.thrust_estimate[i])).clamp(0.0, t_max);
+            }
+        }
+
+        let tilt_ref = [(-n_w[1]).asin(), (n_w[0] / (1.0 - n_w[1] * n_w[1]).sqrt().max(1e-9)).asin(), 0.0];
+        let err = [n[0] - h_t[0], n[1] - h_t[1]];
+        FtOutput {
+            thrust_cmd: cmd,
+            total_thrust: thrust_total,
+            torque: [scale * tau_x, scale * tau_y, tau_z_est],
+            tilt_ref,
+            direction_error: (err[0] * err[0] + err[1] * err[1]).sqrt(),
+            saturated,
+            landed: false,
+        }
+    }
+}

@@ -1,0 +1,347 @@
+//! `QuadFaultTolerant` as an FMI model: the shared controller rows and PID
+//! gains, its own rows (fault information, the three-rotor law's gains, the
+//! detector's settings, the assumed rotor model), and the law that switches
+//! from the cascaded PID to the three-rotor law when a rotor is lost.
+
+use airframe::Params;
+use controller_core::{CascadedPid, ControlLaw, Diagnostics, Measurement, Reference, Sampled};
+use fmi2_cs::{Context, Log, ModelResult, Variable as V, Vars};
+use serde::{Deserialize, Serialize};
+
+use crate::detect::{Detector, DetectorConfig};
+use crate::ftc::{FtGains, FtOutput, ThreeRotorControl};
+
+controller_core::controller_variables! {
+    pub enum FtVar;
+    with_pid_gains;
+    // ---- fault information
+    RotorHealth => V::input("rotor_health", 4, &[1.0],
+        "Effectiveness of each rotor as the plant applies it (connect to the plant's rotor_health: ground truth); used only with fault_information = 1")
+        .range(0.0, 1.0),
+    FaultInformation => V::integer_parameter("fault_information", 0,
+        "1 = told: use the rotor_health input; 0 = not told (the default): detect and isolate a lost rotor from the measurements (rotor_health_estimate)")
+        .range(0.0, 1.0),
+    LossThreshold => V::parameter("loss_threshold", 1, &[0.35],
+        "Told: a rotor whose rotor_health is below this is treated as lost: commanded to 0, the three-rotor law takes over (latched). Above it the cascaded PID flies on, its command to that rotor divided by the effectiveness. Not told, the three-rotor law takes over when the detector declares a fault (detection_threshold)")
+        .range(0.0, 1.0),
+    ReflexThreshold => V::parameter("reflex_threshold", 1, &[0.8],
+        "Not told, before a fault is declared: when the detector's effectiveness estimate of a rotor is below this, its opposite rotor is capped at the thrust the failing one still makes (limits the pitch/roll rate built up while the detection is confirmed); 0 = off")
+        .range(0.0, 1.0),
+    ReflexGain => V::parameter("reflex_gain", 1, &[5.0],
+        "Not told, the reflex: the opposite rotor is capped at (1 - reflex_gain*(1 - e)) times its thrust, e the failing rotor's effectiveness estimate (1 = the thrust the failing rotor still makes; larger anticipates the rest of a loss still in the rotor lag)")
+        .range(0.0, 100.0),
+    // ---- three-rotor law
+    FtAttitudeFrequency => V::parameter("ft_attitude_frequency", 1, &[DEFAULT_FT.attitude_frequency],
+        "Three-rotor law: natural frequency of the reduced-attitude (thrust-direction) loop")
+        .unit("rad/s").range(0.1, 100.0),
+    FtAttitudeDamping => V::parameter("ft_attitude_damping", 1, &[DEFAULT_FT.attitude_damping],
+        "Three-rotor law: damping ratio of the reduced-attitude loop").range(0.05, 5.0),
+    FtPositionKp => V::parameter("ft_position_kp", 1, &[DEFAULT_FT.position_kp],
+        "Three-rotor law: horizontal position P gain (acceleration per metre)").unit("1/s2").range(0.0, 100.0),
+    FtPositionKi => V::parameter("ft_position_ki", 1, &[DEFAULT_FT.position_ki],
+        "Three-rotor law: horizontal position I gain").unit("1/s3").range(0.0, 100.0),
+    FtPositionKd => V::parameter("ft_position_kd", 1, &[DEFAULT_FT.position_kd],
+        "Three-rotor law: horizontal velocity gain").unit("1/s").range(0.0, 100.0),
+    FtAltitudeKp => V::parameter("ft_altitude_kp", 1, &[DEFAULT_FT.altitude_kp],
+        "Three-rotor law: altitude P gain").unit("1/s2").range(0.0, 100.0),
+    FtAltitudeKi => V::parameter("ft_altitude_ki", 1, &[DEFAULT_FT.altitude_ki],
+        "Three-rotor law: altitude I gain").unit("1/s3").range(0.0, 100.0),
+    FtAltitudeKd => V::parameter("ft_altitude_kd", 1, &[DEFAULT_FT.altitude_kd],
+        "Three-rotor law: vertical velocity gain (also the descent-rate gain while landing)").unit("1/s").range(0.0, 100.0),
+    FtMaxTilt => V::parameter("ft_max_tilt", 1, &[DEFAULT_FT.max_tilt],
+        "Three-rotor law: largest tilt of the desired thrust direction").unit("rad").range(0.0, 1.2),
+    FtMaxVerticalAccel => V::parameter("ft_max_vertical_accel", 1, &[DEFAULT_FT.max_vertical_accel],
+        "Three-rotor law: limit on the vertical acceleration command").unit("m/s2").range(0.0, 50.0),
+    FtIntegralLimit => V::parameter("ft_integral_limit", 1, &[DEFAULT_FT.integral_limit],
+        "Three-rotor law: clamp on the position and altitude integrators (m s)").range(0.0, 100.0),
+    OppositeRotorThrust => V::parameter("opposite_rotor_thrust", 1, &[DEFAULT_FT.opposite_rotor_thrust],
+        "Three-rotor law: thrust of the rotor opposite the lost one at the relaxed-hover equilibrium it steers to (its torque acts one way only; the bias makes it usable both ways). Used fully above 10 rad/s of spin, faded in from 5 rad/s")
+        .unit("N").range(0.0, 100.0),
+    PredictionTime => V::parameter("prediction_time", 1, &[DEFAULT_FT.prediction_time],
+        "Three-rotor law: the attitude is predicted this far ahead along the measured rate (sampling, input hold and rotor lag delay the torque while the body spins)")
+        .unit("s").range(0.0, 0.1),
+    LagCompensation => V::parameter("lag_compensation", 1, &[DEFAULT_FT.lag_compensation],
+        "Three-rotor law: fraction of the dead-beat inverse of the rotor lag added to the thrust commands (0 off, 1 dead-beat)")
+        .range(0.0, 1.0),
+    LandingSpeed => V::parameter("landing_speed", 1, &[DEFAULT_FT.landing_speed],
+        "Three-rotor law: with position_ref[3] <= 0 the vehicle descends at this rate down to 1 m, slowing to 30 % of it at 0.3 m, and cuts the motors below 0.02 m (touch-down)")
+        .unit("m/s").range(0.05, 3.0),
+    PositionFadeRate => V::parameter("position_fade_rate", 1, &[DEFAULT_FT.position_fade_rate],
+        "Three-rotor law: level first, then position. Below this spin rate the horizontal position loop's output is scaled by (|r|/position_fade_rate)^2 (while the spin builds up the thrust direction is barely controllable); 0 = full gain always")
+        .unit("rad/s").range(0.0, 100.0),
+    // ---- the rotor and damping model the law assumes (defaults = the plant's)
+    RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[PAPER_002_F.rotor_time_constant],
+        "Assumed motor lag time constant (the plant's rotor_time_constant)").unit("s").range(1e-3, 1.0),
+    RotationalDamping => V::parameter("rotational_damping", 3, &PAPER_002_F.rotational_damping,
+        "Assumed rotational damping per body axis (the plant's rotational_damping)").unit("N.m.s/rad").range(0.0, 10.0),
+    RotorInertia => V::parameter("rotor_inertia", 1, &[PAPER_002_F.rotor_inertia],
+        "Assumed moment of inertia of one rotor (gyroscopic term)").unit("kg.m2").range(0.0, 1.0),
+    MaxRotorSpeed => V::parameter("max_rotor_speed", 1, &[PAPER_002_F.max_rotor_speed],
+        "Assumed rotor speed at max_rotor_thrust").unit("rad/s").range(0.0, 1e5),
+    // ---- detection
+    DetectionThreshold => V::parameter("detection_threshold", 1, &[DEFAULT_DETECTOR.threshold],
+        "Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this")
+        .range(0.0, 1.0),
+    DetectionPersistence => V::parameter("detection_persistence", 1, &[DEFAULT_DETECTOR.persistence],
+        "Not told: ... for this long").unit("s").range(0.0, 1.0),
+    DetectionFilter => V::parameter("detection_filter", 1, &[DEFAULT_DETECTOR.filter],
+        "Not told: time constant of the low-pass filter on the torque/thrust residual").unit("s").range(1e-3, 1.0),
+    DetectionMinThrust => V::parameter("detection_min_thrust", 1, &[DEFAULT_DETECTOR.min_thrust],
+        "Not told: rotors expected to make less thrust than this are not judged").unit("N").range(0.0, 100.0),
+    // ---- outputs
+    RotorHealthEstimate => V::output("rotor_health_estimate", 4,
+        "Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven")
+        .discrete(),
+    DetectedRotor => V::integer_output("detected_rotor",
+        "Rotor declared faulty by the detector (1..4), 0 while none"),
+    DetectionTime => V::output("detection_time", 1,
+        "Time since initialization at which the detector declared the fault (-1 before)").unit("s").discrete(),
+    LostRotor => V::integer_output("lost_rotor",
+        "Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies"),
+    ResidualTorque => V::output("residual", 3,
+        "Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)")
+        .unit("N").discrete(),
+    ThrustDirectionError => V::output("thrust_direction_error", 1,
+        "Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)")
+        .unit("rad").discrete(),
+}
+
+/// Plant defaults of the rotor and damping parameters.
+const PAPER_002_F: Params = airframe::PAPER_002;
+
+pub const DEFAULT_FT: FtGains = FtGains {
+    attitude_frequency: 7.0,
+    attitude_damping: 0.5,
+    position_kp: 2.0,
+    position_ki: 0.3,
+    position_kd: 2.5,
+    altitude_kp: 6.0,
+    altitude_ki: 3.0,
+    altitude_kd: 5.0,
+    max_tilt: 0.35,
+    max_vertical_accel: 5.0,
+    integral_limit: 2.0,
+    opposite_rotor_thrust: 1.0,
+    prediction_time: 0.0,
+    lag_compensation: 0.0,
+    landing_speed: 0.5,
+    position_fade_rate: 10.0,
+};
+
+pub const DEFAULT_DETECTOR: DetectorConfig =
+    DetectorConfig { threshold: 0.6, persistence: 0.005, filter: 0.005, min_thrust: 0.5 };
+
+/// The FMI model.
+pub type QuadFaultTolerant = Sampled<FtLaw>;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Parts {
+    pid: CascadedPid,
+    ftc: ThreeRotorControl,
+    detector: Detector,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FtLaw {
+    parts: Option<Parts>,
+    told: bool,
+    loss_threshold: f64,
+    reflex_threshold: f64,
+    reflex_gain: f64,
+    /// Rotor (0-based) flown without, once lost.
+    lost: Option<usize>,
+    /// Time since initialization (s).
+    clock: f64,
+    last_ft: FtOutput,
+}
+
+impl ControlLaw for FtLaw {
+    const MODEL_IDENTIFIER: &'static str = "QuadFaultTolerant";
+    const GUID: &'static str = "{6ad6d4be-dcf2-b04d-7dbb-ee517061caea}";
+    const DESCRIPTION: &'static str = "Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements) it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller & D'Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project's common controller interface.";
+    const VARIABLES: &'static [fmi2_cs::Variable] = FtVar::TABLE;
+
+    fn new(_ctx: &Context) -> Self {
+        FtLaw {
+            parts: None,
+            told: false,
+            loss_threshold: 0.35,
+            reflex_threshold: 0.8,
+            reflex_gain: 5.0,
+            lost: None,
+            clock: 0.0,
+            last_ft: FtOutput::default(),
+        }
+    }
+
+    fn on_set(&mut self, vars: &mut Vars, row: usize) -> ModelResult {
+        controller_core::on_set_gain_preset(vars, row)
+    }
+
+    fn initialize(&mut self, vars: &Vars, _ctx: &Context, airframe: Params, _log: &mut Log) -> ModelResult {
+        use FtVar as F;
+        let airframe = Params {
+            rotor_time_constant: vars.scalar(F::RotorTimeConstant),
+            rotational_damping: vars.array::<3>(F::RotationalDamping),
+            rotor_inertia: vars.scalar(F::RotorInertia),
+            max_rotor_speed: vars.scalar(F::MaxRotorSpeed),
+            ..airframe
+        };
+        let gains = FtGains {
+            attitude_frequency: vars.scalar(F::FtAttitudeFrequency),
+            attitude_damping: vars.scalar(F::FtAttitudeDamping),
+            position_kp: vars.scalar(F::FtPositionKp),
+            position_ki: vars.scalar(F::FtPositionKi),
+            position_kd: vars.scalar(F::FtPositionKd),
+            altitude_kp: vars.scalar(F::FtAltitudeKp),
+            altitude_ki: vars.scalar(F::FtAltitudeKi),
+            altitude_kd: vars.scalar(F::FtAltitudeKd),
+            max_tilt: vars.scalar(F::FtMaxTilt),
+            max_vertical_accel: vars.scalar(F::FtMaxVerticalAccel),
+            integral_limit: vars.scalar(F::FtIntegralLimit),
+            opposite_rotor_thrust: vars.scalar(F::OppositeRotorThrust),
+            prediction_time: vars.scalar(F::PredictionTime),
+            lag_compensation: vars.scalar(F::LagCompensation),
+            landing_speed: vars.scalar(F::LandingSpeed),
+            position_fade_rate: vars.scalar(F::PositionFadeRate),
+        };
+        let cfg = DetectorConfig {
+            threshold: vars.scalar(F::DetectionThreshold),
+            persistence: vars.scalar(F::DetectionPersistence),
+            filter: vars.scalar(F::DetectionFilter),
+            min_thrust: vars.scalar(F::DetectionMinThrust),
+        };
+        self.parts = Some(Parts {
+            pid: CascadedPid::new(controller_core::gains_from(vars), airframe.clone())?,
+            ftc: ThreeRotorControl::new(gains, airframe.clone())?,
+            detector: Detector::new(cfg, airframe),
+        });
+        self.told = vars.integer(F::FaultInformation) == 1;
+        self.loss_threshold = vars.scalar(F::LossThreshold);
+        self.reflex_threshold = vars.scalar(F::ReflexThreshold);
+        self.reflex_gain = vars.scalar(F::ReflexGain);
+        self.lost = None;
+        self.clock = 0.0;
+        Ok(())
+    }
+
+    fn update(&mut self, m: &Measurement, r: &Reference, dt: f64, vars: &mut Vars) -> Diagnostics {
+        use FtVar as F;
+        let Some(parts) = &mut self.parts else { return Diagnostics::default() };
+        let time = self.clock;
+        self.clock += dt;
+        let accel = vars.array::<3>(F::Accelerometer);
+        let told_health = vars.array::<4>(F::RotorHealth);
+
+        // --- detection (runs in both modes; decides only when not told)
+        if dt > 0.0 {
+            parts.detector.update(m.gyro, accel[2], dt, time);
+        }
+        let health = if self.told {
+            told_health
+        } else if parts.detector.detected.is_some() {
+            parts.detector.health
+        } else {
+            [1.0; 4]
+        };
+        if self.lost.is_none() {
+            if self.told {
+                let worst = (0..4).min_by(|&a, &b| health[a].total_cmp(&health[b])).unwrap_or(0);
+                if health[worst] < self.loss_threshold {
+                    self.lost = Some(worst);
+                }
+            } else {
+                // Not told: the first instants of a complete loss and a
+                // partial one look alike, and every millisecond of waiting
+                // builds up a rate the opposite rotor cannot undo, so the
+                // three-rotor law takes over at the detection itself.
+                self.lost = parts.detector.detected;
+            }
+            if self.lost.is_some() {
+                parts.ftc.engage(parts.ftc.thrust_estimate);
+            }
+        }
+
+        let p = parts.pid.mixer.airframe.clone();
+        let d = match self.lost {
+            None => {
+                let mut d = parts.pid.update(m, r, dt);
+                // A partly effective rotor (above loss_threshold): ask it for
+                // the thrust the PID wants from a healthy one.
+                let mut thrust = [0.0; 4];
+                for i in 0..4 {
+                    let h = health[i].max(self.loss_threshold).max(1e-3);
+                    let wanted = p.thrust_curve(d.motor_cmd[i]);
+                    if h < 1.0 {
+                        d.motor_cmd[i] = p.command_for_thrust(wanted / h);
+                    }
+                    thrust[i] = p.thrust_curve(d.motor_cmd[i]);
+                }
+                // Not told, before a fault is declared: a rotor the residual
+                // already sees losing thrust gets its opposite rotor capped at
+                // the thrust it still makes, so the pitch/roll rate the loss
+                // builds up while the detector confirms stays small (the
+                // opposite rotor's torque is one-sided after a loss).
+                if !self.told && parts.detector.detected.is_none() {
+                    let est = parts.detector.health;
+                    if est.iter().any(|&h| h < self.reflex_threshold) {
+                        // ... and the yaw loop, which would speed up the
+                        // failing rotor's opposite (same spin), is dropped.
+                        let (cmd, saturated) = parts.pid.mixer.mix(d.thrust, [d.torque[0], d.torque[1], 0.0]);
+                        d.motor_cmd = cmd;
+                        d.saturated = saturated;
+                        for i in 0..4 {
+                            thrust[i] = p.thrust_curve(cmd[i]);
+                        }
+                    }
+                    for i in 0..4 {
+                        if est[i] < self.reflex_threshold {
+                            let o = (i + 2) % 4;
+                            let cap = (1.0 - self.reflex_gain * (1.0 - est[i])).max(0.0) * thrust[i];
+                            if thrust[o] > cap {
+                                thrust[o] = cap;
+                                d.motor_cmd[o] = p.command_for_thrust(cap);
+                            }
+                        }
+                    }
+                }
+                // The rotor model the detector compares with: healthy rotors.
+                parts.ftc.advance_rotor_model(&thrust, &[1.0; 4], dt);
+                if dt > 0.0 {
+                    parts.detector.command(&thrust, dt);
+                }
+                self.last_ft = FtOutput::default();
+                d
+            }
+            Some(lost) => {
+                let out = parts.ftc.update(lost, m, r.position, dt);
+                let mut model_health = [1.0; 4];
+                model_health[lost] = 0.0;
+                parts.ftc.advance_rotor_model(&out.thrust_cmd, &model_health, dt);
+                if dt > 0.0 {
+                    parts.detector.command(&out.thrust_cmd, dt);
+                }
+                let motor_cmd =
+                    std::array::from_fn(|i| if i == lost { 0.0 } else { p.command_for_thrust(out.thrust_cmd[i]) });
+                self.last_ft = out.clone();
+                Diagnostics {
+                    motor_cmd,
+                    thrust: out.total_thrust,
+                    torque: out.torque,
+                    attitude_ref: out.tilt_ref,
+                    rate_ref: [0.0; 3],
+                    saturated: out.saturated,
+                }
+            }
+        };
+
+        let det = &parts.detector;
+        vars.set(F::RotorHealthEstimate, &det.health);
+        vars.set_scalar(F::DetectedRotor, det.detected.map_or(0.0, |i| (i + 1) as f64));
+        vars.set_scalar(F::DetectionTime, det.detection_time);
+        vars.set_scalar(F::LostRotor, self.lost.map_or(0.0, |i| (i + 1) as f64));
+        vars.set(F::ResidualTorque, &det.residual());
+        vars.set_scalar(F::ThrustDirectionError, self.last_ft.direction_error);
+        d
+    }
+}

@@ -1,0 +1,62 @@
+"""QuadFaultTolerant + QuadrotorPlant through fmpy (cosim.py's master):
+complete loss of each rotor at t = 5 s in hover at 10 m, told
+(fault_information = 1, the plant's rotor_health connected by name) and not
+told (fault_information = 0, detection from the measurements alone).
+
+Asserted for each of the 8 runs (0.005 s communication step, 5 s after the
+fault): no crash and no touch-down, altitude within 1 m of the reference
+(survival), horizontal position error below 0.5 m at fault + 5 s, the
+three-rotor law flying without the right rotor; not told: detected the
+right rotor within 0.2 s.  Measured at model level with the same exchange
+(fmu-fault-tolerant/tests/closed_loop.rs): told 0.004 m altitude loss,
+0.09 m error; not told 0.31 m, 0.12 m, detection after 0.02 s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import cosim
+
+H = 0.005
+FAULT_TIME = 5.0
+ALTITUDE = 10.0
+
+
+@pytest.mark.parametrize("told", [1, 0], ids=["told", "not told"])
+@pytest.mark.parametrize("rotor", [1, 2, 3, 4])
+def test_complete_rotor_loss_in_hover(fmus, rotor, told):
+    plant = fmus.plant
+    ctrl = fmus.by_file("QuadFaultTolerant.fmu")
+    res = cosim.run_closed_loop(
+        FAULT_TIME + 5.0, H, plant=plant, controller=ctrl,
+        plant_parameters={"initial_position": [0.0, 0.0, ALTITUDE], "fault_rotor": rotor,
+                          "fault_time": FAULT_TIME, "fault_effectiveness": 0.0},
+        controller_parameters={"fault_information": told},
+        record=["position", "crashed", "body_rate", "rotor_health", "detected_rotor", "detection_time",
+                "lost_rotor", "rotor_health_estimate"])
+    assert "rotor_health" in res.meta["connections_p2c"][-4:] or any(
+        n.startswith("rotor_health[") for n in res.meta["connections_p2c"]), "rotor_health connects by name"
+    t, pos = res.t, res["position"]
+    after = t >= FAULT_TIME
+    altitude_dev = np.max(np.abs(pos[after, 2] - ALTITUDE))
+    altitude_loss = max(0.0, ALTITUDE - pos[after, 2].min())
+    error_5s = float(np.hypot(pos[-1, 0], pos[-1, 1]))
+    spin = float(np.mean(res["body_rate"][t >= FAULT_TIME + 4.0, 2]))
+    detected = int(res["detected_rotor"][-1])
+    det_time = float(res["detection_time"][-1])
+    print(f"\nrotor {rotor} lost, {'told' if told else 'not told'}: altitude loss {altitude_loss:.3f} m, "
+          f"error at +5 s {error_5s:.3f} m, spin {spin:.2f} rad/s, detected rotor {detected} "
+          f"after {det_time - FAULT_TIME:.3f} s, lost_rotor {int(res['lost_rotor'][-1])}")
+    assert not res.stopped_early, res.stop_reason
+    assert not np.any(res["crashed"])
+    assert np.all(pos[:, 2] > 0.0)
+    assert altitude_dev < 1.0
+    assert error_5s < 0.5
+    assert int(res["lost_rotor"][-1]) == rotor
+    # the plant's ground truth: rotor `rotor` at 0 after the fault
+    assert res["rotor_health"][-1, rotor - 1] == 0.0
+    if not told:
+        assert detected == rotor
+        assert 0.0 <= det_time - FAULT_TIME < 0.2
