@@ -7,7 +7,16 @@ from fmpy.validation import validate_fmu
 
 import cosim
 
-EXPECTED = [cosim.PLANT_FILE, cosim.CONTROLLER_FILE]
+# Every controller FMU the project packages: each must honour the shared
+# interface, so a user swaps the file and nothing else.
+CONTROLLERS = {
+    "QuadPID.fmu": "QuadPID",
+    "QuadFuzzyPID.fmu": "QuadFuzzyPID",
+    "QuadKalmanPID.fmu": "QuadKalmanPID",
+    "QuadAdaptiveFuzzy.fmu": "QuadAdaptiveFuzzy",
+    "QuadFaultTolerant.fmu": "QuadFaultTolerant",
+}
+EXPECTED = [cosim.PLANT_FILE, *CONTROLLERS]
 
 
 def _fmu_files():
@@ -86,18 +95,20 @@ def test_plant_interface_contract(fmus):
           f"{[n for n in p.parameters() if 'noise' in n]}")
 
 
-def test_controller_interface_contract(fmus):
-    c = fmus.controller
+@pytest.mark.parametrize("filename", list(CONTROLLERS))
+def test_controller_interface_contract(fmus, filename):
+    c = fmus.by_file(filename)
     errors = _check(c, CTRL_INPUTS, "input", "Real") + _check(c, CTRL_OUTPUTS, "output", "Real")
     assert not errors, "controller interface deviates from the contract:\n" + "\n".join(errors)
 
 
-def test_connectable_by_name(fmus):
+@pytest.mark.parametrize("filename", list(CONTROLLERS))
+def test_connectable_by_name(fmus, filename):
     """Every controller input except the references is a plant output of the
     same name, and the contract's controller outputs (motor_cmd[1..4]) are
     plant inputs of the same name (further controller outputs, e.g.
     diagnostics, are allowed and stay unconnected)."""
-    p, c = fmus.plant, fmus.controller
+    p, c = fmus.plant, fmus.by_file(filename)
     p_out, p_in = set(p.outputs()), set(p.inputs())
     refs = set(_arr("position_ref", 3) + ["yaw_ref"])
     unconnected_in = [n for n in c.inputs() if n not in refs and n not in p_out]
@@ -107,8 +118,7 @@ def test_connectable_by_name(fmus):
     assert not unconnected_in and not unconnected_out, (unconnected_in, unconnected_out)
 
 
-@pytest.mark.parametrize("filename,identifier", [(cosim.PLANT_FILE, "QuadrotorPlant"),
-                                                 (cosim.CONTROLLER_FILE, "QuadPID")])
+@pytest.mark.parametrize("filename,identifier", [(cosim.PLANT_FILE, "QuadrotorPlant"), *CONTROLLERS.items()])
 def test_capability_flags(fmus, filename, identifier):
     m = fmus.by_file(filename)
     cs = m.md.coSimulation
