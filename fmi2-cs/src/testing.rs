@@ -153,6 +153,18 @@ impl<M: Model> Harness<M> {
         self
     }
 
+    /// Panics naming the first output that is not finite (`what` says
+    /// which run it was).
+    pub fn assert_outputs_finite(&self, what: &str) {
+        for v in M::VARIABLES.iter().filter(|v| v.causality == crate::Causality::Output) {
+            for k in 0..v.len {
+                let name = v.element_name(k);
+                let x = self.get(&name);
+                assert!(x.is_finite(), "{what}: {} output {name} = {x}", M::MODEL_IDENTIFIER);
+            }
+        }
+    }
+
     pub fn model(&self) -> &M {
         &self.instance.core.model
     }

@@ -8,22 +8,7 @@ use QuadrotorPlant::QuadrotorPlant;
 use fmi2_cs::Causality;
 use fmi2_cs::testing::{Harness, parameter_bounds};
 
-const SIGNALS: [&str; 5] = ["position_measured", "velocity_measured", "attitude_measured", "gyro", "accelerometer"];
-
-fn output_names() -> Vec<String> {
-    FtVar::TABLE
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .flat_map(|v| (0..v.len).map(|k| v.element_name(k)))
-        .collect()
-}
-
-fn assert_finite_outputs(c: &Harness<QuadFaultTolerant>, what: &str) {
-    for name in output_names() {
-        let v = c.get(&name);
-        assert!(v.is_finite(), "{what}: {name} = {v}");
-    }
-}
+use controller_testkit::SIGNALS;
 
 #[test]
 fn every_parameter_has_a_unit_or_is_dimensionless_a_finite_range_and_a_description() {
@@ -46,10 +31,10 @@ fn every_declared_parameter_bound_initializes_and_steps() {
             c.set("fault_information", told).set(&name, value);
             c.set("position_ref[1]", 1.0).set("position_ref[3]", 2.0).set("yaw_ref", 0.5);
             c.init(0.0);
-            assert_finite_outputs(&c, &what);
+            c.assert_outputs_finite(&what);
             for _ in 0..5 {
                 c.step(h);
-                assert_finite_outputs(&c, &what);
+                c.assert_outputs_finite(&what);
             }
 
             // Closed loop with the plant: rotor 1 lost at 0.1 s, 0.6 s in all.
@@ -71,7 +56,7 @@ fn every_declared_parameter_bound_initializes_and_steps() {
                 let health = plant.get_array::<4>("rotor_health");
                 c.set_array("rotor_health", &health);
                 c.step(h);
-                assert_finite_outputs(&c, &what);
+                c.assert_outputs_finite(&what);
                 let u = c.get_array::<4>("motor_cmd");
                 assert!(u.iter().all(|x| (0.0..=1.0).contains(x)), "{what}: {u:?}");
                 plant.set_array("motor_cmd", &u);
