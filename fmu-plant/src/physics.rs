@@ -197,14 +197,22 @@ pub fn rotor_speed(p: &Params, t: f64) -> f64 {
     p.max_rotor_speed * (t.max(0.0) / p.max_rotor_thrust).sqrt()
 }
 
-/// `(J_r/J_z) Σ sᵢ Ωᵢ`: the rotors' yaw momentum in body-rate units, the
-/// offset between r and the integrated total-momentum rate `r̃`.
-pub fn spin_rate_offset(p: &Params, t: &[f64; 4]) -> f64 {
+/// `Σ sᵢ Ωᵢ` (rad/s): the signed sum of rotor speeds. The rotors' angular
+/// momentum about body z is `−J_r Σ sᵢ Ωᵢ` (a clockwise rotor, s = +1,
+/// spins about −z), and `(J_r/J_z) Σ sᵢ Ωᵢ` is the offset between r and
+/// the integrated total-momentum rate `r̃`. 0 without rotor inertia (no
+/// square roots then).
+pub fn signed_rotor_speed_sum(p: &Params, t: &[f64; 4]) -> f64 {
     if p.rotor_inertia == 0.0 {
         return 0.0;
     }
-    let sum: f64 = (0..4).map(|i| SPIN[i] * rotor_speed(p, t[i])).sum();
-    p.rotor_inertia / p.inertia[2] * sum
+    (0..4).map(|i| SPIN[i] * rotor_speed(p, t[i])).sum()
+}
+
+/// `(J_r/J_z) Σ sᵢ Ωᵢ`: the rotors' yaw momentum in body-rate units, the
+/// offset between r and the integrated total-momentum rate `r̃`.
+pub fn spin_rate_offset(p: &Params, t: &[f64; 4]) -> f64 {
+    p.rotor_inertia / p.inertia[2] * signed_rotor_speed_sum(p, t)
 }
 
 /// Thrust floor, as a fraction of `T_max`, at which [`spin_up_torque`]
@@ -230,14 +238,19 @@ pub fn spin_up_torque(p: &Params, t: &[f64; 4], thrust_dot: &[f64; 4]) -> f64 {
 /// including the spin-up reaction torque (regularised at T = 0, see
 /// [`SPIN_UP_THRUST_FLOOR`]).
 pub fn derivatives(p: &Params, s: &State, u: &Input) -> State {
-    let mut d = derivatives_without_spin_up(p, s, u);
+    let speed_sum = signed_rotor_speed_sum(p, &s.rotor_thrust);
+    let mut d = derivatives_without_spin_up(p, s, u, &demanded_thrust(p, u), speed_sum);
     d.body_rate[2] += spin_up_torque(p, &s.rotor_thrust, &d.rotor_thrust) / p.inertia[2];
     d
 }
 
 /// The state derivative without the spin-up reaction torque: with body
 /// rate r, the derivative of the total-momentum rate r̃ (module docs).
-fn derivatives_without_spin_up(p: &Params, s: &State, u: &Input) -> State {
+/// `demanded` is [`demanded_thrust`] of `u` and `speed_sum`
+/// [`signed_rotor_speed_sum`] of `s.rotor_thrust`, computed by the caller
+/// (once per sub-step and once per evaluation: they cost divisions and
+/// square roots).
+fn derivatives_without_spin_up(p: &Params, s: &State, u: &Input, demanded: &[f64; 4], speed_sum: f64) -> State {
     let r = rotation(s.attitude);
     let (thrust, rotor_torque) = rotor_wrench(p, &s.rotor_thrust);
 
@@ -259,19 +272,13 @@ fn derivatives_without_spin_up(p: &Params, s: &State, u: &Input) -> State {
     let j = p.inertia;
     let j_omega = mul(j, s.body_rate);
     let coriolis = cross(s.body_rate, j_omega);
-    let rotor_momentum: f64 = (0..4)
-        .map(|i| {
-            // A clockwise rotor (s = +1) spins about −z.
-            -SPIN[i] * rotor_speed(p, s.rotor_thrust[i])
-        })
-        .sum::<f64>()
-        * p.rotor_inertia;
+    // A clockwise rotor (s = +1) spins about −z.
+    let rotor_momentum = -p.rotor_inertia * speed_sum;
     let rotor_gyro = cross(s.body_rate, [0.0, 0.0, rotor_momentum]);
     let damping = mul(p.rotational_damping, s.body_rate);
     let torque = sub(sub(sub(add(rotor_torque, u.torque_disturbance), damping), coriolis), rotor_gyro);
     let omega_dot = [torque[0] / j[0], torque[1] / j[1], torque[2] / j[2]];
 
-    let demanded = demanded_thrust(p, u);
     let thrust_dot: [f64; 4] = std::array::from_fn(|i| (demanded[i] - s.rotor_thrust[i]) / p.rotor_time_constant);
 
     State { position: s.velocity, velocity: accel, attitude: q_dot, body_rate: omega_dot, rotor_thrust: thrust_dot }
@@ -290,11 +297,15 @@ pub fn acceleration(p: &Params, s: &State, u: &Input) -> Vec3 {
 /// as the exact momentum exchange and stays finite at T = 0. With
 /// `rotor_inertia = 0` this is the plain RK4 step of [`derivatives`].
 pub fn rk4_step(p: &Params, s: &State, u: &Input, h: f64) -> State {
+    // The input is held over the sub-step: its demand once.
+    let demanded = demanded_thrust(p, u);
+    let offset_per_speed = p.rotor_inertia / p.inertia[2];
     // State with r̃ in place of r → derivative of that state.
     let f = |y: &State| {
+        let speed_sum = signed_rotor_speed_sum(p, &y.rotor_thrust);
         let mut x = *y;
-        x.body_rate[2] += spin_rate_offset(p, &y.rotor_thrust);
-        derivatives_without_spin_up(p, &x, u)
+        x.body_rate[2] += offset_per_speed * speed_sum;
+        derivatives_without_spin_up(p, &x, u, &demanded, speed_sum)
     };
     let mut y = *s;
     y.body_rate[2] -= spin_rate_offset(p, &s.rotor_thrust);
