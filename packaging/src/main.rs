@@ -36,6 +36,7 @@ struct Fmu {
     identifier: &'static str,
     package: &'static str,
     guid: &'static str,
+    variables: &'static [fmi2_cs::Variable],
     model_description: fn() -> String,
     index_html: fn() -> String,
     variables_json: fn() -> serde_json::Value,
@@ -46,6 +47,7 @@ fn fmu<M: Model>(package: &'static str) -> Fmu {
         identifier: M::MODEL_IDENTIFIER,
         package,
         guid: M::GUID,
+        variables: M::VARIABLES,
         model_description: || fmi2_cs::xml::model_description::<M>(env!("CARGO_PKG_VERSION")),
         index_html: docs::index_html::<M>,
         variables_json: docs::variables_json::<M>,
@@ -262,20 +264,30 @@ fn run() -> Result<(), String> {
         println!("packaged {} ({} entries, {size} bytes)", path.display(), entries.len());
     }
 
-    let (ssd, connections) = ssp::system_structure(
-        (QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER, QuadrotorPlant::QuadrotorPlant::VARIABLES),
-        (QuadPID::QuadPid::MODEL_IDENTIFIER, QuadPID::QuadPid::VARIABLES),
-    );
-    let mut entries = BTreeMap::new();
-    entries.insert("SystemStructure.ssd".to_string(), ssd.into_bytes());
-    for id in [QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER, QuadPID::QuadPid::MODEL_IDENTIFIER] {
-        let fmu = options.out.join(format!("{id}.fmu"));
-        let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-        entries.insert(format!("resources/{id}.fmu"), bytes);
+    // One closed loop per controller: swapping the controller is swapping
+    // the file. QuadrotorClosedLoop.ssp (plant + QuadPID) keeps its name.
+    let plant = QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER;
+    for c in fmus.iter().filter(|f| f.identifier != plant) {
+        let (ssd, connections) =
+            ssp::system_structure((plant, QuadrotorPlant::QuadrotorPlant::VARIABLES), (c.identifier, c.variables));
+        let mut entries = BTreeMap::new();
+        entries.insert("SystemStructure.ssd".to_string(), ssd.into_bytes());
+        for id in [plant, c.identifier] {
+            let fmu = options.out.join(format!("{id}.fmu"));
+            let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+            entries.insert(format!("resources/{id}.fmu"), bytes);
+        }
+        let names: &[String] = if c.identifier == QuadPID::QuadPid::MODEL_IDENTIFIER {
+            &[ssp::file_name(c.identifier), "QuadrotorClosedLoop.ssp".to_string()]
+        } else {
+            &[ssp::file_name(c.identifier)]
+        };
+        for name in names {
+            let path = options.out.join(name);
+            write_zip(&path, &entries)?;
+            println!("packaged {} (plant + {}, {connections} connections)", path.display(), c.identifier);
+        }
     }
-    let path = options.out.join("QuadrotorClosedLoop.ssp");
-    write_zip(&path, &entries)?;
-    println!("packaged {} (plant + QuadPID, {connections} connections)", path.display());
     Ok(())
 }
 

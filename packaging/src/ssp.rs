@@ -49,6 +49,11 @@ fn connector(out: &mut String, name: &str, kind: &str, ty: VarType) {
         writeln!(out, r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#, escape(name));
 }
 
+/// `QuadrotorClosedLoop_<controller>.ssp`: the file of one closed loop.
+pub fn file_name(controller: &str) -> String {
+    format!("QuadrotorClosedLoop_{controller}.ssp")
+}
+
 /// The SystemStructure.ssd text and the number of connections in it.
 pub fn system_structure(plant: (&str, &[Variable]), controller: (&str, &[Variable])) -> (String, usize) {
     let (plant_id, plant_vars) = plant;

@@ -50,6 +50,10 @@ from fmpy.fmi2 import FMU2Slave, fmi2Discard, fmi2Terminated
 REPO_ROOT = Path(__file__).resolve().parents[2]
 PLANT_FILE = "QuadrotorPlant.fmu"
 CONTROLLER_FILE = "QuadPID.fmu"
+# Every controller FMU packaging writes, each also as a closed loop with the
+# plant in QuadrotorClosedLoop_<id>.ssp (QuadrotorClosedLoop.ssp is QuadPID's).
+CONTROLLER_IDS = ["QuadPID", "QuadFuzzyPID", "QuadKalmanPID", "QuadAdaptiveFuzzy", "QuadFaultTolerant"]
+SSP_FILES = ["QuadrotorClosedLoop.ssp"] + [f"QuadrotorClosedLoop_{c}.ssp" for c in CONTROLLER_IDS]
 BUILD_HINT = "run `cargo run --release -p packaging` in the repository root to build them"
 
 __all__ = [

@@ -1,4 +1,4 @@
-"""dist/QuadrotorClosedLoop.ssp through libcosim (libcosimpy), as shipped.
+"""Every packaged closed loop (dist/QuadrotorClosedLoop*.ssp) through libcosim (libcosimpy), as shipped.
 
 ``CosimExecution.from_ssp_file(ssp)`` with no step size takes the fixed step
 from the SSD's OSP annotation (``ssd:DefaultExperiment`` / ``ssc:Annotation
@@ -36,7 +36,6 @@ import pytest
 
 import cosim
 
-SSP = "QuadrotorClosedLoop.ssp"
 RUNNER = Path(__file__).resolve().parent / "libcosim_run.py"
 STOP_TIME = 10.0
 STEP = 0.01  # the FMUs' default experiment step, which the SSP annotation must carry
@@ -45,9 +44,9 @@ SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 OSP_NS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 
 
-def ssp_path() -> Path:
+def ssp_path(ssp: str) -> Path:
     try:
-        return cosim.fmu_path(SSP)
+        return cosim.fmu_path(ssp)
     except cosim.FmuMissingError as e:
         pytest.fail(str(e), pytrace=False)
 
@@ -60,24 +59,25 @@ def _run(ssp: Path) -> subprocess.CompletedProcess:
     )
 
 
-def libcosim_run() -> dict:
-    """The shipped SSP run through libcosim for STOP_TIME s in a subprocess (run once).
+def libcosim_run(ssp: str) -> dict:
+    """A shipped SSP run through libcosim for STOP_TIME s in a subprocess (once per file).
     Called inside the tests, so a crash is a test FAILURE, not a setup error."""
-    proc = _run(ssp_path())
+    proc = _run(ssp_path(ssp))
     if proc.returncode != 0:
         rc = proc.returncode
         how = f"killed by {signal.Signals(-rc).name}, signal {-rc}" if rc < 0 else f"exit code {rc}"
         pytest.fail(
-            f"libcosim run of {SSP} failed ({how}; SIGSEGV is a segmentation fault)\n"
+            f"libcosim run of {ssp} failed ({how}; SIGSEGV is a segmentation fault)\n"
             f"stdout tail:\n{proc.stdout[-2000:]}\nstderr tail:\n{proc.stderr[-2000:]}",
             pytrace=False,
         )
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def test_ssd_carries_the_osp_fixed_step_of_the_fmus():
+@pytest.mark.parametrize("ssp_file", cosim.SSP_FILES)
+def test_ssd_carries_the_osp_fixed_step_of_the_fmus(ssp_file):
     """The base step libcosim reads is the step both FMUs declare in their DefaultExperiment."""
-    with zipfile.ZipFile(ssp_path()) as ssp:
+    with zipfile.ZipFile(ssp_path(ssp_file)) as ssp:
         ssd = ET.fromstring(ssp.read("SystemStructure.ssd"))
         experiment = ssd.find(f"{{{SSD_NS}}}DefaultExperiment")
         assert experiment is not None
@@ -103,8 +103,9 @@ def test_ssd_carries_the_osp_fixed_step_of_the_fmus():
             assert float(md.find("DefaultExperiment").get("stepSize")) == base_step, name
 
 
-def test_libcosim_runs_the_shipped_ssp_at_the_annotated_step():
-    r = libcosim_run()
+@pytest.mark.parametrize("ssp", cosim.SSP_FILES)
+def test_libcosim_runs_the_shipped_ssp_at_the_annotated_step(ssp):
+    r = libcosim_run(ssp)
     print(f"\nlibcosim: {r['steps']} steps to t = {r['time'][-1]} s in {r['wall_s']:.3f} s wall")
     assert sorted(r["slaves"]) == ["controller", "plant"]
     t = np.array(r["time"])
@@ -113,10 +114,12 @@ def test_libcosim_runs_the_shipped_ssp_at_the_annotated_step():
     assert abs(t[-1] - STOP_TIME) < 1e-9
 
 
-def test_libcosim_closed_loop_holds_hover():
-    """|z - 1| < 1e-6 m throughout (the initial outputs are right, see the module
-    docstring; a zero initial measurement gave 5.2 mm); x, y stay 0; no crash."""
-    r = libcosim_run()
+@pytest.mark.parametrize("ssp", cosim.SSP_FILES)
+def test_libcosim_closed_loop_holds_hover(ssp):
+    """|z - 1| < 1e-6 m throughout, every controller (the initial outputs are
+    right, see the module docstring; a zero initial measurement gave 5.2 mm
+    with QuadPID); x, y stay 0; no crash."""
+    r = libcosim_run(ssp)
     t, z = np.array(r["time"]), np.array(r["z"])
     xy = np.hypot(r["x"], r["y"])
     late = t >= STOP_TIME - 1.0
