@@ -27,6 +27,7 @@ use std::process::{Command, ExitCode};
 use fmi2_cs::Model;
 use object::{Object, ObjectSymbol};
 
+mod cross_check;
 mod docs;
 mod ssp;
 
@@ -40,6 +41,7 @@ struct Fmu {
     model_description: fn() -> String,
     index_html: fn() -> String,
     variables_json: fn() -> serde_json::Value,
+    cross_check_reference: fn(&Path, &cross_check::Experiment) -> Result<(String, String), String>,
 }
 
 fn fmu<M: Model>(package: &'static str) -> Fmu {
@@ -51,6 +53,7 @@ fn fmu<M: Model>(package: &'static str) -> Fmu {
         model_description: || fmi2_cs::xml::model_description::<M>(env!("CARGO_PKG_VERSION")),
         index_html: docs::index_html::<M>,
         variables_json: docs::variables_json::<M>,
+        cross_check_reference: cross_check::reference::<M>,
     }
 }
 
@@ -263,6 +266,32 @@ fn run() -> Result<(), String> {
         let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         println!("packaged {} ({} entries, {size} bytes)", path.display(), entries.len());
     }
+
+    // The FMI cross-check layout, with references from the project's master.
+    let xc = options
+        .out
+        .join("cross-check/fmus/2.0/cs/linux64")
+        .join(cross_check::TOOL)
+        .join(env!("CARGO_PKG_VERSION"));
+    let _ = std::fs::remove_dir_all(options.out.join("cross-check"));
+    for f in &fmus {
+        let e = cross_check::experiment(f.identifier == QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER);
+        let (input, reference) = (f.cross_check_reference)(&root.join(f.package).join("resources"), &e)?;
+        let fmu = std::fs::read(options.out.join(format!("{}.fmu", f.identifier))).map_err(|e| e.to_string())?;
+        let id = f.identifier;
+        cross_check::write_model(
+            &xc,
+            id,
+            &fmu,
+            [
+                (format!("{id}_in.csv"), input),
+                (format!("{id}_ref.csv"), reference),
+                (format!("{id}_ref.opt"), cross_check::ref_opt()),
+                ("ReadMe.txt".to_string(), cross_check::readme(id, env!("CARGO_PKG_VERSION"))),
+            ],
+        )?;
+    }
+    println!("wrote {} (FMI cross-check layout, {} FMUs)", xc.display(), fmus.len());
 
     // One closed loop per controller: swapping the controller is swapping
     // the file. QuadrotorClosedLoop.ssp (plant + QuadPID) keeps its name.
