@@ -22,10 +22,13 @@ pub const START: f64 = 0.0;
 pub const STOP: f64 = 2.0;
 pub const STEP: f64 = 0.01;
 
+/// An input signal: the value at time t.
+pub type Signal = fn(f64) -> f64;
+
 /// One model's cross-check experiment: the inputs it is fed (name and
 /// value at time t) and the outputs the reference records.
 pub struct Experiment {
-    pub inputs: Vec<(String, fn(f64) -> f64)>,
+    pub inputs: Vec<(String, Signal)>,
     pub outputs: Vec<String>,
 }
 
@@ -39,7 +42,7 @@ fn names(base: &str, n: usize) -> Vec<String> {
 pub fn experiment(is_plant: bool) -> Experiment {
     if is_plant {
         // 0.4585 is hover for the default airframe (m g / (4 · 9.5 N)).
-        let inputs: Vec<(String, fn(f64) -> f64)> = vec![
+        let inputs: Vec<(String, Signal)> = vec![
             ("motor_cmd[1]".into(), |t| 0.4585 + 0.02 * (2.0 * t).sin()),
             ("motor_cmd[2]".into(), |_| 0.46),
             ("motor_cmd[3]".into(), |t| 0.4585 - 0.02 * (2.0 * t).sin()),
@@ -50,7 +53,7 @@ pub fn experiment(is_plant: bool) -> Experiment {
         outputs.extend(names("rotor_thrust", 4));
         Experiment { inputs, outputs }
     } else {
-        let inputs: Vec<(String, fn(f64) -> f64)> = vec![
+        let inputs: Vec<(String, Signal)> = vec![
             ("position_measured[3]".into(), |t| 1.0 + 0.05 * (2.0 * t).sin()),
             ("velocity_measured[3]".into(), |t| 0.1 * (2.0 * t).cos()),
             ("attitude_measured[1]".into(), |t| 0.02 * (3.0 * t).sin()),

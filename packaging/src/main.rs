@@ -268,11 +268,8 @@ fn run() -> Result<(), String> {
     }
 
     // The FMI cross-check layout, with references from the project's master.
-    let xc = options
-        .out
-        .join("cross-check/fmus/2.0/cs/linux64")
-        .join(cross_check::TOOL)
-        .join(env!("CARGO_PKG_VERSION"));
+    let xc =
+        options.out.join("cross-check/fmus/2.0/cs/linux64").join(cross_check::TOOL).join(env!("CARGO_PKG_VERSION"));
     let _ = std::fs::remove_dir_all(options.out.join("cross-check"));
     for f in &fmus {
         let e = cross_check::experiment(f.identifier == QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER);
