@@ -71,6 +71,9 @@ fn row(out: &mut String, t: f64, values: impl Iterator<Item = f64>) {
     out.push('\n');
 }
 
+/// How packaging calls [`reference`] for one model type.
+pub type ReferenceFn = fn(&Path, &Experiment) -> Result<(String, String), String>;
+
 /// `(_in.csv, _ref.csv)` of model `M`, simulated by the project's master
 /// with its resources taken from `resources`.
 pub fn reference<M: Model>(resources: &Path, e: &Experiment) -> Result<(String, String), String> {

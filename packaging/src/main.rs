@@ -41,7 +41,7 @@ struct Fmu {
     model_description: fn() -> String,
     index_html: fn() -> String,
     variables_json: fn() -> serde_json::Value,
-    cross_check_reference: fn(&Path, &cross_check::Experiment) -> Result<(String, String), String>,
+    cross_check_reference: cross_check::ReferenceFn,
 }
 
 fn fmu<M: Model>(package: &'static str) -> Fmu {
