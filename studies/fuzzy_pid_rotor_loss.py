@@ -79,6 +79,8 @@ def controllers(models: dict[str, cosim.Model]):
         out.append((f"QuadFuzzyPID ({name})", "QuadFuzzyPID.fmu", {"gain_preset": preset}))
         out.append((f"QuadPID at fuzzy hover gains ({name})", "QuadPID.fmu",
                     {"gain_preset": preset, **hover_gains(fuzzy, preset)}))
+    # Paper 002's six-loop Mamdani controller (no PID, no gain presets): its defaults.
+    out.append(("QuadMamdani (tuned defaults)", "QuadMamdani.fmu", {}))
     return out
 
 
@@ -197,7 +199,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="sweep in steps of 0.25 instead of 0.1")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
-    names = ["QuadrotorPlant.fmu", "QuadPID.fmu", "QuadFuzzyPID.fmu"]
+    names = ["QuadrotorPlant.fmu", "QuadPID.fmu", "QuadFuzzyPID.fmu", "QuadMamdani.fmu"]
     models = {n: cosim.Model(cosim.fmu_path(n)) for n in names}
     try:
         rows, keep = [], {}

@@ -67,6 +67,7 @@ fn fmus() -> Vec<Fmu> {
         fmu::<QuadKalmanPID::QuadKalmanPid>("fmu-kalman-pid"),
         fmu::<QuadAdaptiveFuzzy::QuadAdaptiveFuzzy>("fmu-adaptive-fuzzy"),
         fmu::<QuadFaultTolerant::QuadFaultTolerant>("fmu-fault-tolerant"),
+        fmu::<QuadMamdani::QuadMamdani>("fmu-mamdani"),
     ]
 }
 

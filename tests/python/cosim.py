@@ -52,7 +52,7 @@ PLANT_FILE = "QuadrotorPlant.fmu"
 CONTROLLER_FILE = "QuadPID.fmu"
 # Every controller FMU packaging writes, each also as a closed loop with the
 # plant in QuadrotorClosedLoop_<id>.ssp (QuadrotorClosedLoop.ssp is QuadPID's).
-CONTROLLER_IDS = ["QuadPID", "QuadFuzzyPID", "QuadKalmanPID", "QuadAdaptiveFuzzy", "QuadFaultTolerant"]
+CONTROLLER_IDS = ["QuadPID", "QuadFuzzyPID", "QuadMamdani", "QuadKalmanPID", "QuadAdaptiveFuzzy", "QuadFaultTolerant"]
 SSP_FILES = ["QuadrotorClosedLoop.ssp"] + [f"QuadrotorClosedLoop_{c}.ssp" for c in CONTROLLER_IDS]
 BUILD_HINT = "run `cargo run --release -p packaging` in the repository root to build them"
 

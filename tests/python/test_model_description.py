@@ -12,6 +12,7 @@ import cosim
 CONTROLLERS = {
     "QuadPID.fmu": "QuadPID",
     "QuadFuzzyPID.fmu": "QuadFuzzyPID",
+    "QuadMamdani.fmu": "QuadMamdani",
     "QuadKalmanPID.fmu": "QuadKalmanPID",
     "QuadAdaptiveFuzzy.fmu": "QuadAdaptiveFuzzy",
     "QuadFaultTolerant.fmu": "QuadFaultTolerant",

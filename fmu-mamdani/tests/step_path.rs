@@ -1,0 +1,60 @@
+//! No heap allocation per step, and every declared parameter bound
+//! initializes and steps.
+
+mod common;
+use common::*;
+use fmi2_cs::ffi::CountingAllocator;
+use fmi2_cs::instance::{Func, Incoming};
+use fmi2_cs::testing::parameter_bounds;
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+#[test]
+fn do_step_and_set_real_do_not_allocate() {
+    for mode in [1.0, 2.0, 3.0] {
+        let mut h = mamdani();
+        h.set("defuzzification_mode", mode).set_array("position_ref", &[1.0, -1.0, 3.0]).set("yaw_ref", 0.5);
+        h.init(0.0).step(0.01);
+        let vr = h.vr("position_measured[3]");
+        let vg = h.vr("gyro[2]");
+        let i = &mut h.instance;
+        i.log.set_all(false);
+        let before = ALLOCATOR.allocations();
+        let mut t = 0.01;
+        for k in 0..500 {
+            // Inputs that move every loop across several terms.
+            let z = 1.0 + 0.004 * (k % 50) as f64;
+            assert_eq!(i.set(Func::SetReal, &[vr], |_| Incoming::Real(z)), fmi2_cs::Fmi2Status::Ok);
+            let q = 0.05 * ((k % 9) as f64 - 4.0);
+            assert_eq!(i.set(Func::SetReal, &[vg], |_| Incoming::Real(q)), fmi2_cs::Fmi2Status::Ok);
+            assert_eq!(i.do_step(t, 0.01), fmi2_cs::Fmi2Status::Ok);
+            t += 0.01;
+        }
+        assert_eq!(ALLOCATOR.allocations() - before, 0, "mode {mode}");
+    }
+}
+
+#[test]
+fn every_parameter_at_each_finite_declared_bound_initializes_and_steps() {
+    let bounds = parameter_bounds(QuadMamdani::MamdaniVar::TABLE);
+    assert!(bounds.len() > 40, "{}", bounds.len());
+    for (name, value) in bounds {
+        let mut h = mamdani();
+        h.set(&name, value);
+        h.set_array("position_ref", &[0.5, -0.5, 2.0]).set_array("gyro", &[0.1, -0.1, 0.05]).set("yaw_ref", 0.3);
+        // max_samples_per_step = 1 allows one 5 ms sample per step.
+        let step = if name == "max_samples_per_step" { 0.005 } else { 0.01 };
+        h.init(0.0).run_until(0.05, step);
+        for k in 1..=4 {
+            let u = h.get(&format!("motor_cmd[{k}]"));
+            assert!(u.is_finite() && (0.0..=1.0).contains(&u), "{name} = {value}: motor_cmd[{k}] = {u}");
+            let pwm = h.get(&format!("pwm_us[{k}]"));
+            let (lo, hi) = (h.get("pwm_min_us"), h.get("pwm_max_us"));
+            assert!(pwm.is_finite() && (lo..=hi).contains(&pwm), "{name} = {value}: pwm_us[{k}] = {pwm}");
+        }
+        for k in 1..=6 {
+            assert!(h.get(&format!("flc_output[{k}]")).is_finite(), "{name} = {value}");
+        }
+    }
+}

@@ -1,0 +1,406 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="QuadMamdani" guid="{238ce7c2-79f8-c0f1-612e-a17541afa4d6}" description="Six-loop Mamdani fuzzy flight controller (paper 002), no PID: FLC X and FLC Y command pitch and roll, FLC Z, roll, pitch and yaw command PWM terms mixed in the paper&apos;s form around a hover offset; 25-rule bases from MATLAB .fis files. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+  <CoSimulation modelIdentifier="QuadMamdani" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events: fault injection, touch-down, crash, presets"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that return fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that return fmi2Fatal (caught panics)"/>
+    <Category name="logCalls" description="Every FMI function call (verbose)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="20.0" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="position_ref[1]" valueReference="0" description="Position reference, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="position_ref[2]" valueReference="1" description="Position reference, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="position_ref[3]" valueReference="2" description="Position reference, world frame (z up)" causality="input" variability="continuous">
+      <Real unit="m" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="yaw_ref" valueReference="3" description="Yaw (heading) reference; positive turns the nose left (counter-clockwise seen from above)" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="position_measured[1]" valueReference="4" description="Measured position, world frame (z up): connect to the plant&apos;s position_measured" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="position_measured[2]" valueReference="5" description="Measured position, world frame (z up): connect to the plant&apos;s position_measured" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="position_measured[3]" valueReference="6" description="Measured position, world frame (z up): connect to the plant&apos;s position_measured" causality="input" variability="continuous">
+      <Real unit="m" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="velocity_measured[1]" valueReference="7" description="Measured velocity, world frame: connect to the plant&apos;s velocity_measured" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="velocity_measured[2]" valueReference="8" description="Measured velocity, world frame: connect to the plant&apos;s velocity_measured" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="velocity_measured[3]" valueReference="9" description="Measured velocity, world frame: connect to the plant&apos;s velocity_measured" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="attitude_measured[1]" valueReference="10" description="Measured roll, pitch, yaw (ZYX, z up; positive pitch nose down): connect to the plant&apos;s attitude_measured" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="attitude_measured[2]" valueReference="11" description="Measured roll, pitch, yaw (ZYX, z up; positive pitch nose down): connect to the plant&apos;s attitude_measured" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="attitude_measured[3]" valueReference="12" description="Measured roll, pitch, yaw (ZYX, z up; positive pitch nose down): connect to the plant&apos;s attitude_measured" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="gyro[1]" valueReference="13" description="Gyro reading (body rates p, q, r): connect to the plant&apos;s gyro" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="gyro[2]" valueReference="14" description="Gyro reading (body rates p, q, r): connect to the plant&apos;s gyro" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="gyro[3]" valueReference="15" description="Gyro reading (body rates p, q, r): connect to the plant&apos;s gyro" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="accelerometer[1]" valueReference="16" description="Specific force, body frame: connect to the plant&apos;s accelerometer (unused by the PID, part of the common interface)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="accelerometer[2]" valueReference="17" description="Specific force, body frame: connect to the plant&apos;s accelerometer (unused by the PID, part of the common interface)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="accelerometer[3]" valueReference="18" description="Specific force, body frame: connect to the plant&apos;s accelerometer (unused by the PID, part of the common interface)" causality="input" variability="continuous">
+      <Real unit="m/s2" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="motor_cmd[1]" valueReference="19" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="motor_cmd[2]" valueReference="20" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="motor_cmd[3]" valueReference="21" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="motor_cmd[4]" valueReference="22" description="Normalized motor commands in [0, 1] (plus layout: 1 front, 2 right, 3 rear, 4 left): connect to the plant&apos;s motor_cmd" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="thrust_cmd" valueReference="23" description="Total thrust the controller demands" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="torque_cmd[1]" valueReference="24" description="Body torque the controller demands (x forward, y left, z up)" causality="output" variability="discrete">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="torque_cmd[2]" valueReference="25" description="Body torque the controller demands (x forward, y left, z up)" causality="output" variability="discrete">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="torque_cmd[3]" valueReference="26" description="Body torque the controller demands (x forward, y left, z up)" causality="output" variability="discrete">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="attitude_ref[1]" valueReference="27" description="Roll and pitch references from the position loop, and yaw_ref" causality="output" variability="discrete">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="attitude_ref[2]" valueReference="28" description="Roll and pitch references from the position loop, and yaw_ref" causality="output" variability="discrete">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="attitude_ref[3]" valueReference="29" description="Roll and pitch references from the position loop, and yaw_ref" causality="output" variability="discrete">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="mixer_saturated" valueReference="30" description="A rotor command hit 0 or 1 (yaw authority was reduced first)" causality="output" variability="discrete">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="sample_period" valueReference="31" description="Controller sample period. Updates happen at start_time + k*sample_period inside each fmi2DoStep; outputs hold between updates; any communication step size works" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0001" max="1.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="max_samples_per_step" valueReference="32" description="Largest number of controller updates (sample instants) one fmi2DoStep may run; a longer communication step is refused with an error instead of hanging the host (a 1e6 s step at 5 ms would be 2e8 updates)" causality="parameter" variability="fixed">
+      <Integer min="1" max="1000000000" start="1000000"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="mass" valueReference="33" description="Assumed vehicle mass" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.001" max="10000.0" start="1.776"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="gravity" valueReference="34" description="Assumed gravitational acceleration" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="100.0" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="inertia[1]" valueReference="35" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0296"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="inertia[2]" valueReference="36" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0296"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="inertia[3]" valueReference="37" description="Assumed principal moments of inertia" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="1e-6" max="10000.0" start="0.0566"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="arm_length" valueReference="38" description="Assumed arm length" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="100.0" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="max_rotor_thrust" valueReference="39" description="Assumed thrust of one rotor at motor_cmd = 1" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.001" max="1000000.0" start="9.5"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="thrust_curve_quadratic" valueReference="40" description="Assumed thrust curve shape a (thrust = max*((1-a) cmd + a cmd^2)); the mixer inverts it" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="yaw_moment_coefficient" valueReference="41" description="Assumed reaction torque per newton of thrust" causality="parameter" variability="fixed">
+      <Real unit="m" min="1e-6" max="10.0" start="0.016"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="rotor_layout" valueReference="42" description="Assumed layout: 1 = plus, 2 = X (as the plant)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="rule_base_x" valueReference="43" description="FLC X&apos;s rule base, a MATLAB .fis file (Mamdani, inputs error and errordot normalized to [-1, 1], one output normalized to [-1, 1]). Empty = the shipped resources/mamdani_x.fis (25 rules, paper 002); a relative path is read from the FMU&apos;s resources folder, an absolute one as it is. A missing or malformed file fails fmi2ExitInitializationMode with the file and line" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="rule_base_y" valueReference="44" description="FLC Y&apos;s rule base (.fis); empty = resources/mamdani_y.fis. See rule_base_x" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="rule_base_z" valueReference="45" description="FLC Z&apos;s rule base (.fis); empty = resources/mamdani_z.fis. See rule_base_x" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="rule_base_roll" valueReference="46" description="FLC roll&apos;s rule base (.fis); empty = resources/mamdani_roll.fis. See rule_base_x" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="rule_base_pitch" valueReference="47" description="FLC pitch&apos;s rule base (.fis); empty = resources/mamdani_pitch.fis. See rule_base_x" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="rule_base_yaw" valueReference="48" description="FLC yaw&apos;s rule base (.fis); empty = resources/mamdani_yaw.fis. See rule_base_x" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="defuzzification_mode" valueReference="49" description="1 = exact (analytic centroid of piecewise-linear sets), 2 = MATLAB evalfis (output range sampled at defuzzification_points, sum(mu x)/sum(mu): a rule base tuned in MATLAB gives MATLAB&apos;s numbers), 3 = Octave fuzzy-logic-toolkit (trapz centroid on the same samples)" causality="parameter" variability="fixed">
+      <Integer min="1" max="3" start="2"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="defuzzification_points" valueReference="50" description="Output samples in modes 2 and 3 (MATLAB&apos;s default 101)" causality="parameter" variability="fixed">
+      <Integer min="2" max="100001" start="101"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="x_error_scale" valueReference="51" description="FLC X: |x_ref - x| at the edge of the error universe (PH/NH)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="1000.0" start="1.6"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="x_rate_scale" valueReference="52" description="FLC X: |v_x| at the edge of the errordot universe (PF/NF)" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.001" max="1000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="y_error_scale" valueReference="53" description="FLC Y: |y_ref - y| at the edge of the error universe" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="1000.0" start="1.6"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="y_rate_scale" valueReference="54" description="FLC Y: |v_y| at the edge of the errordot universe" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.001" max="1000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="z_error_scale" valueReference="55" description="FLC Z: |z_ref - z| at the edge of the error universe" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.001" max="1000.0" start="2.5"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="z_rate_scale" valueReference="56" description="FLC Z: |v_z| at the edge of the errordot universe (the climb rate the loop settles on far from the target)" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.001" max="1000.0" start="3.0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="roll_error_scale" valueReference="57" description="FLC roll: |roll_ref - roll| at the edge of the error universe" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.001" max="10.0" start="0.375"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="roll_rate_scale" valueReference="58" description="FLC roll: |p| at the edge of the errordot universe" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.001" max="1000.0" start="3.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="pitch_error_scale" valueReference="59" description="FLC pitch: |pitch_ref - pitch| at the edge of the error universe" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.001" max="10.0" start="0.375"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="pitch_rate_scale" valueReference="60" description="FLC pitch: |q| at the edge of the errordot universe" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.001" max="1000.0" start="3.0"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="yaw_error_scale" valueReference="61" description="FLC yaw: |wrap(yaw_ref - yaw)| at the edge of the error universe" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.001" max="10.0" start="0.4"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="yaw_rate_scale" valueReference="62" description="FLC yaw: |r| at the edge of the errordot universe" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.001" max="1000.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="xy_max_tilt" valueReference="63" description="FLC X / FLC Y output universe: the largest desired pitch / roll (paper 002: set limits chosen empirically; default 5 deg)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="0.8" start="0.0873"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="z_output_scale_us" valueReference="64" description="FLC Z output universe: largest collective PWM change u_Z, in microseconds" causality="parameter" variability="fixed">
+      <Real min="0.0" max="2000.0" start="380.0"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="roll_output_scale_us" valueReference="65" description="FLC roll output universe: largest roll differential u_roll, in microseconds (motor 4 + u, motor 2 - u)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="2000.0" start="250.0"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="pitch_output_scale_us" valueReference="66" description="FLC pitch output universe: largest pitch differential u_pitch, in microseconds (motor 3 + u, motor 1 - u)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="2000.0" start="250.0"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="yaw_output_scale_us" valueReference="67" description="FLC yaw output universe: largest yaw differential u_yaw, in microseconds (clockwise motors 1, 3 + u; 2, 4 - u)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="2000.0" start="150.0"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="pwm_min_us" valueReference="68" description="PWM (microseconds) of motor_cmd = 0 (paper 002&apos;s motors: 1200-2000)" causality="parameter" variability="fixed">
+      <Real min="500.0" max="1500.0" start="1200.0"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="pwm_max_us" valueReference="69" description="PWM (microseconds) of motor_cmd = 1" causality="parameter" variability="fixed">
+      <Real min="1600.0" max="2500.0" start="2000.0"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="pwm_offset_trim_us" valueReference="70" description="Added to the hover offset (the assumed airframe&apos;s hover thrust as PWM), in microseconds" causality="parameter" variability="fixed">
+      <Real min="-400.0" max="400.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="pwm_us[1]" valueReference="71" description="Motor PWM after mixing and the saturation priorities, in microseconds" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="pwm_us[2]" valueReference="72" description="Motor PWM after mixing and the saturation priorities, in microseconds" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="pwm_us[3]" valueReference="73" description="Motor PWM after mixing and the saturation priorities, in microseconds" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="pwm_us[4]" valueReference="74" description="Motor PWM after mixing and the saturation priorities, in microseconds" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="pwm_offset_us" valueReference="75" description="The hover offset in use (counteracts the weight), in microseconds" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="flc_output[1]" valueReference="76" description="Crisp FLC outputs: X, Y tilt commands (rad, world frame), u_Z, u_roll, u_pitch, u_yaw (microseconds, before the priorities)" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="flc_output[2]" valueReference="77" description="Crisp FLC outputs: X, Y tilt commands (rad, world frame), u_Z, u_roll, u_pitch, u_yaw (microseconds, before the priorities)" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="flc_output[3]" valueReference="78" description="Crisp FLC outputs: X, Y tilt commands (rad, world frame), u_Z, u_roll, u_pitch, u_yaw (microseconds, before the priorities)" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="flc_output[4]" valueReference="79" description="Crisp FLC outputs: X, Y tilt commands (rad, world frame), u_Z, u_roll, u_pitch, u_yaw (microseconds, before the priorities)" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="flc_output[5]" valueReference="80" description="Crisp FLC outputs: X, Y tilt commands (rad, world frame), u_Z, u_roll, u_pitch, u_yaw (microseconds, before the priorities)" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="flc_output[6]" valueReference="81" description="Crisp FLC outputs: X, Y tilt commands (rad, world frame), u_Z, u_roll, u_pitch, u_yaw (microseconds, before the priorities)" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

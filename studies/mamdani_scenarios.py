@@ -1,0 +1,244 @@
+"""Paper 002's scenarios for QuadMamdani, QuadPID and QuadFuzzyPID side by side.
+
+    cargo run --release -p packaging          # builds dist/*.fmu (or QUAD_FMU_DIR=...)
+    .venv/bin/python studies/mamdani_scenarios.py [--no-rotor-loss]
+
+Full nonlinear plant, paper 002 airframe, 5 ms communication steps, every
+controller with its defaults:
+
+1. altitude step from the ground (rotors stopped) to 10 m;
+2. X step 0 -> +5 m at 10 m (from a hover);
+3. coupled X = -5 m, Y = +5 m, yaw = 30 deg at once (from a hover at 10 m);
+4. the paper's proposed next test: climb to 10 m from the ground, then a 5 m
+   square (corners (5, 0), (5, 5), (0, 5), (0, 0), a new corner every 15 s from 10 s);
+5. scenarios 1-4 again with a steady 3 m/s wind along +x plus gusts
+   (deterministic sums of sines, up to about +-1.8 m/s on x, +-1 m/s on y) and
+   sensor noise on (every noise parameter of the plant at 0.01 SI).
+
+Per scenario and controller: rise time (10-90 %), 2 % settling time (of the
+step size, until the end of the run), overshoot (% of the step), peak
+|roll| / |pitch|, steady error (mean |error| over the last 2 s). Then paper
+000's rotor-loss case (rotor 1 at 0.5 and 0.0 from 12 s, hover at 10 m, 1 ms
+steps, 30 s) for the three controllers in one table.
+
+Prints markdown tables and writes into studies/out/: mamdani_scenarios.csv,
+mamdani_s<k>[_wind].png, mamdani_rotor_loss.png.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+
+import cosim  # noqa: E402
+
+OUT = ROOT / "studies" / "out"
+H = 0.005
+CONTROLLERS = [("QuadMamdani", "QuadMamdani.fmu"), ("QuadPID", "QuadPID.fmu"), ("QuadFuzzyPID", "QuadFuzzyPID.fmu")]
+YAW_3 = np.radians(30.0)
+SQUARE = [(10.0, (5.0, 0.0)), (25.0, (5.0, 5.0)), (40.0, (0.0, 5.0)), (55.0, (0.0, 0.0))]
+
+# What paper 002 reports (its Figures 17-20; numbers only where the text gives them).
+PAPER = {
+    "S1": "10 m reached within 6 s; roll/pitch within 2-3 deg",
+    "S2": "figure only (X to +5 m)",
+    "S3": "figure only (X -5, Y +5, yaw 30 deg)",
+    "S4": "proposed, not flown",
+}
+
+
+def square_ref(t: float):
+    x, y = 0.0, 0.0
+    for t0, (cx, cy) in SQUARE:
+        if t >= t0:
+            x, y = cx, cy
+    return {"position_ref": [x, y, 10.0], "yaw_ref": 0.0}
+
+
+# (name, start position, reference, stop, [(axis label, axis index or 'yaw', target, initial, t0, t1)])
+SCENARIOS = [
+    ("S1", "altitude 0 -> 10 m", [0.0, 0.0, 0.0], {"position_ref": [0.0, 0.0, 10.0], "yaw_ref": 0.0}, 15.0,
+     [("z", 2, 10.0, 0.0, 0.0, 15.0)]),
+    ("S2", "X 0 -> +5 m at 10 m", [0.0, 0.0, 10.0], {"position_ref": [5.0, 0.0, 10.0], "yaw_ref": 0.0}, 20.0,
+     [("x", 0, 5.0, 0.0, 0.0, 20.0)]),
+    ("S3", "X -5, Y +5, yaw 30 deg", [0.0, 0.0, 10.0], {"position_ref": [-5.0, 5.0, 10.0], "yaw_ref": YAW_3}, 20.0,
+     [("x", 0, -5.0, 0.0, 0.0, 20.0), ("y", 1, 5.0, 0.0, 0.0, 20.0), ("yaw", "yaw", YAW_3, 0.0, 0.0, 20.0)]),
+    ("S4", "climb 10 m, then 5 m square", [0.0, 0.0, 0.0], square_ref, 70.0,
+     [("z", 2, 10.0, 0.0, 0.0, 10.0), ("x leg 1", 0, 5.0, 0.0, 10.0, 25.0), ("y leg 2", 1, 5.0, 0.0, 25.0, 40.0),
+      ("x leg 3", 0, 0.0, 5.0, 40.0, 55.0), ("y leg 4", 1, 0.0, 5.0, 55.0, 70.0)]),
+]
+
+
+def gusts(t: float) -> dict:
+    wx = 3.0 + 1.0 * np.sin(2 * np.pi * 0.2 * t) + 0.8 * np.sin(2 * np.pi * 0.7 * t + 1.0)
+    wy = 0.6 * np.sin(2 * np.pi * 0.3 * t + 0.5) + 0.4 * np.sin(2 * np.pi * 1.1 * t)
+    return {"wind": [float(wx), float(wy), 0.0]}
+
+
+def noise(plant: cosim.Model) -> dict:
+    return {n: 0.01 for n in plant.names("parameter", "Real") if n.endswith("noise_std")}
+
+
+def fly(models, file, start, reference, stop, wind: bool):
+    plant = models["QuadrotorPlant.fmu"]
+    pp = {"initial_position": list(start)}
+    if wind:
+        pp.update(noise(plant))
+    return cosim.run_closed_loop(
+        stop, H, plant=plant, controller=models[file], plant_parameters=pp, reference=reference,
+        plant_inputs=gusts if wind else None, record=["position", "attitude", "crashed", "motor_cmd"])
+
+
+def axis_metrics(r, axis, target, initial, t0, t1) -> dict:
+    sel = (r.t >= t0) & (r.t <= t1 + 1e-9)
+    t = r.t[sel] - t0
+    if axis == "yaw":
+        y = np.unwrap(r["attitude"][sel, 2])
+    else:
+        y = r["position"][sel, axis]
+    step = target - initial
+    s = (y - initial) / step  # 0 -> 1 progress
+    def first(cond):
+        k = np.nonzero(cond)[0]
+        return float(t[k[0]]) if k.size else np.inf
+    rise = first(s >= 0.9) - first(s >= 0.1)
+    out = np.nonzero(np.abs(y - target) > 0.02 * abs(step))[0]
+    settle = 0.0 if out.size == 0 else (float(t[out[-1] + 1]) if out[-1] + 1 < t.size else np.inf)
+    overshoot = max(0.0, float(np.max(s) - 1.0)) * 100.0
+    last = t >= t[-1] - 2.0
+    steady = float(np.mean(np.abs(y[last] - target)))
+    att = r["attitude"][sel]
+    return {"rise_s": rise, "settle_s": settle, "overshoot_pct": overshoot,
+            "peak_roll_deg": float(np.degrees(np.abs(att[:, 0]).max())),
+            "peak_pitch_deg": float(np.degrees(np.abs(att[:, 1]).max())),
+            "steady_error": steady, "crashed": bool(np.any(r["crashed"][sel]))}
+
+
+def fmt(x, nd=2):
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if x is None or not np.isfinite(x):
+        return "never"
+    return f"{x:.{nd}f}"
+
+
+def plot(runs, title, path, square=False):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(2, 2, figsize=(12, 7))
+    for label, r in runs:
+        p, att = r["position"], np.degrees(r["attitude"])
+        if square:
+            ax[0, 0].plot(p[:, 0], p[:, 1], label=label)
+        else:
+            for k, n in enumerate("xyz"):
+                ax[0, 0].plot(r.t, p[:, k], label=f"{label} {n}")
+        ax[0, 1].plot(r.t, p[:, 2], label=label)
+        ax[1, 0].plot(r.t, att[:, 0], label=f"{label} roll")
+        ax[1, 0].plot(r.t, att[:, 1], "--", label=f"{label} pitch")
+        ax[1, 1].plot(r.t, att[:, 2], label=label)
+    ax[0, 0].set_title("x vs y (m)" if square else "position (m)")
+    ax[0, 1].set_title("altitude z (m)")
+    ax[1, 0].set_title("roll, pitch (deg; + pitch = nose down)")
+    ax[1, 1].set_title("yaw (deg)")
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def rotor_loss(models, file, eff):
+    return cosim.run_closed_loop(
+        30.0, 0.001, plant=models["QuadrotorPlant.fmu"], controller=models[file],
+        plant_parameters={"initial_position": [0.0, 0.0, 10.0], "fault_rotor": 1, "fault_time": 12.0,
+                          "fault_effectiveness": eff},
+        reference={"position_ref": [0.0, 0.0, 10.0], "yaw_ref": 0.0},
+        record=["position", "attitude", "crashed"], stop_on_crash=True)
+
+
+def loss_metrics(r) -> dict:
+    t, p, att = r.t, r["position"], r["attitude"]
+    after = t >= 12.0
+    dz = np.abs(p[:, 2] - 10.0)
+    out = np.nonzero(after & (dz >= 0.05))[0]
+    back = 0.0 if out.size == 0 else (t[out[-1] + 1] - 12.0 if out[-1] + 1 < t.size else np.inf)
+    crashed = bool(np.any(r["crashed"]))
+    tilt = np.degrees(np.arccos(np.clip(np.cos(att[:, 0]) * np.cos(att[:, 1]), -1, 1)))
+    return {"peak_dz_m": float(dz[after].max()), "back_within_5cm_s": float(back) if not crashed else np.inf,
+            "final_dz_m": float(dz[-1]), "final_xy_m": float(np.hypot(p[-1, 0], p[-1, 1])),
+            "peak_tilt_deg": float(tilt[after].max()),
+            "crashed_at_s": float(t[-1]) if crashed else None}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--no-rotor-loss", action="store_true", help="skip the rotor-loss table (1 ms steps, slower)")
+    args = ap.parse_args()
+    OUT.mkdir(parents=True, exist_ok=True)
+    names = ["QuadrotorPlant.fmu"] + [f for _, f in CONTROLLERS]
+    models = {n: cosim.Model(cosim.fmu_path(n)) for n in names}
+    rows = []
+    try:
+        for wind in (False, True):
+            for key, desc, start, ref, stop, axes in SCENARIOS:
+                runs = []
+                for label, file in CONTROLLERS:
+                    r = fly(models, file, start, ref, stop, wind)
+                    runs.append((label, r))
+                    for ax_label, axis, target, initial, t0, t1 in axes:
+                        rows.append((key + (" + wind/noise" if wind else ""), desc, ax_label, label,
+                                     axis_metrics(r, axis, target, initial, t0, t1)))
+                    print(f"  ran {key} {'wind ' if wind else ''}{label}", file=sys.stderr)
+                tag = f"mamdani_{key.lower()}{'_wind' if wind else ''}.png"
+                plot(runs, f"{key}: {desc}{' (3 m/s wind + gusts, sensor noise)' if wind else ''}", OUT / tag,
+                     square=key == "S4")
+        cols = ["rise_s", "settle_s", "overshoot_pct", "peak_roll_deg", "peak_pitch_deg", "steady_error", "crashed"]
+        print("\n## Paper 002 scenarios (5 ms steps; steady error in m, or rad for yaw)\n")
+        print("| scenario | axis | controller | rise (s) | 2 % settle (s) | overshoot (%) | peak roll (deg) | "
+              "peak pitch (deg) | steady error | crashed | paper 002 |")
+        print("|" + " --- |" * 11)
+        for key, desc, ax_label, label, m in rows:
+            paper = PAPER.get(key.split()[0], "") if not key.endswith("noise") else "not flown (wind not modelled)"
+            cells = [fmt(m[c], 3 if c == "steady_error" else 2) for c in cols]
+            print(f"| {key} {desc} | {ax_label} | {label} | " + " | ".join(cells) + f" | {paper} |")
+        with open(OUT / "mamdani_scenarios.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["scenario", "description", "axis", "controller"] + cols)
+            for key, desc, ax_label, label, m in rows:
+                w.writerow([key, desc, ax_label, label] + [m[c] for c in cols])
+
+        if not args.no_rotor_loss:
+            print("\n## Rotor 1 fault at t = 12 s, hover at 10 m (paper 000's case; 1 ms steps, 30 s)\n")
+            print("| effectiveness | controller | peak abs(dz) (m) | back within 5 cm (s) | abs(dz) at 30 s (m) | "
+                  "abs(xy) at 30 s (m) | peak tilt (deg) | crashed at (s) |")
+            print("|" + " --- |" * 8)
+            keep = []
+            for eff in (0.5, 0.0):
+                for label, file in CONTROLLERS:
+                    r = rotor_loss(models, file, eff)
+                    m = loss_metrics(r)
+                    if eff == 0.5:
+                        keep.append((label, r))
+                    print(f"| {eff} | {label} | {fmt(m['peak_dz_m'], 3)} | {fmt(m['back_within_5cm_s'])} | "
+                          f"{fmt(m['final_dz_m'], 3)} | {fmt(m['final_xy_m'], 3)} | {fmt(m['peak_tilt_deg'])} | "
+                          f"{fmt(m['crashed_at_s']) if m['crashed_at_s'] is not None else '-'} |")
+            plot(keep, "rotor 1 at effectiveness 0.5 from t = 12 s", OUT / "mamdani_rotor_loss.png")
+    finally:
+        for m in models.values():
+            m.cleanup()
+    print(f"\nwrote {OUT}/mamdani_*.png and mamdani_scenarios.csv")
+
+
+if __name__ == "__main__":
+    main()
