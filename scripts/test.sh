@@ -11,5 +11,8 @@ scripts/system-deps.sh libclang octave-fuzzy
 
 scripts/venv.sh
 cargo run --release -p packaging
-cargo test --workspace
+cargo test --workspace --exclude fmi-robustness
+# The robustness suite over every FMU in dist/ (misuse at the C ABI, bad numbers,
+# FMU state bytes, concurrency), with its per-FMU summaries.
+cargo test -p fmi-robustness -- --nocapture
 .venv/bin/python -m pytest tests/python -q

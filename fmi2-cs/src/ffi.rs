@@ -83,7 +83,10 @@ fn snapshot_tag<M: Model>() -> u64 {
     tag::<M>() ^ 0x5354_4154_4553_4e50
 }
 
-/// What an `fmi2Component` points to.
+/// What an `fmi2Component` points to. `repr(C)`: the tag must be the first
+/// field, at offset 0, for rule 3's check (Rust's default layout does not
+/// promise field order).
+#[repr(C)]
 struct Handle<M: Model> {
     tag: u64,
     instance: Instance<M>,
@@ -92,7 +95,9 @@ struct Handle<M: Model> {
     states: Vec<*mut Snapshot<M>>,
 }
 
-/// What an `fmi2FMUstate` points to.
+/// What an `fmi2FMUstate` points to (`repr(C)`: tag first, as for
+/// [`Handle`]).
+#[repr(C)]
 struct Snapshot<M: Model> {
     tag: u64,
     core: Core<M>,
