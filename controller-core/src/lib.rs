@@ -19,6 +19,7 @@
 pub mod interface;
 pub mod pid;
 pub mod rows;
+pub mod rule_base;
 pub mod sampled;
 
 pub use pid::{CascadedPid, Diagnostics, Gains, LoopGains, Measurement, Mixer, Reference, Schedule};

@@ -10,7 +10,9 @@ use fmi2_cs::{Context, Log, ModelResult, Variable as V, Vars};
 use fuzzy::Mode;
 use serde::{Deserialize, Serialize};
 
-use crate::scheduler::{LoopScheduler, RuleBase, resolve};
+use controller_core::rule_base::{RuleBase, resolve};
+
+use crate::scheduler::{LoopScheduler, SHAPE};
 
 /// Upper bound of the increment ranges (as the base gains' bound).
 const INCREMENT_MAX: f64 = 1e4;
@@ -87,7 +89,7 @@ fn loop_scheduler(
     points: usize,
 ) -> Result<LoopScheduler, String> {
     let path = resolve(vars.text(row), default_name, ctx.resource_dir.as_deref(), parameter)?;
-    let rule_base = RuleBase::load(&path, mode, points).map_err(|e| format!("{parameter}: {e}"))?;
+    let rule_base = RuleBase::load(&path, mode, points, SHAPE).map_err(|e| format!("{parameter}: {e}"))?;
     Ok(LoopScheduler {
         rule_base,
         error_scale: vars.scalar(scales.0),

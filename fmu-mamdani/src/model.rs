@@ -75,7 +75,10 @@ use fmi2_cs::{Context, Log, ModelResult, Variable as V, Vars};
 use fuzzy::Mode;
 use serde::{Deserialize, Serialize};
 
-use crate::rule_base::{RuleBase, resolve};
+use controller_core::rule_base::{RuleBase, resolve};
+
+/// What a loop's rule base must be (checked when it is loaded).
+const SHAPE: &str = "a flight-control rule base needs 2 inputs (error, errordot) and 1 output";
 
 controller_core::controller_variables! {
     pub enum MamdaniVar;
@@ -134,7 +137,7 @@ pub type QuadMamdani = Sampled<MamdaniLaw>;
 /// One FLC: its rule base and physical universes.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Flc {
-    pub rule_base: RuleBase,
+    pub rule_base: RuleBase<1>,
     pub error_scale: f64,
     pub rate_scale: f64,
     pub output_scale: f64,
@@ -143,7 +146,7 @@ pub struct Flc {
 impl Flc {
     /// The crisp output in physical units. Allocation-free.
     pub fn output(&mut self, error: f64, rate: f64) -> f64 {
-        self.output_scale * self.rule_base.evaluate(error / self.error_scale, rate / self.rate_scale)
+        self.output_scale * self.rule_base.evaluate(error / self.error_scale, rate / self.rate_scale)[0]
     }
 }
 
@@ -243,7 +246,7 @@ fn flc(
     points: usize,
 ) -> Result<Flc, String> {
     let path = resolve(vars.text(row), default_name, ctx.resource_dir.as_deref(), parameter)?;
-    let rule_base = RuleBase::load(&path, mode, points).map_err(|e| format!("{parameter}: {e}"))?;
+    let rule_base = RuleBase::load(&path, mode, points, SHAPE).map_err(|e| format!("{parameter}: {e}"))?;
     Ok(Flc { rule_base, error_scale: vars.scalar(error_scale), rate_scale: vars.scalar(rate_scale), output_scale })
 }
 

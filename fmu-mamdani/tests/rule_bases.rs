@@ -5,8 +5,8 @@
 //! bases round-trips bit for bit.
 
 mod common;
-use QuadMamdani::rule_base::RuleBase;
 use common::*;
+use controller_core::rule_base::RuleBase;
 use fmi2_cs::Fmi2Status;
 use fmi2_cs::testing::Harness;
 use fmi2_cs::{Context, codec};
@@ -56,15 +56,15 @@ fn each_shipped_rule_base_has_25_rules_the_papers_example_and_is_antisymmetric()
         }
         // And so is the crisp surface, in every mode: u(−e, −de) = −u(e, de).
         for mode in [Mode::Exact, Mode::Matlab, Mode::Octave] {
-            let mut rb = RuleBase::load(&path, mode, 101).unwrap();
+            let mut rb = RuleBase::<1>::load(&path, mode, 101, "2 inputs, 1 output").unwrap();
             for (a, b) in [(0.3, -0.2), (-0.9, 0.7), (0.55, 0.55), (1.0, -1.0), (0.1, 0.0)] {
-                let (u, v) = (rb.evaluate(a, b), rb.evaluate(-a, -b));
+                let (u, v) = (rb.evaluate(a, b)[0], rb.evaluate(-a, -b)[0]);
                 assert!((u + v).abs() < 1e-12, "{name} {mode:?} ({a}, {b}): {u} vs {v}");
             }
-            assert!(rb.evaluate(0.0, 0.0).abs() < 1e-12);
+            assert!(rb.evaluate(0.0, 0.0)[0].abs() < 1e-12);
             // Error pushes the output up, errordot down (a fuzzy PD).
-            assert!(rb.evaluate(0.4, 0.0) > 0.1 && rb.evaluate(0.0, 0.4) < -0.1, "{name}");
-            assert!(rb.evaluate(-1.0, 1.0) < -0.8, "{name}: the example rule's corner is NB");
+            assert!(rb.evaluate(0.4, 0.0)[0] > 0.1 && rb.evaluate(0.0, 0.4)[0] < -0.1, "{name}");
+            assert!(rb.evaluate(-1.0, 1.0)[0] < -0.8, "{name}: the example rule's corner is NB");
         }
     }
 }

@@ -1,20 +1,19 @@
-//! One loaded Mamdani rule base of a flight-control loop: two inputs (the
-//! normalized error and error rate), one output (the normalized command).
-//!
-//! Adapted from `fmu-fuzzy-pid`'s `scheduler::RuleBase` (same serde scheme:
-//! the FMU state keeps the `.fis` text and rebuilds the engine when it is
-//! deserialized — in `fmi2DeSerializeFMUstate`, never in `fmi2DoStep`); it
-//! differs in the shape it checks (2 inputs, 1 output instead of 2 and 3)
-//! and in returning one value, so it is a separate type rather than a
-//! shared one.
+//! A loaded Mamdani rule base of one control loop, shared by the fuzzy
+//! controllers: two inputs (the loop's error and error rate, normalized by
+//! the controller) and `OUTPUTS` outputs (3 for the fuzzy PID's ΔKp, ΔKi,
+//! ΔKd; 1 for a Mamdani loop's command). The FMU state keeps the `.fis`
+//! text and rebuilds the engine when it is deserialized — in
+//! `fmi2DeSerializeFMUstate`, never in `fmi2DoStep` — so a restored state
+//! evaluates exactly like the saved one.
 
 use std::path::{Path, PathBuf};
 
 use fuzzy::{Engine, Fis, Mode, Options, Scratch};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+/// The engine with its scratch memory, and the `.fis` text it was built from.
 #[derive(Clone, Debug)]
-pub struct RuleBase {
+pub struct RuleBase<const OUTPUTS: usize> {
     /// Where it was read from (for messages).
     pub source: String,
     text: String,
@@ -32,16 +31,15 @@ fn mode_name(mode: Mode) -> &'static str {
     }
 }
 
-impl RuleBase {
-    /// Parses and prepares a rule base from `.fis` text; the error names
-    /// the file and the line (the engine's parse errors do).
-    pub fn from_text(source: &str, text: &str, mode: Mode, points: usize) -> Result<Self, String> {
+impl<const OUTPUTS: usize> RuleBase<OUTPUTS> {
+    /// Parses and prepares a rule base from `.fis` text; `shape` describes
+    /// the inputs and outputs the loop needs, for the message when the file
+    /// has others. Parse errors name the file and the line.
+    pub fn from_text(source: &str, text: &str, mode: Mode, points: usize, shape: &str) -> Result<Self, String> {
         let fis = Fis::from_fis_str(text, source).map_err(|e| e.to_string())?;
         let (ni, no) = (fis.inputs.len(), fis.outputs.len());
-        if ni != 2 || no != 1 {
-            return Err(format!(
-                "{source}: a flight-control rule base needs 2 inputs (error, errordot) and 1 output; this one has {ni} inputs and {no} outputs"
-            ));
+        if ni != 2 || no != OUTPUTS {
+            return Err(format!("{source}: {shape}; this one has {ni} inputs and {no} outputs"));
         }
         let engine =
             Engine::new(fis, Options { mode, points, ..Options::default() }).map_err(|e| format!("{source}: {e}"))?;
@@ -49,43 +47,49 @@ impl RuleBase {
         Ok(RuleBase { source: source.to_string(), text: text.to_string(), mode, points, engine, scratch })
     }
 
-    /// Reads a rule base file.
-    pub fn load(path: &Path, mode: Mode, points: usize) -> Result<Self, String> {
+    /// Reads a rule base file (see [`RuleBase::from_text`]).
+    pub fn load(path: &Path, mode: Mode, points: usize, shape: &str) -> Result<Self, String> {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read rule base {shown}: {e}"))?;
-        Self::from_text(&shown, &text, mode, points)
+        Self::from_text(&shown, &text, mode, points, shape)
     }
 
-    /// The crisp output for inputs clamped into the rule base's input
+    /// The system (its variables' ranges, for normalizing).
+    pub fn fis(&self) -> &Fis {
+        self.engine.fis()
+    }
+
+    /// The crisp outputs for inputs clamped into the rule base's input
     /// ranges first (NaN → the lower bound). Allocation-free.
-    pub fn evaluate(&mut self, e: f64, de: f64) -> f64 {
+    pub fn evaluate(&mut self, e: f64, de: f64) -> [f64; OUTPUTS] {
         let fis = self.engine.fis();
         let clamp = |x: f64, k: usize| {
             let [lo, hi] = fis.inputs[k].range;
             if x.is_nan() { lo } else { x.clamp(lo, hi) }
         };
         let inputs = [clamp(e, 0), clamp(de, 1)];
-        let mut out = [0.0; 1];
+        let mut out = [0.0; OUTPUTS];
         // Errors are impossible here: the shape was checked at load and the
-        // scratch belongs to this engine; 0 if not.
+        // scratch belongs to this engine; zeros if not.
         if self.engine.evaluate(&inputs, &mut out, &mut self.scratch).is_err() {
-            return 0.0;
+            return [0.0; OUTPUTS];
         }
-        out[0]
+        out
     }
 }
 
-impl Serialize for RuleBase {
+impl<const OUTPUTS: usize> Serialize for RuleBase<OUTPUTS> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         (&self.source, &self.text, mode_name(self.mode), self.points).serialize(s)
     }
 }
 
-impl<'de> Deserialize<'de> for RuleBase {
+impl<'de, const OUTPUTS: usize> Deserialize<'de> for RuleBase<OUTPUTS> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let (source, text, mode, points) = <(String, String, String, usize)>::deserialize(d)?;
         let mode = Mode::from_name(&mode).ok_or_else(|| serde::de::Error::custom(format!("unknown mode {mode}")))?;
-        RuleBase::from_text(&source, &text, mode, points).map_err(serde::de::Error::custom)
+        let shape = format!("a rule base of this FMU needs 2 inputs and {OUTPUTS} outputs");
+        RuleBase::from_text(&source, &text, mode, points, &shape).map_err(serde::de::Error::custom)
     }
 }
 
