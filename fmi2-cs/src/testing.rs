@@ -124,6 +124,20 @@ impl<M: Model> Harness<M> {
         self
     }
 
+    /// setupExperiment(start) → enter → exit initialization, returning the
+    /// exit's status instead of panicking (for tests of refused set-ups).
+    pub fn try_init(&mut self, start_time: f64) -> Fmi2Status {
+        let i = &mut self.instance;
+        assert_eq!(i.setup_experiment(None, start_time, None), Fmi2Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
+        i.exit_initialization_mode()
+    }
+
+    /// The last logged message that contains `needle` ("" if none).
+    pub fn last_log_containing(&self, needle: &str) -> String {
+        self.log().iter().rev().find(|m| m.contains(needle)).cloned().unwrap_or_default()
+    }
+
     /// setupExperiment(start) → enter → exit initialization.
     pub fn init(&mut self, start_time: f64) -> &mut Self {
         let i = &mut self.instance;

@@ -9,17 +9,6 @@ use fmi2_cs::Fmi2Status;
 use fmi2_cs::testing::Harness;
 use fmi2_cs::{Context, codec};
 
-fn init_status(h: &mut Harness<QuadFuzzyPID::QuadFuzzyPid>) -> Fmi2Status {
-    let i = &mut h.instance;
-    assert_eq!(i.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
-    assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
-    i.exit_initialization_mode()
-}
-
-fn last(h: &Harness<QuadFuzzyPID::QuadFuzzyPid>) -> String {
-    h.log().iter().rev().find(|m| m.contains("fmi2ExitInitializationMode")).cloned().unwrap_or_default()
-}
-
 fn temp_dir(tag: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("quadfuzzypid-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -50,13 +39,17 @@ fn the_shipped_rule_bases_schedule_table_2() {
 fn a_missing_rule_base_fails_initialization_naming_the_file() {
     let mut h = fuzzy_pid();
     h.set_text("rule_base_roll", "no_such_file.fis");
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    let m = last(&h);
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    let m = h.last_log_containing("fmi2ExitInitializationMode");
     assert!(m.contains("rule_base_roll") && m.contains("no_such_file.fis"), "{m}");
     // Without a resource location a relative name cannot be resolved.
     let mut h = Harness::<QuadFuzzyPID::QuadFuzzyPid>::new();
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    assert!(last(&h).contains("gave no resource location"), "{}", last(&h));
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    assert!(
+        h.last_log_containing("fmi2ExitInitializationMode").contains("gave no resource location"),
+        "{}",
+        h.last_log_containing("fmi2ExitInitializationMode")
+    );
 }
 
 #[test]
@@ -68,8 +61,8 @@ fn a_malformed_rule_base_fails_initialization_naming_the_line() {
     std::fs::write(&path, bad).unwrap();
     let mut h = fuzzy_pid();
     h.set_text("rule_base_pitch", path.to_str().unwrap());
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    let m = last(&h);
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    let m = h.last_log_containing("fmi2ExitInitializationMode");
     let line = good.lines().position(|l| l.starts_with("MF3='S'")).unwrap() + 1;
     assert!(m.contains("rule_base_pitch") && m.contains(&format!("broken.fis:{line}")), "{m}");
     // Wrong shape: a one-output system is refused with the reason.
@@ -77,8 +70,12 @@ fn a_malformed_rule_base_fails_initialization_naming_the_line() {
     std::fs::write(dir.join("single.fis"), single).unwrap();
     let mut h = fuzzy_pid();
     h.set_text("rule_base_altitude", dir.join("single.fis").to_str().unwrap());
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    assert!(last(&h).contains("needs 2 inputs (e, de) and 3 outputs"), "{}", last(&h));
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    assert!(
+        h.last_log_containing("fmi2ExitInitializationMode").contains("needs 2 inputs (e, de) and 3 outputs"),
+        "{}",
+        h.last_log_containing("fmi2ExitInitializationMode")
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

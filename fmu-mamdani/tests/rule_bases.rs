@@ -14,17 +14,6 @@ use fuzzy::{Fis, Mode};
 
 const LOOPS: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
 
-fn init_status(h: &mut Harness<QuadMamdani::QuadMamdani>) -> Fmi2Status {
-    let i = &mut h.instance;
-    assert_eq!(i.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
-    assert_eq!(i.enter_initialization_mode(), Fmi2Status::Ok);
-    i.exit_initialization_mode()
-}
-
-fn last(h: &Harness<QuadMamdani::QuadMamdani>) -> String {
-    h.log().iter().rev().find(|m| m.contains("fmi2ExitInitializationMode")).cloned().unwrap_or_default()
-}
-
 fn temp_dir(tag: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("quadmamdani-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -73,13 +62,17 @@ fn each_shipped_rule_base_has_25_rules_the_papers_example_and_is_antisymmetric()
 fn a_missing_rule_base_fails_initialization_naming_the_file() {
     let mut h = mamdani();
     h.set_text("rule_base_yaw", "no_such_file.fis");
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    let m = last(&h);
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    let m = h.last_log_containing("fmi2ExitInitializationMode");
     assert!(m.contains("rule_base_yaw") && m.contains("no_such_file.fis"), "{m}");
     // Without a resource location a relative name cannot be resolved.
     let mut h = Harness::<QuadMamdani::QuadMamdani>::new();
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    assert!(last(&h).contains("gave no resource location"), "{}", last(&h));
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    assert!(
+        h.last_log_containing("fmi2ExitInitializationMode").contains("gave no resource location"),
+        "{}",
+        h.last_log_containing("fmi2ExitInitializationMode")
+    );
 }
 
 #[test]
@@ -92,8 +85,8 @@ fn a_malformed_or_mis_shaped_rule_base_fails_initialization_with_the_reason() {
     std::fs::write(&path, bad).unwrap();
     let mut h = mamdani();
     h.set_text("rule_base_pitch", path.to_str().unwrap());
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    let m = last(&h);
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    let m = h.last_log_containing("fmi2ExitInitializationMode");
     let line = good.lines().position(|l| l == target).unwrap() + 1;
     assert!(m.contains("rule_base_pitch") && m.contains(&format!("broken.fis:{line}")), "{m}");
     // Wrong shape: a gain scheduler's three outputs are refused with the reason.
@@ -104,8 +97,12 @@ fn a_malformed_or_mis_shaped_rule_base_fails_initialization_with_the_reason() {
     std::fs::write(dir.join("three.fis"), three).unwrap();
     let mut h = mamdani();
     h.set_text("rule_base_z", dir.join("three.fis").to_str().unwrap());
-    assert_eq!(init_status(&mut h), Fmi2Status::Error);
-    assert!(last(&h).contains("needs 2 inputs (error, errordot) and 1 output"), "{}", last(&h));
+    assert_eq!(h.try_init(0.0), Fmi2Status::Error);
+    assert!(
+        h.last_log_containing("fmi2ExitInitializationMode").contains("needs 2 inputs (error, errordot) and 1 output"),
+        "{}",
+        h.last_log_containing("fmi2ExitInitializationMode")
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
