@@ -1,7 +1,7 @@
 """Rotor-loss campaign: QuadFaultTolerant (told and not told) and QuadPID on
 the full nonlinear plant, through fmpy (tests/python/cosim.py's master).
 
-Also the project's other controller FMUs found next to them (QuadFuzzyPID,
+Also the project's other controller FMUs found next to them (QuadFuzzyPID, QuadMamdani,
 QuadKalmanPID, QuadAdaptiveFuzzy), with their defaults.
 
 Grid: rotor 1-4 x fault time {2, 5, 12} s x effectiveness {0.5, 0.25, 0} x
@@ -53,7 +53,7 @@ CONTROLLERS = [
     ("QuadPID", "QuadPID.fmu", {}),
 ]
 # The project's other controllers, with their defaults, when their FMUs are there.
-OTHERS = ["QuadFuzzyPID.fmu", "QuadKalmanPID.fmu", "QuadAdaptiveFuzzy.fmu"]
+OTHERS = ["QuadFuzzyPID.fmu", "QuadMamdani.fmu", "QuadKalmanPID.fmu", "QuadAdaptiveFuzzy.fmu"]
 
 
 def run_case(plant, ctrl, ctrl_params, rotor, fault_time, effectiveness, speed, max_thrust=None):
