@@ -380,10 +380,12 @@ fn explicitly_set_gains_win_over_the_preset_in_both_orders() {
 fn a_step_needing_too_many_samples_is_refused_before_any_work() {
     let mut pid = Harness::<QuadPid>::new();
     pid.init(0.0).step(0.01);
-    let started = std::time::Instant::now();
+    let (before, t) = (pid.model().clone(), pid.time());
     let status = pid.instance.do_step(pid.time(), 1e6);
     assert_ne!(status, fmi2_cs::Fmi2Status::Ok);
-    assert!(started.elapsed().as_secs_f64() < 1.0, "took {:?}", started.elapsed());
+    // No sample ran (2e8 would have): the controller and its time are as before.
+    assert_eq!(pid.model(), &before);
+    assert_eq!(pid.time(), t);
     let log = pid.log().join("\n");
     assert!(log.contains("max_samples_per_step"), "{log}");
 

@@ -86,10 +86,10 @@ fn a_step_needing_more_than_max_substeps_is_refused_before_any_work() {
     h.set_array("motor_cmd", &[HOVER; 4]);
     h.init(0.0);
     let before = h.model().clone();
-    let started = std::time::Instant::now();
-    // 1e6 s at 1 ms: 1e9 sub-steps, over the default 1e6.
+    // 1e6 s at 1 ms: 1e9 sub-steps, over the default 1e6. No work is done:
+    // the model is unchanged (checked below) and the time stays at 0.
     assert_eq!(h.instance.do_step(0.0, 1e6), Fmi2Status::Error);
-    assert!(started.elapsed().as_secs_f64() < 1.0, "it did the work: {:?}", started.elapsed());
+    assert_eq!(h.time(), 0.0);
     let msg = h.log().last().unwrap().clone();
     println!("{msg}");
     assert!(msg.contains("max_substeps"), "{msg}");
