@@ -11,6 +11,9 @@ scripts/system-deps.sh libclang octave-fuzzy
 
 scripts/venv.sh
 cargo run --release -p packaging
+# The native runner (quadsim/): the Python tests compare it with the Python master bit for bit
+# and the campaign tests drive it.
+cargo build --release -p quadsim
 cargo test --workspace --exclude fmi-robustness
 # The robustness suite over every FMU in dist/ (misuse at the C ABI, bad numbers,
 # FMU state bytes, concurrency), with its per-FMU summaries.

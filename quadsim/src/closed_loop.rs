@@ -1,0 +1,393 @@
+//! Plant + controller at a fixed communication step: the Python master's call sequence
+//! (`tests/python/cosim.py`, `run_closed_loop`), so the same scenario gives the same bits.
+//!
+//! Initialization: the plant gets setupExperiment(0, duration), its start values, and in
+//! initialization mode `motor_cmd = m g / (4 T_max)` (from the start values) plus the fault
+//! values active at t = 0; then the controller gets its start values and, in initialization
+//! mode, the plant's outputs and the reference at t = 0.
+//!
+//! At each communication point t_k:
+//!   1. read the plant outputs the controller takes (same names);
+//!   2. set them and the reference r(t_k) on the controller;
+//!   3. read the controller's `motor_cmd`;
+//!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant;
+//!   5. record;
+//!   6. controller.doStep(t_k, h_k), plant.doStep(t_k, h_k); t_{k+1} = t_k + h_k,
+//!      with h_k = min(step, duration − t_k) and a stop when duration − t_k ≤ 1e-9·max(1, duration).
+//!
+//! The loop allocates nothing: value references and buffers are resolved before it, and the
+//! record is reserved for the whole run.
+
+use std::time::Instant;
+
+use fmi::fmi2::schema::Causality;
+
+use crate::fmu::{Fmu, FmuError, Kind, StepOutcome};
+use crate::scenario::{Scenario, StartValue};
+
+/// The signals a run records, as in `studies/scenario.py` (bases; arrays are expanded).
+pub const RECORD: [&str; 9] = [
+    "position",
+    "velocity",
+    "attitude",
+    "body_rate",
+    "motor_cmd",
+    "rotor_thrust",
+    "crashed",
+    "position_ref",
+    "yaw_ref",
+];
+
+/// What a run recorded: `time[k]` and `columns[j][k]` for `names[j]`.
+#[derive(Debug, Clone)]
+pub struct Record {
+    pub controller: String,
+    pub names: Vec<String>,
+    pub time: Vec<f64>,
+    pub columns: Vec<Vec<f64>>,
+    /// Why the run ended before `duration` (a discarded step), empty otherwise.
+    pub stop_reason: String,
+    /// Wall time of the stepping loop, initialization included, s.
+    pub wall_s: f64,
+    pub steps: u64,
+}
+
+impl Record {
+    /// The column of `name`.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.names.iter().position(|n| n == name).map(|j| self.columns[j].as_slice())
+    }
+}
+
+/// Options that do not change the trajectory.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Options {
+    /// Draw a progress bar on stderr.
+    pub progress: bool,
+    /// Record every step (off: only what the metrics need is kept, still every step).
+    pub record_all: bool,
+}
+
+/// Where a recorded column's values come from at each step.
+enum Source {
+    PlantReal(usize),
+    PlantBoolean(usize),
+    ControllerReal(usize),
+    Reference(usize),
+    Fault(usize),
+}
+
+/// Runs one scenario with `plant` and `controller`; `duration` is the scenario's.
+pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options) -> Result<Record, FmuError> {
+    let t_end = s.duration;
+    let wall = Instant::now();
+
+    // --- connections by identical name (Real only; every FMU of this project) --------------
+    let plant_out = plant.names(&Causality::Output);
+    let ctrl_in = controller.names(&Causality::Input);
+    let ctrl_out = controller.names(&Causality::Output);
+    let plant_in = plant.names(&Causality::Input);
+    let p2c: Vec<&String> = plant_out.iter().filter(|n| ctrl_in.contains(n)).collect();
+    let c2p: Vec<&String> = ctrl_out.iter().filter(|n| plant_in.contains(n)).collect();
+    if p2c.is_empty() || c2p.is_empty() {
+        return Err(FmuError(format!(
+            "{} and {} share no connectable variables",
+            plant.model_identifier, controller.model_identifier
+        )));
+    }
+    for n in p2c.iter().chain(c2p.iter()) {
+        if plant.var(n)?.kind != Kind::Real || controller.var(n)?.kind != Kind::Real {
+            return Err(FmuError(format!("connection `{n}` is not Real; this runner connects Reals only")));
+        }
+    }
+    let ref_names: Vec<&String> = ctrl_in.iter().filter(|n| !p2c.contains(n)).collect();
+    let ref_index = |n: &str| match n {
+        "position_ref[1]" => Some(0),
+        "position_ref[2]" => Some(1),
+        "position_ref[3]" => Some(2),
+        "yaw_ref" => Some(3),
+        _ => None,
+    };
+    let mut ref_slots = Vec::new();
+    for n in &ref_names {
+        let slot = ref_index(n).ok_or_else(|| {
+            FmuError(format!("{}: input `{n}` is neither a plant output nor a reference", controller.model_identifier))
+        })?;
+        ref_slots.push(slot);
+    }
+    let vrs = |fmu: &Fmu, names: &[&String]| -> Result<Vec<u32>, FmuError> {
+        names.iter().map(|n| fmu.var(n).map(|v| v.vr)).collect()
+    };
+    let p2c_from = vrs(plant, &p2c)?;
+    let p2c_to = vrs(controller, &p2c)?;
+    let c2p_from = vrs(controller, &c2p)?;
+    let c2p_to = vrs(plant, &c2p)?;
+    let ref_vrs = vrs(controller, &ref_names)?;
+
+    // --- the fault schedule: sticky events over the union of their inputs ------------------
+    let events = s.fault_events();
+    let mut fault_names: Vec<String> = events.iter().flat_map(|(_, v)| v.iter().map(|(n, _)| n.clone())).collect();
+    fault_names.sort();
+    fault_names.dedup();
+    for n in &fault_names {
+        if plant.var(n)?.causality != Causality::Input {
+            return Err(FmuError(format!("scheduled plant variable `{n}` is not an input")));
+        }
+    }
+    let fault_vrs: Vec<u32> = fault_names.iter().map(|n| plant.var(n).map(|v| v.vr)).collect::<Result<_, _>>()?;
+    // For each event: (time, [(fault slot, value)]).
+    let events: Vec<(f64, Vec<(usize, f64)>)> = events
+        .into_iter()
+        .map(|(te, vals)| {
+            let slots =
+                vals.into_iter().map(|(n, x)| (fault_names.binary_search(&n).expect("collected above"), x)).collect();
+            (te, slots)
+        })
+        .collect();
+    let mut faults = FaultSchedule::new(events, fault_vrs);
+
+    // --- what to record ---------------------------------------------------------------------
+    let mut names: Vec<String> = Vec::new();
+    let mut sources: Vec<Source> = Vec::new();
+    let (mut rec_plant_real, mut rec_plant_bool, mut rec_ctrl) = (Vec::new(), Vec::new(), Vec::new());
+    for base in RECORD {
+        for n in plant.array(base) {
+            let v = plant.var(&n)?;
+            if v.causality != Causality::Output || names.contains(&n) {
+                continue;
+            }
+            match v.kind {
+                Kind::Real => {
+                    sources.push(Source::PlantReal(rec_plant_real.len()));
+                    rec_plant_real.push(v.vr);
+                }
+                Kind::Boolean => {
+                    sources.push(Source::PlantBoolean(rec_plant_bool.len()));
+                    rec_plant_bool.push(v.vr);
+                }
+                _ => continue,
+            }
+            names.push(n);
+        }
+        for n in controller.array(base) {
+            let v = controller.var(&n)?;
+            if v.causality != Causality::Output || v.kind != Kind::Real || names.contains(&n) {
+                continue;
+            }
+            sources.push(Source::ControllerReal(rec_ctrl.len()));
+            rec_ctrl.push(v.vr);
+            names.push(n);
+        }
+    }
+    for (k, n) in ref_names.iter().enumerate() {
+        names.push((*n).clone());
+        sources.push(Source::Reference(ref_slots[k]));
+    }
+    for (k, n) in fault_names.iter().enumerate() {
+        names.push(n.clone());
+        sources.push(Source::Fault(k));
+    }
+
+    // --- initialization ----------------------------------------------------------------------
+    let plant_start = s.plant_start_values();
+    let number = |name: &str| -> Result<f64, FmuError> {
+        match plant_start.iter().rev().find(|(n, _)| n == name) {
+            Some((_, StartValue::Number(x))) => Ok(x.as_f64().unwrap_or(f64::NAN)),
+            _ => plant.start(name)?.ok_or_else(|| FmuError(format!("plant: `{name}` has no start value"))),
+        }
+    };
+    let hover = number("mass")? * number("gravity")? / (4.0 * number("max_rotor_thrust")?);
+    let capacity = (t_end / s.step).ceil() as usize + 2;
+    let mut time = Vec::with_capacity(capacity);
+    let mut columns: Vec<Vec<f64>> = names.iter().map(|_| Vec::with_capacity(capacity)).collect();
+
+    let mut p = plant.instantiate("plant")?;
+    let mut c = controller.instantiate("controller")?;
+    let result = (|| -> Result<(String, u64), FmuError> {
+        faults.advance(0.0);
+        let mut init_inputs: Vec<(String, StartValue)> = c2p
+            .iter()
+            .filter(|n| n.starts_with("motor_cmd"))
+            .map(|n| ((*n).clone(), StartValue::from(hover)))
+            .collect();
+        for (k, n) in fault_names.iter().enumerate() {
+            if let Some(x) = faults.value(k) {
+                init_inputs.retain(|(m, _)| m != n);
+                init_inputs.push((n.clone(), StartValue::from(x)));
+            }
+        }
+        p.initialize(plant, &plant_start, &init_inputs, 0.0, t_end)?;
+
+        let mut y = vec![0.0; p2c_from.len()];
+        p.get_reals(&p2c_from, &mut y)?;
+        let r0 = s.reference_at(0.0);
+        let mut c_init: Vec<(String, StartValue)> =
+            p2c.iter().zip(&y).map(|(n, v)| ((*n).clone(), StartValue::from(*v))).collect();
+        for (k, n) in ref_names.iter().enumerate() {
+            c_init.push(((*n).clone(), StartValue::from(r0[ref_slots[k]])));
+        }
+        let c_start: Vec<(String, StartValue)> =
+            s.controller_parameters.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        c.initialize(controller, &c_start, &c_init, 0.0, t_end)?;
+
+        // --- the loop: no allocation from here on ----------------------------------------------
+        let mut u = vec![0.0; c2p_from.len()];
+        let mut r_values = vec![0.0; ref_vrs.len()];
+        let mut rec_p = vec![0.0; rec_plant_real.len()];
+        let mut rec_b = vec![0_i32; rec_plant_bool.len()];
+        let mut rec_c = vec![0.0; rec_ctrl.len()];
+        let mut progress = Progress::new(&controller.model_identifier, t_end, options.progress);
+        let mut t = 0.0_f64;
+        let mut steps = 0_u64;
+        loop {
+            p.get_reals(&p2c_from, &mut y)?;
+            let r = s.reference_at(t);
+            for (k, slot) in ref_slots.iter().enumerate() {
+                r_values[k] = r[*slot];
+            }
+            c.set_reals(&p2c_to, &y)?;
+            c.set_reals(&ref_vrs, &r_values)?;
+            c.get_reals(&c2p_from, &mut u)?;
+            faults.advance(t);
+            p.set_reals(&c2p_to, &u)?;
+            if !faults.active_vrs.is_empty() {
+                p.set_reals(&faults.active_vrs, &faults.active_values)?;
+            }
+
+            p.get_reals(&rec_plant_real, &mut rec_p)?;
+            p.get_booleans(&rec_plant_bool, &mut rec_b)?;
+            c.get_reals(&rec_ctrl, &mut rec_c)?;
+            time.push(t);
+            for (col, src) in columns.iter_mut().zip(&sources) {
+                col.push(match *src {
+                    Source::PlantReal(i) => rec_p[i],
+                    Source::PlantBoolean(i) => f64::from(u8::from(rec_b[i] != 0)),
+                    Source::ControllerReal(i) => rec_c[i],
+                    Source::Reference(slot) => r[slot],
+                    Source::Fault(k) => faults.value(k).unwrap_or(f64::NAN),
+                });
+            }
+            progress.update(t);
+
+            let remaining = t_end - t;
+            if remaining <= 1e-9 * t_end.abs().max(1.0) {
+                progress.update(t_end);
+                return Ok((String::new(), steps));
+            }
+            let h = s.step.min(remaining);
+            for (slave, label) in [(&mut c, &controller.model_identifier), (&mut p, &plant.model_identifier)] {
+                if slave.do_step(t, h)? == StepOutcome::Discarded {
+                    progress.finish();
+                    return Ok((format!("{label}.doStep discarded at t={t:.6} s"), steps));
+                }
+            }
+            t += h;
+            steps += 1;
+        }
+    })();
+    let _ = c.terminate();
+    let _ = p.terminate();
+    let (stop_reason, steps) = result?;
+    Ok(Record {
+        controller: controller.model_identifier.clone(),
+        names,
+        time,
+        columns,
+        stop_reason,
+        wall_s: wall.elapsed().as_secs_f64(),
+        steps,
+    })
+}
+
+/// Sticky fault events over the union of their inputs: an event's values hold from
+/// `t ≥ t_event − 1e-9` on (the Python master's tolerance, so an event at 12.0 fires at an
+/// accumulated 11.99999999), later events overriding earlier ones.
+struct FaultSchedule {
+    /// `(time, [(slot, value)])`, sorted by time.
+    events: Vec<(f64, Vec<(usize, f64)>)>,
+    next: usize,
+    vrs: Vec<u32>,
+    values: Vec<f64>,
+    active: Vec<bool>,
+    /// The inputs an event has set so far, in slot order, and their values.
+    active_vrs: Vec<u32>,
+    active_values: Vec<f64>,
+}
+
+impl FaultSchedule {
+    fn new(events: Vec<(f64, Vec<(usize, f64)>)>, vrs: Vec<u32>) -> Self {
+        let n = vrs.len();
+        Self {
+            events,
+            next: 0,
+            vrs,
+            values: vec![0.0; n],
+            active: vec![false; n],
+            active_vrs: Vec::with_capacity(n),
+            active_values: Vec::with_capacity(n),
+        }
+    }
+
+    /// Applies the events due at `t` (times never go back).
+    fn advance(&mut self, t: f64) {
+        let mut changed = false;
+        while self.next < self.events.len() && t >= self.events[self.next].0 - 1e-9 {
+            for &(slot, x) in &self.events[self.next].1 {
+                self.values[slot] = x;
+                self.active[slot] = true;
+            }
+            self.next += 1;
+            changed = true;
+        }
+        if changed {
+            self.active_vrs.clear();
+            self.active_values.clear();
+            for k in 0..self.vrs.len() {
+                if self.active[k] {
+                    self.active_vrs.push(self.vrs[k]);
+                    self.active_values.push(self.values[k]);
+                }
+            }
+        }
+    }
+
+    /// The value of slot `k` if an event has set it.
+    fn value(&self, k: usize) -> Option<f64> {
+        self.active[k].then(|| self.values[k])
+    }
+}
+
+/// A progress bar on stderr (only redrawn when the percentage changes).
+struct Progress {
+    label: String,
+    duration: f64,
+    shown: i64,
+    on: bool,
+}
+
+impl Progress {
+    fn new(label: &str, duration: f64, on: bool) -> Self {
+        Self { label: label.to_owned(), duration, shown: -1, on }
+    }
+
+    fn update(&mut self, t: f64) {
+        if !self.on {
+            return;
+        }
+        let pct = (100.0 * (t / self.duration).min(1.0)) as i64;
+        if pct != self.shown {
+            self.shown = pct;
+            let bar = &"####################"[..(pct / 5).clamp(0, 20) as usize];
+            eprint!("\r{:<28} [{bar:<20}] {pct:3} %", self.label);
+            if pct == 100 {
+                eprintln!();
+            }
+        }
+    }
+
+    fn finish(&mut self) {
+        if self.on && self.shown != 100 {
+            eprintln!();
+        }
+    }
+}

@@ -1,0 +1,57 @@
+//! `quadsim`: the native co-simulation runner.
+//!
+//! A scenario file ([`scenario`]), the packaged plant and controller FMUs loaded through the
+//! `fmi` crate's importer ([`fmu`]), the Python master's call sequence at a fixed step
+//! ([`closed_loop`]), and the metrics of `studies/scenario.py` ([`metrics`]). The command-line
+//! front end is `src/main.rs`: `quadsim run` for one scenario, `quadsim batch` for a campaign's
+//! cases (one JSON object per line in, one per line out).
+
+pub mod closed_loop;
+pub mod fmu;
+pub mod metrics;
+pub mod scenario;
+
+pub use closed_loop::{Options, Record, run};
+pub use fmu::{Fmu, FmuError};
+pub use metrics::Metrics;
+pub use scenario::{Scenario, ScenarioError};
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Folder holding the packaged FMUs: `$QUAD_FMU_DIR` if set, else `dist` (relative to the
+/// working directory, the repository root in the documented commands).
+pub fn fmu_dir() -> PathBuf {
+    match std::env::var_os("QUAD_FMU_DIR") {
+        Some(d) if !d.is_empty() => PathBuf::from(d),
+        _ => PathBuf::from("dist"),
+    }
+}
+
+/// An FMU argument: a path to an existing file, else a file name in [`fmu_dir`].
+pub fn resolve_fmu(arg: &str) -> PathBuf {
+    let p = Path::new(arg);
+    if p.is_file() {
+        return p.to_path_buf();
+    }
+    let name = p.file_name().map(PathBuf::from).unwrap_or_else(|| p.to_path_buf());
+    fmu_dir().join(name)
+}
+
+/// Writes the record as CSV: `time` then every recorded signal, shortest round-trip decimals.
+pub fn write_csv(path: &Path, r: &Record) -> std::io::Result<()> {
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
+    write!(w, "time")?;
+    for n in &r.names {
+        write!(w, ",{n}")?;
+    }
+    writeln!(w)?;
+    for k in 0..r.time.len() {
+        write!(w, "{:?}", r.time[k])?;
+        for c in &r.columns {
+            write!(w, ",{:?}", c[k])?;
+        }
+        writeln!(w)?;
+    }
+    w.flush()
+}

@@ -1,0 +1,197 @@
+//! `quadsim`: run a scenario file (or a campaign's batch of cases) against controller FMUs
+//! through their C ABI, at the Python master's call sequence.
+//!
+//! ```sh
+//! cargo build --release -p quadsim
+//! target/release/quadsim run scenarios/rotor_loss_12s.json --controller dist/QuadFuzzyPID.fmu
+//! target/release/quadsim batch cases.jsonl > results.jsonl
+//! ```
+
+use std::collections::HashMap;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use quadsim::{Fmu, Metrics, Options, Scenario};
+use serde_json::json;
+
+const USAGE: &str = "\
+usage:
+  quadsim run SCENARIO.json [--controller FMU] [--plant FMU] [--duration S] [--out DIR] [--no-csv] [--quiet]
+      Runs one scenario. Writes DIR/<controller>.csv (every recorded signal) and DIR/metrics.json
+      (default DIR: studies/out/<scenario name>), prints one JSON line: scenario, controller,
+      steps, simulated_s, wall_s, real_time_factor, stop_reason, metrics.
+  quadsim batch CASES.jsonl [--plant FMU] [--quiet]
+      Runs a campaign's cases: each input line is {\"id\": ..., \"scenario\": {...}} with the
+      scenario inline (its \"controller\" names the FMU); prints one JSON line per case:
+      {\"id\", \"controller\", \"steps\", \"wall_s\", \"stop_reason\", \"metrics\"} or {\"id\", \"error\"}.
+      Each FMU is unpacked once for the whole batch.
+FMU arguments are paths, or file names in $QUAD_FMU_DIR (default: dist/).";
+
+fn main() -> ExitCode {
+    install_logger();
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("run") => run(&args[1..]),
+        Some("batch") => batch(&args[1..]),
+        Some("-h" | "--help") => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        _ => Err(format!("expected a command\n{USAGE}")),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("quadsim: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+struct Flags {
+    positional: Vec<String>,
+    values: HashMap<String, String>,
+    switches: Vec<String>,
+}
+
+fn parse_flags(args: &[String], with_value: &[&str], switches: &[&str]) -> Result<Flags, String> {
+    let mut f = Flags { positional: Vec::new(), values: HashMap::new(), switches: Vec::new() };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if with_value.contains(&a.as_str()) {
+            let v = it.next().ok_or_else(|| format!("{a} needs a value"))?;
+            f.values.insert(a.clone(), v.clone());
+        } else if switches.contains(&a.as_str()) {
+            f.switches.push(a.clone());
+        } else if a.starts_with("--") {
+            return Err(format!("unknown option {a}\n{USAGE}"));
+        } else {
+            f.positional.push(a.clone());
+        }
+    }
+    Ok(f)
+}
+
+fn run(args: &[String]) -> Result<(), String> {
+    let f = parse_flags(args, &["--controller", "--plant", "--duration", "--out"], &["--no-csv", "--quiet"])?;
+    let [file] = f.positional.as_slice() else {
+        return Err(format!("run takes one scenario file\n{USAGE}"));
+    };
+    let mut s = Scenario::load(Path::new(file)).map_err(|e| e.to_string())?;
+    if let Some(d) = f.values.get("--duration") {
+        s.duration = d.parse().map_err(|_| format!("--duration {d}: not a number"))?;
+    }
+    let controller_arg = f.values.get("--controller").cloned().or_else(|| s.controller.clone());
+    let controller_arg = controller_arg.unwrap_or_else(|| "QuadPID.fmu".into());
+    let plant_arg = f.values.get("--plant").cloned().unwrap_or_else(|| "QuadrotorPlant.fmu".into());
+    let plant = Fmu::load(&quadsim::resolve_fmu(&plant_arg)).map_err(|e| e.to_string())?;
+    let controller = Fmu::load(&quadsim::resolve_fmu(&controller_arg)).map_err(|e| e.to_string())?;
+    let quiet = f.switches.iter().any(|s| s == "--quiet");
+    let record = quadsim::run(&s, &plant, &controller, Options { progress: !quiet, record_all: true })
+        .map_err(|e| e.to_string())?;
+    let metrics = Metrics::of(&record);
+    let out = f.values.get("--out").map(PathBuf::from).unwrap_or_else(|| Path::new("studies/out").join(&s.name));
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    if !f.switches.iter().any(|s| s == "--no-csv") {
+        let csv = out.join(format!("{}.csv", record.controller));
+        quadsim::write_csv(&csv, &record).map_err(|e| format!("{}: {e}", csv.display()))?;
+    }
+    let table = json!({"scenario": s.name, "paper": s.paper, "metrics": {record.controller.clone(): metrics}});
+    let mpath = out.join("metrics.json");
+    std::fs::write(&mpath, serde_json::to_string_pretty(&table).expect("plain data"))
+        .map_err(|e| format!("{}: {e}", mpath.display()))?;
+    println!("{}", summary(&s, &record, metrics.as_ref()));
+    Ok(())
+}
+
+fn summary(s: &Scenario, r: &quadsim::Record, m: Option<&Metrics>) -> serde_json::Value {
+    let simulated = r.time.last().copied().unwrap_or(0.0);
+    json!({
+        "scenario": s.name,
+        "controller": r.controller,
+        "steps": r.steps,
+        "simulated_s": simulated,
+        "wall_s": r.wall_s,
+        "real_time_factor": simulated / r.wall_s,
+        "stop_reason": r.stop_reason,
+        "metrics": m,
+    })
+}
+
+fn batch(args: &[String]) -> Result<(), String> {
+    let f = parse_flags(args, &["--plant"], &["--quiet"])?;
+    let [file] = f.positional.as_slice() else {
+        return Err(format!("batch takes one cases file\n{USAGE}"));
+    };
+    let reader: Box<dyn BufRead> = if file == "-" {
+        Box::new(std::io::stdin().lock())
+    } else {
+        Box::new(std::io::BufReader::new(std::fs::File::open(file).map_err(|e| format!("{file}: {e}"))?))
+    };
+    let plant_arg = f.values.get("--plant").cloned().unwrap_or_else(|| "QuadrotorPlant.fmu".into());
+    let plant = Fmu::load(&quadsim::resolve_fmu(&plant_arg)).map_err(|e| e.to_string())?;
+    let mut controllers: HashMap<String, Fmu> = HashMap::new();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    for (i, line) in reader.lines().enumerate() {
+        let line = line.map_err(|e| format!("{file}: line {}: {e}", i + 1))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let origin = format!("{file}: line {}", i + 1);
+        let answer = match case(&line, &origin, &plant, &mut controllers) {
+            Ok(v) => v,
+            Err((id, e)) => json!({"id": id, "error": e}),
+        };
+        writeln!(out, "{answer}").map_err(|e| e.to_string())?;
+        out.flush().map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+fn case(
+    line: &str,
+    origin: &str,
+    plant: &Fmu,
+    controllers: &mut HashMap<String, Fmu>,
+) -> Result<serde_json::Value, (serde_json::Value, String)> {
+    let v: serde_json::Value =
+        serde_json::from_str(line).map_err(|e| (serde_json::Value::Null, format!("{origin}: not valid JSON ({e})")))?;
+    let id = v.get("id").cloned().unwrap_or(serde_json::Value::Null);
+    let scenario = v.get("scenario").ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
+    let text = serde_json::to_vec(scenario).expect("a JSON value serializes");
+    let s = Scenario::from_slice(&text, &format!("{origin}: scenario"), Path::new("."))
+        .map_err(|e| (id.clone(), e.to_string()))?;
+    let name = s.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
+    if !controllers.contains_key(&name) {
+        let fmu = Fmu::load(&quadsim::resolve_fmu(&name)).map_err(|e| (id.clone(), e.to_string()))?;
+        controllers.insert(name.clone(), fmu);
+    }
+    let record =
+        quadsim::run(&s, plant, &controllers[&name], Options::default()).map_err(|e| (id.clone(), e.to_string()))?;
+    let mut answer = summary(&s, &record, Metrics::of(&record).as_ref());
+    answer["id"] = id;
+    Ok(answer)
+}
+
+/// FMU log messages (the importer forwards `fmi2CallbackLogger` to the `log` facade): warnings
+/// and errors to stderr.
+fn install_logger() {
+    struct Stderr;
+    impl log::Log for Stderr {
+        fn enabled(&self, m: &log::Metadata) -> bool {
+            m.level() <= log::Level::Warn
+        }
+        fn log(&self, r: &log::Record) {
+            if self.enabled(r.metadata()) {
+                eprintln!("[{} {}] {}", r.level(), r.target(), r.args());
+            }
+        }
+        fn flush(&self) {}
+    }
+    static LOGGER: Stderr = Stderr;
+    if log::set_logger(&LOGGER).is_ok() {
+        log::set_max_level(log::LevelFilter::Warn);
+    }
+}
