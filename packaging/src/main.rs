@@ -295,10 +295,18 @@ fn run() -> Result<(), String> {
     // the file. QuadrotorClosedLoop.ssp (plant + QuadPID) keeps its name.
     let plant = QuadrotorPlant::QuadrotorPlant::MODEL_IDENTIFIER;
     for c in fmus.iter().filter(|f| f.identifier != plant) {
-        let (ssd, connections) =
-            ssp::system_structure((plant, QuadrotorPlant::QuadrotorPlant::VARIABLES), (c.identifier, c.variables));
+        let (ssds, connections) =
+            ssp::system_structures((plant, QuadrotorPlant::QuadrotorPlant::VARIABLES), (c.identifier, c.variables));
         let mut entries = BTreeMap::new();
-        entries.insert("SystemStructure.ssd".to_string(), ssd.into_bytes());
+        for (name, ssd) in ssds {
+            entries.insert(name, ssd.into_bytes());
+        }
+        for (file, set, airframe, description) in ssp::AIRFRAME_SETS {
+            entries.insert(
+                format!("resources/{file}"),
+                ssp::airframe_parameter_set(set, airframe, description).into_bytes(),
+            );
+        }
         for id in [plant, c.identifier] {
             let fmu = options.out.join(format!("{id}.fmu"));
             let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;

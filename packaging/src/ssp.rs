@@ -34,6 +34,60 @@ const OSP_NAMESPACE: &str = "http://opensimulationplatform.com/SSP/OSPAnnotation
 /// (the unit test checks the controller agrees).
 const BASE_STEP_SIZE: f64 = QuadrotorPlant::QuadrotorPlant::DEFAULT_EXPERIMENT.step_size;
 
+/// The plant's airframe presets as SSP parameter sets (`resources/<file>`): (file, set name,
+/// value of the plant's `airframe` parameter, description). The first is the default.
+pub const AIRFRAME_SETS: [(&str, &str, i32, &str); 2] = [
+    ("airframe_paper002.ssv", "paper002", 1, "Paper 002's airframe: 1.776 kg (the plant's default)"),
+    ("airframe_paper001.ssv", "paper001", 2, "Paper 001's airframe: 1.2 kg"),
+];
+
+/// One airframe parameter set (SSP 1.0 SystemStructureParameterValues): the plant's `airframe`
+/// parameter, named relative to the component the set is bound to.
+pub fn airframe_parameter_set(name: &str, airframe: i32, description: &str) -> String {
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="{name}" description="{description}">
+  <ssv:Parameters>
+    <ssv:Parameter name="airframe">
+      <ssv:Integer value="{airframe}"/>
+    </ssv:Parameter>
+  </ssv:Parameters>
+</ssv:ParameterSet>
+"#,
+        name = escape(name),
+        description = escape(description),
+    )
+}
+
+/// The SSD files of one closed loop: `SystemStructure.ssd` binds the default airframe set, and
+/// `SystemStructure_<set>.ssd` each other set (SSP 1.0 lets an .ssp carry several SSDs; masters
+/// open `SystemStructure.ssd` unless told otherwise, libcosim takes any one by path). One set
+/// per SSD, because SSP applies every binding of a component in turn (the last would win).
+pub fn system_structures(
+    plant: (&str, &[Variable]),
+    controller: (&str, &[Variable]),
+) -> (Vec<(String, String)>, usize) {
+    let (ssd, n) = system_structure(plant, controller);
+    let mut out = Vec::new();
+    for (k, (file, set, _, _)) in AIRFRAME_SETS.iter().enumerate() {
+        let binding = format!(
+            "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding source=\"resources/{file}\"/>\n        </ssd:ParameterBindings>\n"
+        );
+        let (connectors_end, rest) = PLANT_BINDINGS_AT.split_at(PLANT_CONNECTORS_END.len());
+        let bound = ssd.replacen(PLANT_BINDINGS_AT, &format!("{connectors_end}{binding}{rest}"), 1);
+        assert_ne!(bound, ssd, "the plant component's end is where system_structure writes it");
+        let name = if k == 0 { "SystemStructure.ssd".to_owned() } else { format!("SystemStructure_{set}.ssd") };
+        out.push((name, bound));
+    }
+    (out, n)
+}
+
+/// Where the plant component's parameter bindings go: right after its connectors (the SSD
+/// schema's order: Connectors, ElementGeometry, ParameterBindings).
+const PLANT_BINDINGS_AT: &str =
+    "        </ssd:Connectors>\n      </ssd:Component>\n      <ssd:Component name=\"controller\"";
+const PLANT_CONNECTORS_END: &str = "        </ssd:Connectors>\n";
+
 /// Scalar names with their type, for one causality.
 fn scalars(table: &[Variable], causality: Causality) -> Vec<(String, VarType)> {
     table
@@ -170,5 +224,26 @@ mod tests {
 </ssd:SystemStructureDescription>
 "#;
         assert!(ssd.ends_with(annotation), "{ssd}");
+    }
+
+    #[test]
+    fn each_ssd_binds_one_airframe_set_to_the_plant() {
+        let (ssds, _) = super::system_structures(
+            ("QuadrotorPlant", QuadrotorPlant::QuadrotorPlant::VARIABLES),
+            ("QuadPID", QuadPID::QuadPid::VARIABLES),
+        );
+        let names: Vec<&str> = ssds.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["SystemStructure.ssd", "SystemStructure_paper001.ssd"]);
+        for ((_, ssd), (file, ..)) in ssds.iter().zip(super::AIRFRAME_SETS) {
+            assert_eq!(ssd.matches("<ssd:ParameterBinding ").count(), 1, "{ssd}");
+            // Inside the plant component, after its connectors.
+            let plant = &ssd[ssd.find(r#"name="plant""#).unwrap()..ssd.find(r#"name="controller""#).unwrap()];
+            assert!(plant.contains(&format!(r#"<ssd:ParameterBinding source="resources/{file}"/>"#)), "{plant}");
+        }
+        let set = super::airframe_parameter_set("paper001", 2, "Paper 001's airframe: 1.2 kg");
+        assert!(set.contains(r#"<ssv:Parameter name="airframe">"#) && set.contains(r#"<ssv:Integer value="2"/>"#));
+        // The variable the sets bind exists in the plant, as an Integer parameter.
+        let v = QuadrotorPlant::QuadrotorPlant::VARIABLES.iter().find(|v| v.name == "airframe").unwrap();
+        assert_eq!(v.causality, fmi2_cs::vars::Causality::Parameter);
     }
 }
