@@ -134,9 +134,7 @@ impl Params {
 
     /// Rotor thrust demanded by a normalized command (before the lag).
     pub fn thrust_curve(&self, cmd: f64) -> f64 {
-        let u = cmd.clamp(0.0, 1.0);
-        let a = self.thrust_curve_quadratic;
-        self.max_rotor_thrust * ((1.0 - a) * u + a * u * u)
+        thrust_curve(self.max_rotor_thrust, self.thrust_curve_quadratic, cmd)
     }
 
     /// The normalized command that makes `thrust` (inverse of
@@ -151,6 +149,13 @@ impl Params {
         let b = 1.0 - a;
         ((-b + (b * b + 4.0 * a * f).sqrt()) / (2.0 * a)).clamp(0.0, 1.0)
     }
+}
+
+/// [`Params::thrust_curve`] from the two parameters it uses, for callers
+/// that keep them apart from a `Params` (the plant's integrator).
+pub fn thrust_curve(max_rotor_thrust: f64, quadratic: f64, cmd: f64) -> f64 {
+    let u = cmd.clamp(0.0, 1.0);
+    max_rotor_thrust * ((1.0 - quadratic) * u + quadratic * u * u)
 }
 
 /// Wraps an angle into (−π, π]: the one copy shared by the plant's yaw

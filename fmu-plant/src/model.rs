@@ -137,6 +137,8 @@ struct NoiseStd {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QuadrotorPlant {
     pub params: Params,
+    /// What the integrator derives from `params`, once per initialization.
+    coefficients: physics::Coefficients,
     pub state: State,
     pub on_ground: bool,
     pub crashed: bool,
@@ -259,9 +261,10 @@ impl QuadrotorPlant {
     /// Free flight over `dt`, with touch-down detection.
     fn fly(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
         let p = &self.params;
-        let next = physics::rk4_step(p, &self.state, u, dt);
+        let vz_before = self.state.velocity[2];
+        physics::rk4_advance(&self.coefficients, &mut self.state, u, dt);
+        let next = &self.state;
         if next.position[2] > 0.0 {
-            self.state = next;
             if self.lifting_off && next.position[2] > LIFTOFF_CLEARANCE {
                 self.lifting_off = false;
             }
@@ -275,10 +278,9 @@ impl QuadrotorPlant {
             // numerical noise or the thrust falling back below the weight
             // before the vehicle left: not a touch-down (no log, no
             // touchdown_speed, no crash check, no levelling).
-            self.state = next;
             self.state.position[2] = 0.0;
-            let (a, b) = physics::vertical_force_at_rest(p, next.attitude, u);
-            if a * next.rotor_thrust.iter().sum::<f64>() + b > 0.0 {
+            let (a, b) = physics::vertical_force_at_rest(p, self.state.attitude, u);
+            if a * self.state.rotor_thrust.iter().sum::<f64>() + b > 0.0 {
                 // Still lifting: keep flying, without the downward speed.
                 self.state.velocity[2] = self.state.velocity[2].max(0.0);
             } else {
@@ -298,7 +300,7 @@ impl QuadrotorPlant {
         // crossing, with the sub-step's mean vertical acceleration a:
         // v_end² = v_c² + 2 a z_end. The touch-down speed is the full speed
         // (horizontal included), and so is the crash check.
-        let az = (next.velocity[2] - self.state.velocity[2]) / dt;
+        let az = (next.velocity[2] - vz_before) / dt;
         let vz_c2 = (next.velocity[2].powi(2) - 2.0 * az * next.position[2]).max(0.0);
         let vh2 = next.velocity[0].powi(2) + next.velocity[1].powi(2);
         let speed = (vh2 + vz_c2).sqrt();
@@ -306,7 +308,6 @@ impl QuadrotorPlant {
         let tilt = r[2][2].clamp(-1.0, 1.0).acos();
         self.touchdown_speed = speed;
         let crash = speed > self.crash_speed || tilt > self.crash_tilt;
-        self.state = next;
         self.state.position[2] = 0.0;
         self.state.velocity = [0.0; 3];
         self.state.body_rate = [0.0; 3];
@@ -329,9 +330,10 @@ impl QuadrotorPlant {
 
     /// Writes every output for the state at `time`.
     fn write_outputs(&mut self, vars: &mut Vars, time: f64) {
-        let s = self.state;
+        let s = &self.state;
         let p = &self.params;
-        let attitude = physics::euler_from_quat(s.attitude);
+        let rotation = physics::rotation(s.attitude);
+        let attitude = physics::euler_from_rotation(&rotation);
         vars.set(P::Position, &s.position);
         vars.set(P::Velocity, &s.velocity);
         vars.set(P::Attitude, &attitude);
@@ -345,8 +347,9 @@ impl QuadrotorPlant {
             GyroFault { bias: v3(vars, P::GyroBias), drift: v3(vars, P::GyroDrift), scale: v3(vars, P::GyroScale) };
         let sensed = self.gyro_axis_fault.sensed_rate(s.body_rate, time);
         let gyro_true = sensors::gyro_reading(sensed, &fault, time, self.gyro_fault_time);
-        let accel_world = if self.on_ground { [0.0; 3] } else { physics::acceleration(p, &s, &self.last_input) };
-        let specific_force = sensors::specific_force(&physics::rotation(s.attitude), accel_world, p.gravity);
+        let accel_world =
+            if self.on_ground { [0.0; 3] } else { physics::acceleration_with(&self.coefficients, s, &self.last_input) };
+        let specific_force = sensors::specific_force(&rotation, accel_world, p.gravity);
 
         let n = self.noise;
         let position = self.rng.perturb(s.position, n.position);
@@ -375,6 +378,7 @@ impl Model for QuadrotorPlant {
     fn new(_ctx: &Context) -> Self {
         QuadrotorPlant {
             params: Params::paper_002(),
+            coefficients: physics::Coefficients::new(&Params::paper_002()),
             state: State { attitude: [1.0, 0.0, 0.0, 0.0], ..State::default() },
             on_ground: false,
             crashed: false,
@@ -412,6 +416,7 @@ impl Model for QuadrotorPlant {
     fn initialize(&mut self, vars: &mut Vars, ctx: &Context, start_time: f64, log: &mut Log) -> ModelResult {
         *self = Self::new(ctx);
         self.params = params_from(vars);
+        self.coefficients = physics::Coefficients::new(&self.params);
         let p = &self.params;
         let hover = p.hover_thrust_per_rotor();
         if 4.0 * p.max_rotor_thrust < p.mass * p.gravity {

@@ -104,10 +104,16 @@ pub fn quat_from_euler(e: Vec3) -> Quat {
 /// ZYX Euler angles `[roll, pitch, yaw]` of a unit quaternion; yaw and
 /// roll in (−π, π], pitch in [−π/2, π/2].
 pub fn euler_from_quat(q: Quat) -> Vec3 {
-    let [w, x, y, z] = q;
-    let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
-    let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
-    let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+    euler_from_rotation(&rotation(q))
+}
+
+/// [`euler_from_quat`] of the quaternion whose [`rotation`] is `r` (the
+/// same expressions: `r[2][1] = 2(wx + yz)`, `r[2][0] = −2(wy − zx)`, …),
+/// for callers that need the matrix anyway.
+pub fn euler_from_rotation(r: &[[f64; 3]; 3]) -> Vec3 {
+    let roll = r[2][1].atan2(r[2][2]);
+    let pitch = (-r[2][0]).clamp(-1.0, 1.0).asin();
+    let yaw = r[1][0].atan2(r[0][0]);
     [roll, pitch, yaw]
 }
 
@@ -124,6 +130,7 @@ pub struct State {
 
 impl State {
     /// `self + h · d`, element-wise.
+    #[inline]
     pub fn add_scaled(&self, d: &State, h: f64) -> State {
         let mut s = *self;
         for k in 0..3 {
@@ -142,18 +149,16 @@ impl State {
         let q = self.attitude;
         let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
         if n > 0.0 {
-            self.attitude = q.map(|c| c / n);
+            let inverse = 1.0 / n;
+            self.attitude = q.map(|c| c * inverse);
         }
     }
 
     pub fn is_finite(&self) -> bool {
-        self.position
-            .iter()
-            .chain(&self.velocity)
-            .chain(&self.attitude)
-            .chain(&self.body_rate)
-            .chain(&self.rotor_thrust)
-            .all(|x| x.is_finite())
+        // x · 0 is ±0 for finite x and NaN for ±∞ and NaN: one sum and one
+        // comparison instead of a branch per component.
+        let all = self.position.iter().chain(&self.velocity).chain(&self.attitude).chain(&self.body_rate);
+        all.chain(&self.rotor_thrust).map(|x| x * 0.0).sum::<f64>() == 0.0
     }
 }
 
@@ -186,7 +191,11 @@ impl Default for Input {
 
 /// Total thrust and body torque produced by rotor thrusts `t`.
 pub fn rotor_wrench(p: &Params, t: &[f64; 4]) -> (f64, Vec3) {
-    let b = p.layout.allocation(p.arm_length, p.yaw_moment_coefficient);
+    wrench(&p.layout.allocation(p.arm_length, p.yaw_moment_coefficient), t)
+}
+
+/// `B t` for the allocation matrix `b`: total thrust and body torque.
+fn wrench(b: &[[f64; 4]; 4], t: &[f64; 4]) -> (f64, Vec3) {
     let row = |r: usize| (0..4).map(|i| b[r][i] * t[i]).sum::<f64>();
     (row(0), [row(1), row(2), row(3)])
 }
@@ -203,16 +212,13 @@ pub fn rotor_speed(p: &Params, t: f64) -> f64 {
 /// the integrated total-momentum rate `r̃`. 0 without rotor inertia (no
 /// square roots then).
 pub fn signed_rotor_speed_sum(p: &Params, t: &[f64; 4]) -> f64 {
-    if p.rotor_inertia == 0.0 {
-        return 0.0;
-    }
-    (0..4).map(|i| SPIN[i] * rotor_speed(p, t[i])).sum()
+    Coefficients::new(p).signed_rotor_speed_sum(t)
 }
 
 /// `(J_r/J_z) Σ sᵢ Ωᵢ`: the rotors' yaw momentum in body-rate units, the
 /// offset between r and the integrated total-momentum rate `r̃`.
 pub fn spin_rate_offset(p: &Params, t: &[f64; 4]) -> f64 {
-    p.rotor_inertia / p.inertia[2] * signed_rotor_speed_sum(p, t)
+    Coefficients::new(p).spin_rate_offset(t)
 }
 
 /// Thrust floor, as a fraction of `T_max`, at which [`spin_up_torque`]
@@ -234,33 +240,119 @@ pub fn spin_up_torque(p: &Params, t: &[f64; 4], thrust_dot: &[f64; 4]) -> f64 {
     p.rotor_inertia * sum
 }
 
+/// What the integrator needs of [`Params`], derived once (at
+/// initialization) instead of in every derivative evaluation: the
+/// allocation matrix, and reciprocals in place of divisions.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Coefficients {
+    /// `[ΣT, τx, τy, τz]ᵀ = B T` ([`Layout::allocation`]).
+    allocation: [[f64; 4]; 4],
+    inverse_mass: f64,
+    gravity: f64,
+    inertia: Vec3,
+    inverse_inertia: Vec3,
+    translational_drag: Vec3,
+    rotational_damping: Vec3,
+    inverse_time_constant: f64,
+    rotor_inertia: f64,
+    /// `Ω_max / √T_max`, so `Ω = √T · speed_per_root_thrust`.
+    speed_per_root_thrust: f64,
+    /// `J_r / J_z`: yaw body rate per unit of `Σ sᵢ Ωᵢ`.
+    offset_per_speed: f64,
+    max_rotor_thrust: f64,
+    thrust_curve_quadratic: f64,
+}
+
+impl Coefficients {
+    pub fn new(p: &Params) -> Self {
+        Coefficients {
+            allocation: p.layout.allocation(p.arm_length, p.yaw_moment_coefficient),
+            inverse_mass: 1.0 / p.mass,
+            gravity: p.gravity,
+            inertia: p.inertia,
+            inverse_inertia: p.inertia.map(|j| 1.0 / j),
+            translational_drag: p.translational_drag,
+            rotational_damping: p.rotational_damping,
+            inverse_time_constant: 1.0 / p.rotor_time_constant,
+            rotor_inertia: p.rotor_inertia,
+            speed_per_root_thrust: p.max_rotor_speed / p.max_rotor_thrust.sqrt(),
+            offset_per_speed: p.rotor_inertia / p.inertia[2],
+            max_rotor_thrust: p.max_rotor_thrust,
+            thrust_curve_quadratic: p.thrust_curve_quadratic,
+        }
+    }
+
+    /// [`signed_rotor_speed_sum`]: four square roots, none without rotor
+    /// inertia.
+    fn signed_rotor_speed_sum(&self, t: &[f64; 4]) -> f64 {
+        if self.rotor_inertia == 0.0 {
+            return 0.0;
+        }
+        let root = t.map(|t| t.max(0.0).sqrt());
+        // Pairs of equal spin first: equal thrusts give exactly 0.
+        ((root[0] + root[2]) - (root[1] + root[3])) * self.speed_per_root_thrust
+    }
+
+    fn spin_rate_offset(&self, t: &[f64; 4]) -> f64 {
+        self.offset_per_speed * self.signed_rotor_speed_sum(t)
+    }
+
+    /// [`demanded_thrust`] with the thrust curve of these coefficients.
+    fn demanded_thrust(&self, u: &Input) -> [f64; 4] {
+        std::array::from_fn(|i| {
+            let thrust = airframe::thrust_curve(self.max_rotor_thrust, self.thrust_curve_quadratic, u.motor_cmd[i]);
+            u.rotor_effectiveness[i].clamp(0.0, 1.0) * thrust
+        })
+    }
+
+    /// World-frame acceleration `v̇` of state `s`: thrust along body z
+    /// (the third column of R(q)), disturbance, drag, weight.
+    fn acceleration(&self, s: &State, u: &Input) -> Vec3 {
+        let [w, x, y, z] = s.attitude;
+        let body_z = [2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)];
+        let thrust: f64 = s.rotor_thrust.iter().sum();
+        let d = self.translational_drag;
+        let force: Vec3 =
+            std::array::from_fn(|k| body_z[k] * thrust + u.force_disturbance[k] - d[k] * (s.velocity[k] - u.wind[k]));
+        let a = scale(force, self.inverse_mass);
+        [a[0], a[1], a[2] - self.gravity]
+    }
+}
+
 /// The state derivative: a pure function of parameters, state and input,
 /// including the spin-up reaction torque (regularised at T = 0, see
 /// [`SPIN_UP_THRUST_FLOOR`]).
 pub fn derivatives(p: &Params, s: &State, u: &Input) -> State {
-    let speed_sum = signed_rotor_speed_sum(p, &s.rotor_thrust);
-    let mut d = derivatives_without_spin_up(p, s, u, &demanded_thrust(p, u), speed_sum);
+    let c = Coefficients::new(p);
+    let speed_sum = c.signed_rotor_speed_sum(&s.rotor_thrust);
+    let mut d = derivatives_without_spin_up(&c, s, s.body_rate[2], u, &c.demanded_thrust(u), speed_sum);
     d.body_rate[2] += spin_up_torque(p, &s.rotor_thrust, &d.rotor_thrust) / p.inertia[2];
     d
 }
 
-/// The state derivative without the spin-up reaction torque: with body
-/// rate r, the derivative of the total-momentum rate r̃ (module docs).
+/// The state derivative without the spin-up reaction torque, with yaw
+/// rate `r` in place of `s.body_rate[2]` (the integrator holds r̃ there,
+/// module docs): the derivative of the total-momentum rate r̃.
 /// `demanded` is [`demanded_thrust`] of `u` and `speed_sum`
 /// [`signed_rotor_speed_sum`] of `s.rotor_thrust`, computed by the caller
-/// (once per sub-step and once per evaluation: they cost divisions and
-/// square roots).
-fn derivatives_without_spin_up(p: &Params, s: &State, u: &Input, demanded: &[f64; 4], speed_sum: f64) -> State {
-    let r = rotation(s.attitude);
-    let (thrust, rotor_torque) = rotor_wrench(p, &s.rotor_thrust);
-
-    let thrust_world = rotate(&r, [0.0, 0.0, thrust]);
-    let drag = mul(p.translational_drag, sub(s.velocity, u.wind));
-    let force = sub(add(thrust_world, u.force_disturbance), drag);
-    let accel = add(scale(force, 1.0 / p.mass), [0.0, 0.0, -p.gravity]);
+/// (once per sub-step and once per evaluation: they cost square roots).
+/// Inlined into the integrator's four stages: as a call, its 136-byte
+/// result is copied out with `memcpy` each time.
+#[inline(always)]
+fn derivatives_without_spin_up(
+    c: &Coefficients,
+    s: &State,
+    r: f64,
+    u: &Input,
+    demanded: &[f64; 4],
+    speed_sum: f64,
+) -> State {
+    let (_, rotor_torque) = wrench(&c.allocation, &s.rotor_thrust);
+    let accel = c.acceleration(s, u);
 
     let [w, x, y, z] = s.attitude;
-    let [wx, wy, wz] = s.body_rate;
+    let omega = [s.body_rate[0], s.body_rate[1], r];
+    let [wx, wy, wz] = omega;
     // q̇ = ½ q ⊗ (0, ω)
     let q_dot = [
         0.5 * (-x * wx - y * wy - z * wz),
@@ -269,24 +361,29 @@ fn derivatives_without_spin_up(p: &Params, s: &State, u: &Input, demanded: &[f64
         0.5 * (w * wz + x * wy - y * wx),
     ];
 
-    let j = p.inertia;
-    let j_omega = mul(j, s.body_rate);
-    let coriolis = cross(s.body_rate, j_omega);
-    // A clockwise rotor (s = +1) spins about −z.
-    let rotor_momentum = -p.rotor_inertia * speed_sum;
-    let rotor_gyro = cross(s.body_rate, [0.0, 0.0, rotor_momentum]);
-    let damping = mul(p.rotational_damping, s.body_rate);
-    let torque = sub(sub(sub(add(rotor_torque, u.torque_disturbance), damping), coriolis), rotor_gyro);
-    let omega_dot = [torque[0] / j[0], torque[1] / j[1], torque[2] / j[2]];
+    let j_omega = mul(c.inertia, omega);
+    // ω × (J ω + h_rotors): Coriolis and rotor gyroscopic terms; a
+    // clockwise rotor (s = +1) spins about −z, h_rotors = −J_r Σ sᵢ Ωᵢ e_z.
+    let h = add(j_omega, [0.0, 0.0, -c.rotor_inertia * speed_sum]);
+    let gyroscopic = cross(omega, h);
+    let damping = mul(c.rotational_damping, omega);
+    let torque = sub(sub(add(rotor_torque, u.torque_disturbance), damping), gyroscopic);
+    let omega_dot = mul(torque, c.inverse_inertia);
 
-    let thrust_dot: [f64; 4] = std::array::from_fn(|i| (demanded[i] - s.rotor_thrust[i]) / p.rotor_time_constant);
+    let thrust_dot: [f64; 4] = std::array::from_fn(|i| (demanded[i] - s.rotor_thrust[i]) * c.inverse_time_constant);
 
     State { position: s.velocity, velocity: accel, attitude: q_dot, body_rate: omega_dot, rotor_thrust: thrust_dot }
 }
 
 /// World-frame acceleration of the state (for the accelerometer).
 pub fn acceleration(p: &Params, s: &State, u: &Input) -> Vec3 {
-    derivatives(p, s, u).velocity
+    Coefficients::new(p).acceleration(s, u)
+}
+
+/// World-frame acceleration of the state with precomputed coefficients
+/// (once per communication point, for the accelerometer).
+pub fn acceleration_with(c: &Coefficients, s: &State, u: &Input) -> Vec3 {
+    c.acceleration(s, u)
 }
 
 /// One classical Runge–Kutta step of length `h`; renormalizes the
@@ -297,32 +394,41 @@ pub fn acceleration(p: &Params, s: &State, u: &Input) -> Vec3 {
 /// as the exact momentum exchange and stays finite at T = 0. With
 /// `rotor_inertia = 0` this is the plain RK4 step of [`derivatives`].
 pub fn rk4_step(p: &Params, s: &State, u: &Input, h: f64) -> State {
+    rk4_step_with(&Coefficients::new(p), s, u, h)
+}
+
+/// [`rk4_step`] with the coefficients derived once, in place (a returned
+/// `State` is copied with `memcpy` into the caller's).
+pub fn rk4_advance(c: &Coefficients, s: &mut State, u: &Input, h: f64) {
+    *s = rk4_step_with(c, s, u, h);
+}
+
+/// [`rk4_step`] with the coefficients derived once.
+#[inline(always)]
+pub fn rk4_step_with(c: &Coefficients, s: &State, u: &Input, h: f64) -> State {
     // The input is held over the sub-step: its demand once.
-    let demanded = demanded_thrust(p, u);
-    let offset_per_speed = p.rotor_inertia / p.inertia[2];
+    let demanded = c.demanded_thrust(u);
     // State with r̃ in place of r → derivative of that state.
     let f = |y: &State| {
-        let speed_sum = signed_rotor_speed_sum(p, &y.rotor_thrust);
-        let mut x = *y;
-        x.body_rate[2] += offset_per_speed * speed_sum;
-        derivatives_without_spin_up(p, &x, u, &demanded, speed_sum)
+        let speed_sum = c.signed_rotor_speed_sum(&y.rotor_thrust);
+        let r = y.body_rate[2] + c.offset_per_speed * speed_sum;
+        derivatives_without_spin_up(c, y, r, u, &demanded, speed_sum)
     };
+    // The first stage is at `s` itself: its rotor speeds give the offset,
+    // and its yaw rate is r.
+    let speed_sum = c.signed_rotor_speed_sum(&s.rotor_thrust);
     let mut y = *s;
-    y.body_rate[2] -= spin_rate_offset(p, &s.rotor_thrust);
-    let k1 = f(&y);
+    y.body_rate[2] -= c.offset_per_speed * speed_sum;
+    let k1 = derivatives_without_spin_up(c, &y, s.body_rate[2], u, &demanded, speed_sum);
     let k2 = f(&y.add_scaled(&k1, 0.5 * h));
     let k3 = f(&y.add_scaled(&k2, 0.5 * h));
     let k4 = f(&y.add_scaled(&k3, h));
-    let mut next = y;
-    next = next.add_scaled(&k1, h / 6.0);
-    next = next.add_scaled(&k2, h / 3.0);
-    next = next.add_scaled(&k3, h / 3.0);
-    next = next.add_scaled(&k4, h / 6.0);
+    let mut next = y.add_scaled(&k1.add_scaled(&k2.add_scaled(&k3, 1.0), 2.0).add_scaled(&k4, 1.0), h / 6.0);
     next.normalize_attitude();
     for t in &mut next.rotor_thrust {
-        *t = t.clamp(0.0, p.max_rotor_thrust);
+        *t = t.clamp(0.0, c.max_rotor_thrust);
     }
-    next.body_rate[2] += spin_rate_offset(p, &next.rotor_thrust);
+    next.body_rate[2] += c.spin_rate_offset(&next.rotor_thrust);
     next
 }
 
