@@ -15,7 +15,8 @@ cargo run --release -p packaging
 # and the campaign tests drive it.
 cargo build --release -p quadsim
 cargo test --workspace --exclude fmi-robustness
-# The robustness suite over every FMU in dist/ (misuse at the C ABI, bad numbers,
-# FMU state bytes, concurrency), with its per-FMU summaries.
+# The robustness suite over every FMU in dist/ (tests/robustness): misuse at the C ABI, bad
+# numbers, corrupted FMU state bytes, fuzzed call sequences (FMI_FUZZ_CASES per FMU), rollback,
+# concurrent instances, lifecycle cycles and library reloads.
 cargo test -p fmi-robustness -- --nocapture
 .venv/bin/python -m pytest tests/python -q

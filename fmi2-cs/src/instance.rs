@@ -231,7 +231,19 @@ impl<M: Model> Instance<M> {
                 ));
                 return Status::Error;
             }
-            *slot = convert(self.core.vars.raw(vr as usize));
+            let x = self.core.vars.raw(vr as usize);
+            // Nothing non-finite reaches the master, also not an output the
+            // trial initialization in initialization mode or a refused step
+            // (state Error) left in the store.
+            if ty == VarType::Real && !x.is_finite() {
+                let name = self.core.vars.name_of(vr);
+                self.log.error(format_args!(
+                    "{}: {name} (value reference {vr}) is {x}; the model state is invalid",
+                    func.name()
+                ));
+                return Status::Error;
+            }
+            *slot = convert(x);
         }
         Status::Ok
     }

@@ -82,7 +82,7 @@ impl Dahlquist {
     }
 }
 
-fn last(h: &Harness<Dahlquist>) -> String {
+fn last<M: Model>(h: &Harness<M>) -> String {
     h.log().last().cloned().unwrap_or_default()
 }
 
@@ -394,4 +394,134 @@ fn do_step_set_real_and_get_real_do_not_allocate() {
         t += 0.01;
     }
     assert_eq!(ALLOCATOR.allocations() - before, 0);
+}
+
+/// StepFailed and Fatal, every function: the call-sequence check every C entry point runs first
+/// (`ffi::with_handle`), against the FMI 2.0.4 §4.2.4 Co-Simulation table written out here.
+/// Neither state is reachable from outside the packaged FMUs: no model step answers
+/// fmi2Discard (a step a model refuses goes to Error), so nothing enters StepFailed; Fatal needs a
+/// panic caught at the boundary (provoked in src/ffi.rs's tests). So the states are set here.
+#[test]
+fn every_function_in_step_failed_and_fatal() {
+    const IN_STEP_FAILED: &[&str] = &[
+        "fmi2SetDebugLogging",
+        "fmi2FreeInstance",
+        "fmi2Terminate",
+        "fmi2Reset",
+        "fmi2GetReal",
+        "fmi2GetInteger",
+        "fmi2GetBoolean",
+        "fmi2GetString",
+        "fmi2GetFMUstate",
+        "fmi2SetFMUstate",
+        "fmi2FreeFMUstate",
+        "fmi2SerializedFMUstateSize",
+        "fmi2SerializeFMUstate",
+        "fmi2DeSerializeFMUstate",
+        "fmi2GetDirectionalDerivative",
+        "fmi2GetRealOutputDerivatives",
+        "fmi2GetStatus",
+        "fmi2GetRealStatus",
+        "fmi2GetIntegerStatus",
+        "fmi2GetBooleanStatus",
+        "fmi2GetStringStatus",
+    ];
+    const IN_FATAL: &[&str] = &["fmi2FreeInstance"];
+    // No instance, so no state check.
+    const NO_INSTANCE: &[&str] = &["fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"];
+    let mut checked = 0;
+    for (state, allowed) in [(CallState::StepFailed, IN_STEP_FAILED), (CallState::Fatal, IN_FATAL)] {
+        for &f in Func::ALL {
+            if NO_INSTANCE.contains(&f.name()) {
+                assert_eq!(f.allowed_states(), 0, "{}", f.name());
+                continue;
+            }
+            let mut h = Harness::<Dahlquist>::new();
+            h.init(0.0).step(0.1);
+            h.instance.core.state = state;
+            let answer = h.instance.check_state(f);
+            if allowed.contains(&f.name()) {
+                assert_eq!(answer, Ok(()), "{} in {state:?}", f.name());
+            } else {
+                assert_eq!(answer, Err(Fmi2Status::Error), "{} in {state:?}", f.name());
+                let line = format!("{}: not allowed in state {state:?}", f.name());
+                assert!(last(&h).contains(&line), "{}: {}", f.name(), last(&h));
+                assert_eq!(h.instance.core.state, state, "a refused call leaves the state");
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 2 * (Func::ALL.len() - NO_INSTANCE.len()));
+    // The ways out of StepFailed work: fmi2Terminate, fmi2Reset; outputs stay readable.
+    let mut h = Harness::<Dahlquist>::new();
+    h.init(0.0).step(0.1);
+    h.instance.core.state = CallState::StepFailed;
+    let mut x = [f64::NAN];
+    assert_eq!(h.instance.get(Func::GetReal, VarType::Real, &[h.vr("x")], &mut x, |v| v), Fmi2Status::Ok);
+    assert!(x[0].is_finite());
+    assert_eq!(h.instance.terminate(), Fmi2Status::Ok);
+    assert_eq!(h.instance.core.state, CallState::Terminated);
+    h.instance.core.state = CallState::StepFailed;
+    assert_eq!(h.instance.reset(), Fmi2Status::Ok);
+    assert_eq!(h.instance.core.state, CallState::Instantiated);
+}
+
+fmi2_cs::variables! {
+    pub enum SqVar;
+    SqU => V::input("u", 1, &[0.0], "Input (no range: any finite value is accepted)"),
+    SqY => V::output("y", 1, "u squared: overflows to inf for |u| > 1.3e154"),
+}
+
+/// `y = u²`: an accepted input makes the output infinite.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+struct Square;
+
+impl Model for Square {
+    const MODEL_IDENTIFIER: &'static str = "Square";
+    const MODEL_NAME: &'static str = "Square";
+    const GUID: &'static str = "{square-test}";
+    const DESCRIPTION: &'static str = "y = u^2";
+    const VARIABLES: &'static [V] = SqVar::TABLE;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+    fn new(_: &Context) -> Self {
+        Square
+    }
+
+    fn initialize(&mut self, vars: &mut Vars, _: &Context, _: f64, _: &mut Log) -> ModelResult {
+        let u = vars.scalar(SqVar::SqU);
+        vars.set_scalar(SqVar::SqY, u * u);
+        Ok(())
+    }
+
+    fn do_step(&mut self, vars: &mut Vars, _: f64, _: f64, _: &mut Log) -> ModelResult {
+        let u = vars.scalar(SqVar::SqU);
+        vars.set_scalar(SqVar::SqY, u * u);
+        Ok(())
+    }
+}
+
+/// An output made non-finite by an accepted input is never handed out with fmi2OK: not the
+/// trial initial output read in initialization mode, not the one a refused step left behind.
+#[test]
+fn a_non_finite_output_is_never_read_with_fmi2_ok() {
+    let mut h = Harness::<Square>::new();
+    let (u, y) = (h.vr("u"), h.vr("y"));
+    let mut out = [0.0];
+    h.set("u", 1e200);
+    assert_eq!(h.instance.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(h.instance.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(h.instance.get(Func::GetReal, VarType::Real, &[y], &mut out, |v| v), Fmi2Status::Error);
+    assert!(last(&h).contains("y (value reference 1) is inf; the model state is invalid"), "{}", last(&h));
+    assert_eq!(h.instance.exit_initialization_mode(), Fmi2Status::Error, "{}", last(&h));
+    assert_eq!(h.instance.set(Func::SetReal, &[u], |_| Incoming::Real(2.0)), Fmi2Status::Ok);
+    assert_eq!(h.instance.exit_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(h.instance.get(Func::GetReal, VarType::Real, &[y], &mut out, |v| v), Fmi2Status::Ok);
+    assert_eq!(out[0], 4.0);
+    assert_eq!(h.instance.set(Func::SetReal, &[u], |_| Incoming::Real(-1e300)), Fmi2Status::Ok);
+    assert_eq!(h.instance.do_step(0.0, 0.1), Fmi2Status::Error);
+    assert_eq!(h.instance.core.state, CallState::Error);
+    out[0] = 0.0;
+    assert_eq!(h.instance.get(Func::GetReal, VarType::Real, &[y], &mut out, |v| v), Fmi2Status::Error);
+    assert_eq!(out[0], 0.0, "nothing written");
 }

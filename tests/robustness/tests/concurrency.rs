@@ -1,5 +1,5 @@
 //! Concurrency, for every FMU in dist/: 8 instances on 8 threads, each running a 2 s scenario
-//! (its own input variant), give outputs bit-identical to the same 8 runs one after another.
+//! (`FMI_CONCURRENCY_SECONDS`; its own input variant), give outputs bit-identical to the same 8 runs one after another.
 //! FMI 2.0 allows concurrent calls on different instances; the FMUs keep no global state.
 //! Each FMU runs in a child process.
 #![cfg(all(target_arch = "x86_64", target_os = "linux"))]
@@ -15,8 +15,14 @@ fn concurrency() {
 
 const THREADS: usize = 8;
 
+/// Simulated seconds per run: `FMI_CONCURRENCY_SECONDS` (default 2; scripts/memcheck.sh runs
+/// this test under helgrind with less).
+fn seconds() -> f64 {
+    std::env::var("FMI_CONCURRENCY_SECONDS").ok().and_then(|v| v.parse().ok()).unwrap_or(2.0)
+}
+
 fn scenario(fmu: &Fmu, variant: usize, barrier: Option<&Barrier>) -> Result<Vec<Vec<u64>>, String> {
-    let steps = (2.0 / fmu.md.step_size).round() as usize;
+    let steps = ((seconds() / fmu.md.step_size).round() as usize).max(1);
     let mut inst = fmu.instantiate(&format!("thread{variant}"));
     inst.drive(State::StepComplete)?;
     if let Some(b) = barrier {
@@ -50,6 +56,6 @@ fn run(fmu: &Fmu, _other: Option<&Fmu>) -> Tally {
             }
         });
     }
-    println!("REPORT concurrency: {THREADS} threads x 2 s, {values} output values compared bit for bit");
+    println!("REPORT concurrency: {THREADS} threads x {} s, {values} output values compared bit for bit", seconds());
     t
 }
