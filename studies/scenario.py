@@ -4,13 +4,19 @@
     .venv/bin/python studies/scenario.py scenarios/rotor_loss_12s.json
     .venv/bin/python studies/scenario.py scenarios/rotor_loss_12s.json --controller dist/QuadPID.fmu
     .venv/bin/python studies/scenario.py scenarios/climb_10m.json --compare QuadPID.fmu QuadFuzzyPID.fmu
+    .venv/bin/python studies/scenario.py scenarios/paper000_rotor_loss_half.json     # the file's "compare" list
 
 A scenario (JSON, schema in scenarios/schema.json) names the airframe, the
 controller, the reference (hold, steps, square, circle, or a CSV table), the
 fault schedule (rotor effectiveness, gyro bias/drift/scale, disturbances,
 wind: each with a start time and a value that holds from then on), noise and
-seed, duration and communication step. A bad file is refused with the field
-that is wrong. Writes into --out (default studies/out/<scenario name>/):
+seed, duration and communication step, and optionally a study's variants
+("compare": label, controller FMU, parameters merged over the file's), which
+the runner flies when no --controller or --compare is given. A bad file is
+refused with the field that is wrong. Besides the error metrics, a "steps"
+reference gets step-response metrics (rise time, overshoot, settling) of the
+axis that moves most, and a rotor fault gets the altitude lost and the error
+after it. Writes into --out (default studies/out/<scenario name>/):
 <controller>.csv (every recorded signal), metrics.json, and <name>.png; with
 several controllers one table and one figure compare them.
 """
@@ -41,6 +47,32 @@ class ScenarioError(ValueError):
     """A scenario file that does not follow the schema; the message names the file and the field."""
 
 
+class _BadNumber(ValueError):
+    """A JSON number a scenario cannot hold (what serde_json refuses too)."""
+
+    def __init__(self, token: str, message: str):
+        super().__init__(message)
+        self.token = token
+
+
+def _no_constant(name: str):
+    # JSON has no NaN or Infinity; Python's json module would accept them.
+    raise _BadNumber(name, f"{name} is not a JSON number")
+
+
+def _finite_float(text: str) -> float:
+    x = float(text)
+    if not math.isfinite(x):
+        raise _BadNumber(text, f"the number {text[:40]} is out of range")
+    return x
+
+
+def _bounded_int(text: str) -> int:
+    if len(text.lstrip("-")) > 300:  # beyond any float; Python's int parser refuses > 4300 digits
+        raise _BadNumber(text, f"the number {text[:40]}... has {len(text)} digits")
+    return int(text)
+
+
 def _field(path) -> str:
     out = ""
     for p in path:
@@ -52,9 +84,26 @@ def load(path: str | Path) -> dict:
     """Reads and validates a scenario file."""
     path = Path(path)
     try:
-        data = json.loads(path.read_text())
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as e:
+        raw = path.read_bytes()
+        line = raw.count(b"\n", 0, e.start) + 1
+        column = e.start - (raw.rfind(b"\n", 0, e.start) + 1) + 1
+        raise ScenarioError(f"{path}: line {line}, column {column}: not UTF-8 text") from None
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read the file: {e.strerror}") from None
+    try:
+        data = json.loads(text, parse_constant=_no_constant, parse_float=_finite_float, parse_int=_bounded_int)
     except json.JSONDecodeError as e:
         raise ScenarioError(f"{path}: line {e.lineno}, column {e.colno}: not valid JSON ({e.msg})") from None
+    except _BadNumber as e:
+        # The hooks do not see positions: the token's first occurrence gives the line and column.
+        at = text.find(e.token)
+        line = text.count("\n", 0, at) + 1
+        column = at - (text.rfind("\n", 0, at) + 1) + 1
+        raise ScenarioError(f"{path}: line {line}, column {column}: {e}") from None
+    except RecursionError:
+        raise ScenarioError(f"{path}: (top level): nested too deeply to be a scenario") from None
     schema = json.loads(SCHEMA.read_text())
     # best_match descends into oneOf/anyOf to the error of the branch that
     # fits best (the reference's kind, a fault value's list form), so the
@@ -159,16 +208,20 @@ class Progress:
                 sys.stderr.write("\n")
 
 
-def run(s: dict, controller: cosim.Model, plant: cosim.Model, progress: bool = True) -> cosim.Result:
+def run(s: dict, controller: cosim.Model, plant: cosim.Model, progress: bool = True,
+        variant: dict | None = None) -> cosim.Result:
+    """One closed-loop run; ``variant`` (an entry of the file's "compare") adds its parameters."""
     ref = reference(s)
-    bar = Progress(controller.model_identifier, s["duration"]) if progress else None
+    variant = variant or {}
+    bar = Progress(variant.get("label", controller.model_identifier), s["duration"]) if progress else None
     def reference_with_progress(t):
         if bar:
             bar(t)
         return ref(t)
     return cosim.run_closed_loop(
         s["duration"], s["step"], plant=plant, controller=controller,
-        plant_parameters=plant_parameters(s), controller_parameters=s.get("controller_parameters", {}),
+        plant_parameters={**plant_parameters(s), **variant.get("plant_parameters", {})},
+        controller_parameters={**s.get("controller_parameters", {}), **variant.get("controller_parameters", {})},
         reference=reference_with_progress, plant_inputs=plant_events(s) or None,
         record=["position", "velocity", "attitude", "body_rate", "motor_cmd", "rotor_thrust", "crashed",
                 "position_ref", "yaw_ref"])
@@ -191,7 +244,51 @@ def metrics(s: dict, r: cosim.Result) -> dict:
         "peak_tilt_deg": float(tilt[~crashed].max()) if (~crashed).any() else float("nan"),
         "crashed": bool(crashed.any()),
         "crashed_at_s": float(t[np.argmax(crashed)]) if crashed.any() else None,
+        **step_response(s, r),
+        **after_fault(s, r),
     }
+
+
+AXES = ["x", "y", "z", "yaw"]
+
+
+def step_response(s: dict, r: cosim.Result) -> dict:
+    """For a "steps" reference: rise time (10-90 %), overshoot (% of the step) and 2 % settling
+    time after the last step, of the axis whose set point moves most from the start."""
+    if s["reference"]["kind"] != "steps":
+        return {}
+    t = r.t
+    target = np.column_stack([r["position_ref"], r["yaw_ref"]])
+    y = np.column_stack([r["position"], r["attitude"][:, 2]])
+    start = np.array(list(s.get("initial_position", [0, 0, 1])) + [0.0])
+    moves = np.abs(target[-1] - start)
+    axis = int(np.argmax(moves))
+    if moves[axis] == 0:
+        return {}
+    changes = np.nonzero(np.any(np.diff(target, axis=0) != 0, axis=1))[0]
+    t_step = float(t[changes[-1] + 1]) if len(changes) else 0.0
+    y0 = float(y[np.searchsorted(t, t_step), axis]) if len(changes) else float(start[axis])
+    y1 = float(target[-1, axis])
+    m = cosim.step_metrics(t, y[:, axis], t_step, y0, y1, band=0.02 * abs(y1 - y0))
+    return {"step_axis": AXES[axis], "rise_time_s": m["rise_time"], "overshoot_pct": 100.0 * m["overshoot"],
+            "settling_time_2pct_s": m["settling_time"]}
+
+
+def after_fault(s: dict, r: cosim.Result) -> dict:
+    """For a rotor fault: the most altitude lost below the reference after it, and the position
+    error 5 s after it (NaN if the run ends sooner)."""
+    times = [f["time"] for f in s.get("faults", []) if f["input"] == "rotor_effectiveness"]
+    if not times:
+        return {}
+    tf = min(times)
+    after = r.t >= tf - 1e-9
+    if not after.any():
+        return {}
+    loss = r["position_ref"][after, 2] - r["position"][after, 2]
+    err = np.linalg.norm(r["position"] - r["position_ref"], axis=1)
+    k5 = np.searchsorted(r.t, tf + 5.0 - 1e-9)
+    return {"max_altitude_loss_after_fault_m": float(max(0.0, loss.max())),
+            "error_5s_after_fault_m": float(err[k5]) if k5 < len(r.t) else float("nan")}
 
 
 def write_csv(path: Path, r: cosim.Result):
@@ -204,27 +301,36 @@ def write_csv(path: Path, r: cosim.Result):
 
 
 def plot(s: dict, runs: dict, path: Path):
+    import textwrap
+
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(2, 2, figsize=(12, 8))
-    for label, r in runs.items():
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (label, r) in enumerate(runs.items()):
+        c = colors[k % len(colors)]
         p = r["position"]
-        ax[0, 0].plot(p[:, 0], p[:, 1], label=label)
-        ax[0, 1].plot(r.t, p[:, 2], label=label)
-        ax[1, 0].plot(r.t, np.linalg.norm(p - r["position_ref"], axis=1), label=label)
-        ax[1, 1].plot(r.t, np.degrees(r["attitude"][:, :2]), lw=0.8)
+        ax[0, 0].plot(p[:, 0], p[:, 1], color=c, label=label)
+        ax[0, 1].plot(r.t, p[:, 2], color=c, label=label)
+        # Log scale: errors from millimetres to a drift of hundreds of metres in one figure.
+        err = np.linalg.norm(p - r["position_ref"], axis=1)
+        ax[1, 0].semilogy(r.t, np.maximum(err, 1e-4), color=c, label=label)
+        att = r["attitude"]
+        tilt = np.degrees(np.arccos(np.clip(np.cos(att[:, 0]) * np.cos(att[:, 1]), -1, 1)))
+        ax[1, 1].plot(r.t, tilt, color=c, lw=0.8, label=label)
     first = next(iter(runs.values()))
     ax[0, 0].plot(first["position_ref"][:, 0], first["position_ref"][:, 1], "k--", lw=0.8, label="reference")
     ax[0, 1].plot(first.t, first["position_ref"][:, 2], "k--", lw=0.8)
-    for a, (x, y) in zip(ax.flat, [("x (m)", "y (m)"), ("t (s)", "altitude (m)"), ("t (s)", "|position error| (m)"),
-                                   ("t (s)", "roll, pitch (deg)")]):
+    for a, (x, y) in zip(ax.flat, [("x (m)", "y (m)"), ("t (s)", "altitude (m)"),
+                                   ("t (s)", "|position error| (m, floor 0.1 mm)"), ("t (s)", "tilt (deg)")]):
         a.set_xlabel(x)
         a.set_ylabel(y)
         a.grid(True, alpha=0.3)
     ax[0, 0].legend(fontsize=8)
     ax[0, 0].set_aspect("equal", adjustable="datalim")
-    fig.suptitle(f"{s['name']}: {s.get('description', '')}", fontsize=10)
+    title = f"{s['name']}: {s.get('description', '')}"
+    fig.suptitle(textwrap.fill(title, 140), fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -234,7 +340,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenario")
     ap.add_argument("--controller", help="controller FMU (path or file name in dist/); default: the scenario's")
-    ap.add_argument("--compare", nargs="+", metavar="FMU", help="run several controllers, one table and figure")
+    ap.add_argument("--compare", nargs="+", metavar="FMU", help="run several controllers, one table and figure "
+                    "(default when the file has a \"compare\" list and no --controller: that list)")
     ap.add_argument("--duration", type=float, help="override the scenario's duration (s)")
     ap.add_argument("--out", help="output folder (default studies/out/<scenario name>)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -246,7 +353,11 @@ def main(argv=None):
         return 2
     if args.duration:
         s["duration"] = args.duration
-    files = args.compare or [args.controller or s.get("controller", "QuadPID.fmu")]
+    if args.compare or args.controller or not s.get("compare"):
+        files = args.compare or [args.controller or s.get("controller", "QuadPID.fmu")]
+        variants = [{"controller": f} for f in files]
+    else:
+        variants = s["compare"]
     out = Path(args.out) if args.out else ROOT / "studies" / "out" / s["name"]
     out.mkdir(parents=True, exist_ok=True)
 
@@ -257,16 +368,16 @@ def main(argv=None):
     plant = model(cosim.PLANT_FILE)
     runs, table = {}, {}
     try:
-        for f in files:
-            c = model(f)
+        for v in variants:
+            c = model(v["controller"])
             try:
-                r = run(s, c, plant, progress=not args.quiet)
+                r = run(s, c, plant, progress=not args.quiet, variant=v)
             finally:
                 c.cleanup()
-            label = c.model_identifier
+            label = v.get("label", c.model_identifier)
             runs[label] = r
             table[label] = metrics(s, r)
-            write_csv(out / f"{label}.csv", r)
+            write_csv(out / f"{label.replace(' ', '_').replace('/', '_')}.csv", r)
     finally:
         plant.cleanup()
     (out / "metrics.json").write_text(json.dumps({"scenario": s["name"], "paper": s.get("paper"), "metrics": table},

@@ -18,8 +18,9 @@ use serde_json::json;
 const USAGE: &str = "\
 usage:
   quadsim run SCENARIO.json [--controller FMU] [--plant FMU] [--duration S] [--out DIR] [--no-csv] [--quiet]
-      Runs one scenario. Writes DIR/<controller>.csv (every recorded signal) and DIR/metrics.json
-      (default DIR: studies/out/<scenario name>), prints one JSON line: scenario, controller,
+      Runs one scenario (a study file's \"compare\" variants, unless --controller is given). Writes
+      DIR/<label>.csv (every recorded signal) and DIR/metrics.json (default DIR:
+      studies/out/<scenario name>), prints one JSON line per run: scenario, label, controller,
       steps, simulated_s, wall_s, real_time_factor, stop_reason, metrics.
   quadsim batch CASES.jsonl [--plant FMU] [--quiet]
       Runs a campaign's cases: each input line is {\"id\": ..., \"scenario\": {...}} with the
@@ -82,26 +83,38 @@ fn run(args: &[String]) -> Result<(), String> {
     if let Some(d) = f.values.get("--duration") {
         s.duration = d.parse().map_err(|_| format!("--duration {d}: not a number"))?;
     }
-    let controller_arg = f.values.get("--controller").cloned().or_else(|| s.controller.clone());
-    let controller_arg = controller_arg.unwrap_or_else(|| "QuadPID.fmu".into());
     let plant_arg = f.values.get("--plant").cloned().unwrap_or_else(|| "QuadrotorPlant.fmu".into());
     let plant = Fmu::load(&quadsim::resolve_fmu(&plant_arg)).map_err(|e| e.to_string())?;
-    let controller = Fmu::load(&quadsim::resolve_fmu(&controller_arg)).map_err(|e| e.to_string())?;
+    // A study file's variants unless a controller is named (as studies/scenario.py does).
+    let runs: Vec<(String, Scenario)> = match f.values.get("--controller") {
+        Some(c) => vec![(String::new(), Scenario { controller: Some(c.clone()), compare: Vec::new(), ..s.clone() })],
+        None if !s.compare.is_empty() => s.compare.iter().map(|v| (v.label.clone(), s.with_variant(v))).collect(),
+        None => vec![(String::new(), s.clone())],
+    };
     let quiet = f.switches.iter().any(|s| s == "--quiet");
-    let record = quadsim::run(&s, &plant, &controller, Options { progress: !quiet, record_all: true })
-        .map_err(|e| e.to_string())?;
-    let metrics = Metrics::of(&record);
     let out = f.values.get("--out").map(PathBuf::from).unwrap_or_else(|| Path::new("studies/out").join(&s.name));
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    if !f.switches.iter().any(|s| s == "--no-csv") {
-        let csv = out.join(format!("{}.csv", record.controller));
-        quadsim::write_csv(&csv, &record).map_err(|e| format!("{}: {e}", csv.display()))?;
+    let mut table = serde_json::Map::new();
+    for (label, run) in &runs {
+        let controller_arg = run.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
+        let controller = Fmu::load(&quadsim::resolve_fmu(&controller_arg)).map_err(|e| e.to_string())?;
+        let record = quadsim::run(run, &plant, &controller, Options { progress: !quiet, record_all: true })
+            .map_err(|e| e.to_string())?;
+        let metrics = Metrics::of(run, &record);
+        let label = if label.is_empty() { record.controller.clone() } else { label.clone() };
+        if !f.switches.iter().any(|s| s == "--no-csv") {
+            let csv = out.join(format!("{}.csv", label.replace([' ', '/'], "_")));
+            quadsim::write_csv(&csv, &record).map_err(|e| format!("{}: {e}", csv.display()))?;
+        }
+        let mut line = summary(run, &record, metrics.as_ref());
+        line["label"] = label.clone().into();
+        println!("{line}");
+        table.insert(label, serde_json::to_value(&metrics).expect("plain data"));
     }
-    let table = json!({"scenario": s.name, "paper": s.paper, "metrics": {record.controller.clone(): metrics}});
+    let doc = json!({"scenario": s.name, "paper": s.paper, "metrics": table});
     let mpath = out.join("metrics.json");
-    std::fs::write(&mpath, serde_json::to_string_pretty(&table).expect("plain data"))
+    std::fs::write(&mpath, serde_json::to_string_pretty(&doc).expect("plain data"))
         .map_err(|e| format!("{}: {e}", mpath.display()))?;
-    println!("{}", summary(&s, &record, metrics.as_ref()));
     Ok(())
 }
 
@@ -170,7 +183,7 @@ fn case(
     }
     let record =
         quadsim::run(&s, plant, &controllers[&name], Options::default()).map_err(|e| (id.clone(), e.to_string()))?;
-    let mut answer = summary(&s, &record, Metrics::of(&record).as_ref());
+    let mut answer = summary(&s, &record, Metrics::of(&s, &record).as_ref());
     answer["id"] = id;
     Ok(answer)
 }

@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use crate::closed_loop::Record;
+use crate::scenario::{FaultInput, Reference, Scenario};
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Metrics {
@@ -17,12 +18,49 @@ pub struct Metrics {
     pub peak_tilt_deg: f64,
     pub crashed: bool,
     pub crashed_at_s: Option<f64>,
+    /// A "steps" reference: the axis whose set point moves most (x, y, z, yaw) ...
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step_axis: Option<&'static str>,
+    /// ... its 10-90 % rise time, overshoot (% of the step) and 2 % settling time after the last
+    /// set-point change (NaN, written as null, when it does not rise or settle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rise_time_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub overshoot_pct: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settling_time_2pct_s: Option<f64>,
+    /// A rotor fault: the most altitude lost below the reference after it ...
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_altitude_loss_after_fault_m: Option<f64>,
+    /// ... and the position error 5 s after it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_5s_after_fault_m: Option<f64>,
+}
+
+/// Step-response numbers of `y` after `t_step` for a step `y0 -> y1` (`cosim.step_metrics`):
+/// (rise time, overshoot as a fraction, settling time into `band`).
+fn step_metrics(t: &[f64], y: &[f64], t_step: f64, y0: f64, y1: f64, band: f64) -> (f64, f64, f64) {
+    let first = t.partition_point(|&x| x < t_step - 1e-12);
+    let (ts, ys) = (&t[first..], &y[first..]);
+    let frac = |k: usize| (ys[k] - y0) / (y1 - y0);
+    let reach = |level: f64| (0..ys.len()).find(|&k| frac(k) >= level);
+    let rise = match (reach(0.1), reach(0.9)) {
+        (Some(a), Some(b)) => ts[b] - ts[a],
+        _ => f64::NAN,
+    };
+    let overshoot = (0..ys.len()).map(frac).fold(f64::NEG_INFINITY, f64::max) - 1.0;
+    let settle = match (0..ys.len()).rev().find(|&k| (ys[k] - y1).abs() > band) {
+        None => 0.0,
+        Some(k) if k == ys.len() - 1 => f64::NAN,
+        Some(k) => ts[k + 1] - t_step,
+    };
+    (rise, overshoot.max(0.0), settle)
 }
 
 impl Metrics {
     /// Computes the metrics from a record holding `position[1..3]`, `position_ref[1..3]`,
     /// `attitude[1..2]` and `crashed`.
-    pub fn of(r: &Record) -> Option<Self> {
+    pub fn of(s: &Scenario, r: &Record) -> Option<Self> {
         let col = |n: &str| r.column(n);
         let (px, py, pz) = (col("position[1]")?, col("position[2]")?, col("position[3]")?);
         let (rx, ry, rz) = (col("position_ref[1]")?, col("position_ref[2]")?, col("position_ref[3]")?);
@@ -54,7 +92,7 @@ impl Metrics {
                 peak_tilt = peak_tilt.max(tilt);
             }
         }
-        Some(Self {
+        let mut m = Self {
             mean_position_error_m: sum / n as f64,
             rms_position_error_m: (sum_sq / n as f64).sqrt(),
             max_position_error_m: max,
@@ -63,6 +101,80 @@ impl Metrics {
             peak_tilt_deg: if any_flying { peak_tilt } else { f64::NAN },
             crashed: crashed_at.is_some(),
             crashed_at_s: crashed_at,
-        })
+            step_axis: None,
+            rise_time_s: None,
+            overshoot_pct: None,
+            settling_time_2pct_s: None,
+            max_altitude_loss_after_fault_m: None,
+            error_5s_after_fault_m: None,
+        };
+        m.step_response(s, r)?;
+        m.after_fault(s, r, &[px, py, pz], rz)?;
+        Some(m)
+    }
+
+    /// As `studies/scenario.py`'s `step_response`.
+    fn step_response(&mut self, s: &Scenario, r: &Record) -> Option<()> {
+        if !matches!(s.reference, Reference::Steps { .. }) {
+            return Some(());
+        }
+        let names = ["position_ref[1]", "position_ref[2]", "position_ref[3]", "yaw_ref"];
+        let target: Vec<&[f64]> = names.iter().map(|n| r.column(n)).collect::<Option<_>>()?;
+        let y: Vec<&[f64]> = ["position[1]", "position[2]", "position[3]", "attitude[3]"]
+            .iter()
+            .map(|n| r.column(n))
+            .collect::<Option<_>>()?;
+        let n = r.time.len();
+        let start = [s.initial_position[0], s.initial_position[1], s.initial_position[2], 0.0];
+        let moves: Vec<f64> = (0..4).map(|a| (target[a][n - 1] - start[a]).abs()).collect();
+        // numpy.argmax: the first of equal maxima.
+        let axis = (0..4).fold(0, |best, a| if moves[a] > moves[best] { a } else { best });
+        if moves[axis] == 0.0 {
+            return Some(());
+        }
+        let last_change = (0..n - 1).rev().find(|&k| (0..4).any(|a| target[a][k + 1] != target[a][k]));
+        let (t_step, y0) = match last_change {
+            Some(k) => {
+                let t_step = r.time[k + 1];
+                (t_step, y[axis][r.time.partition_point(|&t| t < t_step)])
+            }
+            None => (0.0, start[axis]),
+        };
+        let y1 = target[axis][n - 1];
+        let (rise, overshoot, settle) = step_metrics(&r.time, y[axis], t_step, y0, y1, 0.02 * (y1 - y0).abs());
+        self.step_axis = Some(["x", "y", "z", "yaw"][axis]);
+        self.rise_time_s = Some(rise);
+        self.overshoot_pct = Some(100.0 * overshoot);
+        self.settling_time_2pct_s = Some(settle);
+        Some(())
+    }
+
+    /// As `studies/scenario.py`'s `after_fault`.
+    fn after_fault(&mut self, s: &Scenario, r: &Record, p: &[&[f64]; 3], z_ref: &[f64]) -> Option<()> {
+        let tf = s
+            .faults
+            .iter()
+            .filter(|f| f.input == FaultInput::RotorEffectiveness)
+            .map(|f| f.time)
+            .fold(f64::INFINITY, f64::min);
+        if tf == f64::INFINITY {
+            return Some(());
+        }
+        let first = r.time.partition_point(|&t| t < tf - 1e-9);
+        if first == r.time.len() {
+            return Some(());
+        }
+        let loss = (first..r.time.len()).map(|k| z_ref[k] - p[2][k]).fold(f64::NEG_INFINITY, f64::max);
+        let refs = [r.column("position_ref[1]")?, r.column("position_ref[2]")?, z_ref];
+        let k5 = r.time.partition_point(|&t| t < tf + 5.0 - 1e-9);
+        let err5 = if k5 < r.time.len() {
+            ((p[0][k5] - refs[0][k5]).powi(2) + (p[1][k5] - refs[1][k5]).powi(2) + (p[2][k5] - refs[2][k5]).powi(2))
+                .sqrt()
+        } else {
+            f64::NAN
+        };
+        self.max_altitude_loss_after_fault_m = Some(loss.max(0.0));
+        self.error_5s_after_fault_m = Some(err5);
+        Some(())
     }
 }

@@ -61,6 +61,9 @@ pub struct Scenario {
     pub reference: Reference,
     #[serde(default)]
     pub faults: Vec<Fault>,
+    /// A study's variants (label, controller, parameters merged over the file's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compare: Vec<Variant>,
     /// The folder of the scenario file (a table reference's CSV is relative to it).
     #[serde(skip)]
     pub dir: PathBuf,
@@ -107,6 +110,18 @@ impl Noise {
         .into_iter()
         .filter_map(|(n, v)| v.map(|v| (n, v)))
     }
+}
+
+/// One variant of a study: a controller FMU and parameters merged over the scenario's.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variant {
+    pub label: String,
+    pub controller: String,
+    #[serde(default)]
+    pub controller_parameters: BTreeMap<String, Value>,
+    #[serde(default)]
+    pub plant_parameters: BTreeMap<String, Value>,
 }
 
 /// The reference trajectory (`position_ref`, `yaw_ref`).
@@ -256,6 +271,11 @@ impl Scenario {
         if !(self.step > 0.0 && self.step <= 0.1) {
             return err("step".into(), format!("{} must be in (0, 0.1] s", self.step));
         }
+        for (k, v) in self.compare.iter().enumerate() {
+            if v.label.is_empty() {
+                return err(format!("compare[{k}].label"), "must not be empty".into());
+            }
+        }
         if !(0..=15).contains(&self.seed) {
             return err("seed".into(), format!("{} is not in 0..15", self.seed));
         }
@@ -329,6 +349,16 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+
+    /// The scenario with one of its variants applied (its controller, its parameters winning).
+    pub fn with_variant(&self, v: &Variant) -> Scenario {
+        let mut s = self.clone();
+        s.controller = Some(v.controller.clone());
+        s.controller_parameters.extend(v.controller_parameters.clone());
+        s.plant_parameters.extend(v.plant_parameters.clone());
+        s.compare.clear();
+        s
     }
 
     /// The plant's start values, in the Python runner's order: airframe, initial position,

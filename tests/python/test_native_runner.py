@@ -46,8 +46,8 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
 
 # (scenario, controller, seconds): every shipped scenario once, every controller once, each
 # long enough for its fault or reference change to act (rotor loss at 12 s: 13 s).
-CASES = [(p.stem, c, d) for p, c, d in zip(SHIPPED, ["QuadPID", "QuadFuzzyPID", "QuadMamdani", "QuadAdaptiveFuzzy",
-                                                     "QuadKalmanPID"], [4.0] * len(SHIPPED))]
+CONTROLLERS = ["QuadPID", "QuadFuzzyPID", "QuadMamdani", "QuadAdaptiveFuzzy", "QuadKalmanPID", "QuadFaultTolerant"]
+CASES = [(p.stem, CONTROLLERS[k % len(CONTROLLERS)], 4.0) for k, p in enumerate(SHIPPED)]
 CASES += [("rotor_loss_12s", "QuadFaultTolerant", 13.0), ("rotor_loss_12s", "QuadFuzzyPID", 13.0)]
 
 
@@ -74,9 +74,12 @@ def test_native_runner_is_bit_identical_to_the_python_master(fmus, tmp_path, nam
     # running sums: equal to rounding).
     m_py = scenario.metrics(s, r)
     m_native = json.loads((tmp_path / "metrics.json").read_text())["metrics"][controller]
+    assert set(m_native) == set(m_py)
     for k, v in m_py.items():
         if isinstance(v, float) and np.isfinite(v):
             assert m_native[k] == pytest.approx(v, rel=1e-9, abs=1e-12), k
+        elif isinstance(v, float):
+            assert m_native[k] is None, k  # JSON has no NaN: serde_json writes null
         else:
             assert m_native[k] == v, k
 
