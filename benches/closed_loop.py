@@ -1,0 +1,273 @@
+"""Closed-loop benchmark (issue 12): the 30 s rotor-loss scenario at 1 kHz through every engine.
+
+    .venv/bin/python benches/closed_loop.py
+
+run from the repository root (the FMUs and SSPs come from dist/, so `cargo run --release -p packaging`
+first). It prints `nproc` and one table, every row measured in this run:
+
+* Python master -- tests/python/cosim.py's `run_closed_loop` on scenarios/rotor_loss_12s.json (built
+  with studies/scenario.py's helpers), plant + QuadPID and plant + QuadFuzzyPID, step 1 ms, 30 s,
+  recording every output of both FMUs.
+* libcosim -- the same closed loop through libcosimpy: dist/QuadrotorClosedLoop_<id>.ssp with the
+  step overridden to 1 ms, the start values of the scenario (initial_position, position_ref at 10 m)
+  as libcosim initial values and the rotor loss at 12 s as a libcosim scenario file (override of
+  rotor_effectiveness[1]); one `simulate_until` call. It runs in a subprocess
+  (tests/python/libcosim_run.py), because libcosim can kill its process.
+* native runner -- `target/release/quadsim run SCENARIO --controller FMU --out DIR --quiet`, which
+  prints one JSON line with wall_s, steps and simulated_s. Not built: the row says so.
+* RotorPy -- RotorPy's own hover (its Multirotor, SE3Control, HoverTraj at 10 m, no wind), 30 s at
+  1 kHz, on the airframe closest to ours (preset 1, paper 002's airframe: mass, inertia, plus layout
+  with 0.30 m arms, thrust and yaw-moment coefficients for 9.5 N and 0.016 N m/N at 1000 rad/s, motor
+  time constant 0.02 s). Not matched: RotorPy has quadratic parasitic drag and rotor drag instead of
+  our linear translational drag and rotational damping, and a thrust quadratic in rotor speed, not
+  linear in the command; no rotor loss (its controller has no fault input); the wall time is that of
+  `Environment.run` (its `simulate`). RotorPy needs its own venv:
+
+      python3 -m venv <venv> && <venv>/bin/pip install -r benches/requirements.txt
+      ROTORPY_PYTHON=<venv>/bin/python .venv/bin/python benches/closed_loop.py
+
+  If `rotorpy` imports in the running interpreter it runs in-process; else ROTORPY_PYTHON names the
+  interpreter that has it; with neither the row says how to get it.
+
+Wall times are the best of --repeat runs (the fast engines; RotorPy runs once): on a shared machine the
+minimum is the least disturbed. Real-time factor = simulated / wall; "x Python master" = wall / wall
+of the Python master with QuadPID (above 1: slower). CPU s is the process CPU time of the run, which
+other load disturbs less than the wall time. Not part of the pytest suite (timings never are).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO = ROOT / "scenarios" / "rotor_loss_12s.json"
+LIBCOSIM_RUNNER = ROOT / "tests" / "python" / "libcosim_run.py"
+QUADSIM = ROOT / "target" / "release" / "quadsim"
+CONTROLLERS = ["QuadPID", "QuadFuzzyPID"]
+DURATION = 30.0
+STEP = 0.001
+
+
+# --------------------------------------------------------------------------
+# RotorPy (runs in whichever interpreter has it)
+# --------------------------------------------------------------------------
+
+def rotorpy_hover(duration: float, rate: float, altitude: float) -> dict:
+    """RotorPy flying its own hover on our airframe; returns wall/CPU time of Environment.run."""
+    import numpy as np
+    from rotorpy.controllers.quadrotor_control import SE3Control
+    from rotorpy.environments import Environment
+    from rotorpy.trajectories.hover_traj import HoverTraj
+    from rotorpy.vehicles.hummingbird_params import quad_params as base
+    from rotorpy.vehicles.multirotor import Multirotor
+    from rotorpy.wind.default_winds import NoWind
+    from rotorpy.world import World
+
+    # airframe preset 1 (airframe/src/lib.rs, PAPER_002): 1.776 kg, J = diag(0.0296, 0.0296, 0.0566),
+    # plus layout with 0.30 m arms, 9.5 N per rotor at full command, 0.016 N m of yaw per N of thrust,
+    # motor time constant 0.02 s. RotorPy's thrust is k_eta w^2: 9.5 N at its maximum speed 1000 rad/s.
+    arm, speed_max, thrust_max = 0.30, 1000.0, 9.5
+    p = dict(base)
+    p.update({
+        "mass": 1.776, "Ixx": 0.0296, "Iyy": 0.0296, "Izz": 0.0566, "Ixy": 0.0, "Iyz": 0.0, "Ixz": 0.0,
+        "rotor_pos": {"r1": np.array([arm, 0, 0]), "r2": np.array([0, arm, 0]),
+                      "r3": np.array([-arm, 0, 0]), "r4": np.array([0, -arm, 0])},
+        "rotor_directions": np.array([1, -1, 1, -1]),
+        "k_eta": thrust_max / speed_max**2, "k_m": 0.016 * thrust_max / speed_max**2,
+        "tau_m": 0.02, "rotor_speed_min": 0.0, "rotor_speed_max": speed_max, "motor_noise_std": 0.0,
+    })
+    hover_speed = float(np.sqrt(p["mass"] * 9.81 / (4 * p["k_eta"])))
+    x0 = np.array([0.0, 0.0, altitude])
+    initial = {"x": x0, "v": np.zeros(3), "q": np.array([0, 0, 0, 1.0]), "w": np.zeros(3),
+               "wind": np.zeros(3), "rotor_speeds": np.full(4, hover_speed)}
+    # a world large enough for the 10 m hover (the default empty world is +-3 m)
+    world = World.empty((-20, 20, -20, 20, -20, 20))
+    env = Environment(vehicle=Multirotor(p, initial_state=initial), controller=SE3Control(p),
+                      trajectory=HoverTraj(x0=x0), wind_profile=NoWind(), world=world, sim_rate=rate)
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = env.run(t_final=duration, use_mocap=False, terminate=False, plot=False, animate_bool=False,
+                     verbose=False)
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    t = result["time"]
+    return {"wall_s": wall, "cpu_s": cpu, "steps": len(t) - 1, "simulated_s": float(t[-1]),
+            "final_z": float(result["state"]["x"][-1][2]), "exit": str(result["exit"].value)}
+
+
+def rotorpy_row(altitude: float) -> tuple[dict | None, str]:
+    try:
+        import rotorpy  # noqa: F401
+        return rotorpy_hover(DURATION, 1.0 / STEP, altitude), "in-process"
+    except ImportError:
+        pass
+    python = os.environ.get("ROTORPY_PYTHON")
+    if not python:
+        return None, ("skipped: rotorpy not importable here and ROTORPY_PYTHON not set "
+                      "(see this script's docstring)")
+    proc = subprocess.run([python, __file__, "--rotorpy-worker", str(altitude)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        return None, f"failed ({python}): {proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else proc.returncode}"
+    return json.loads(proc.stdout.strip().splitlines()[-1]), f"ROTORPY_PYTHON={python}"
+
+
+# --------------------------------------------------------------------------
+# Our engines
+# --------------------------------------------------------------------------
+
+def python_master(controller: str, repeat: int) -> dict:
+    sys.path.insert(0, str(ROOT / "studies"))
+    import scenario  # noqa: E402  (puts tests/python on sys.path and imports cosim)
+    cosim = scenario.cosim
+    s = scenario.load(SCENARIO)
+    plant = cosim.Model(cosim.fmu_path(cosim.PLANT_FILE))
+    ctrl = cosim.Model(cosim.fmu_path(f"{controller}.fmu"))
+    best = None
+    try:
+        for _ in range(repeat):
+            wall, cpu = time.perf_counter(), time.process_time()
+            r = cosim.run_closed_loop(s["duration"], s["step"], plant=plant, controller=ctrl,
+                                      plant_parameters=scenario.plant_parameters(s),
+                                      controller_parameters=s.get("controller_parameters", {}),
+                                      reference=scenario.reference(s), plant_inputs=scenario.plant_events(s))
+            wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+            if best is None or wall < best["wall_s"]:
+                best = {"wall_s": wall, "cpu_s": cpu, "steps": len(r.t) - 1, "simulated_s": float(r.t[-1]),
+                        "final_z": float(r["position"][-1, 2]), "signals": len(r.data)}
+    finally:
+        plant.cleanup()
+        ctrl.cleanup()
+    return best
+
+
+def libcosim(controller: str, repeat: int, altitude: float, fault: tuple[float, str, float]) -> dict:
+    ssp = ROOT / "dist" / f"QuadrotorClosedLoop_{controller}.ssp"
+    if not ssp.is_file():
+        raise RuntimeError(f"{ssp.name} not found (cargo run --release -p packaging)")
+    cmd = [sys.executable, str(LIBCOSIM_RUNNER), str(ssp), str(DURATION), "--step", str(STEP), "--until",
+           "--initial", "plant", "initial_position[3]", str(altitude),
+           "--initial", "controller", "position_ref[3]", str(altitude),
+           "--event", str(fault[0]), fault[1], str(fault[2])]
+    best = None
+    for _ in range(repeat):
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        if proc.returncode != 0:
+            raise RuntimeError(f"libcosim_run.py exit {proc.returncode}: {proc.stderr.strip()[-300:]}")
+        r = json.loads(proc.stdout.strip().splitlines()[-1])
+        row = {"wall_s": r["run_wall_s"], "cpu_s": r["run_cpu_s"], "steps": r["steps"],
+               "simulated_s": r["time"][-1], "final_z": r["z"][-1]}
+        if best is None or row["wall_s"] < best["wall_s"]:
+            best = row
+    return best
+
+
+def native(controller: str, repeat: int) -> dict:
+    best = None
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as out:
+            proc = subprocess.run([str(QUADSIM), "run", str(SCENARIO), "--controller",
+                                   str(ROOT / "dist" / f"{controller}.fmu"), "--out", out, "--quiet"],
+                                  capture_output=True, text=True, timeout=600)
+        if proc.returncode != 0:
+            raise RuntimeError(f"quadsim exit {proc.returncode}: {proc.stderr.strip()[-300:]}")
+        r = json.loads(proc.stdout.strip().splitlines()[-1])
+        row = {"wall_s": float(r["wall_s"]), "cpu_s": r.get("cpu_s"), "steps": r["steps"],
+               "simulated_s": float(r["simulated_s"]), "final_z": r.get("final_z")}
+        if best is None or row["wall_s"] < best["wall_s"]:
+            best = row
+    return best
+
+
+# --------------------------------------------------------------------------
+
+def fmt(x, spec):
+    return "-" if x is None else format(x, spec)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3, help="runs per fast engine; the best wall time counts")
+    ap.add_argument("--skip-rotorpy", action="store_true", help="leave RotorPy out (it takes tens of seconds)")
+    ap.add_argument("--rotorpy-worker", type=float, metavar="ALTITUDE", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.rotorpy_worker is not None:  # the subprocess in RotorPy's venv
+        print(json.dumps(rotorpy_hover(DURATION, 1.0 / STEP, args.rotorpy_worker)))
+        return 0
+
+    s = json.loads(SCENARIO.read_text())
+    altitude = float(s["initial_position"][2])
+    fault = s["faults"][0]
+    fault = (float(fault["time"]), f"{fault['input']}[{fault['index']}]", float(fault["value"]))
+    assert s["duration"] == DURATION and s["step"] == STEP, "the scenario is the benchmark's definition"
+    print(f"nproc: {os.cpu_count()} (usable: {len(os.sched_getaffinity(0))}), load average "
+          f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print(f"scenario: {SCENARIO.relative_to(ROOT)}: {DURATION:g} s at {1 / STEP:g} Hz "
+          f"({round(DURATION / STEP)} steps), hover at {altitude:g} m, {fault[1]} = {fault[2]} at {fault[0]:g} s; "
+          f"best of {args.repeat}\n", flush=True)
+
+    rows: list[tuple[str, dict | None, str]] = []
+    master = None
+
+    def row(label: str, r: dict | None, note: str = ""):
+        """Print one row as soon as it is measured (RotorPy takes minutes)."""
+        nonlocal master
+        rows.append((label, r, note))
+        if r is None:
+            print(f"| {label:<36} | {note}", flush=True)
+            return
+        master = master or r["wall_s"]  # the first row is the Python master with QuadPID
+        rt = r["simulated_s"] / r["wall_s"]
+        per_step = r["wall_s"] / r["steps"] * 1e6 if r.get("steps") else None
+        print(f"| {label:<36} | {r['wall_s']:8.3f} | {rt:16.1f} | {r['wall_s'] / master:15.2f} | "
+              f"{fmt(r.get('cpu_s'), '7.3f'):>7} | {fmt(per_step, '7.1f'):>7} | {fmt(r.get('final_z'), '9.4f'):>9} |",
+              flush=True)
+
+    print(f"| {'engine':<36} | {'wall s':>8} | {'real-time factor':>16} | {'x Python master':>15} | "
+          f"{'CPU s':>7} | {'us/step':>7} | {'final z m':>9} |")
+    print(f"|{'-' * 38}|{'-' * 10}|{'-' * 18}|{'-' * 17}|{'-' * 9}|{'-' * 9}|{'-' * 11}|", flush=True)
+    for c in CONTROLLERS:
+        row(f"Python master, plant + {c}", python_master(c, args.repeat))
+    for c in CONTROLLERS:
+        try:
+            row(f"libcosim, plant + {c}", libcosim(c, args.repeat, altitude, fault))
+        except RuntimeError as e:
+            row(f"libcosim, plant + {c}", None, str(e))
+    for c in CONTROLLERS:
+        label = f"native runner, plant + {c}"
+        if not QUADSIM.is_file():
+            row(label, None, "native runner: not built (cargo build --release -p quadsim)")
+            continue
+        try:
+            row(label, native(c, args.repeat))
+        except (RuntimeError, ValueError, KeyError) as e:
+            row(label, None, f"failed: {e}")
+    if args.skip_rotorpy:
+        row("RotorPy hover, SE3Control", None, "skipped (--skip-rotorpy)")
+    else:
+        r, note = rotorpy_row(altitude)
+        row("RotorPy hover, SE3Control", r, note if r is None else "")
+
+    def find(prefix):
+        return next((r for label, r, _ in rows if label.startswith(prefix) and r is not None), None)
+
+    print()
+    pm = rows[0][1]
+    print(f"Python master (QuadPID) real-time factor: {DURATION / master:.1f}x (target >= 60x); "
+          f"on CPU time {DURATION / pm['cpu_s']:.1f}x")
+    lc = find("libcosim, plant + QuadPID")
+    print("libcosim (QuadPID) real-time factor: " + (f"{lc['simulated_s'] / lc['wall_s']:.1f}x" if lc else "-"))
+    nat = find("native runner, plant + QuadPID")
+    print("native runner (QuadPID) real-time factor: " + (f"{nat['simulated_s'] / nat['wall_s']:.0f}x" if nat else "-"))
+    rp = find("RotorPy")
+    print("Python master vs RotorPy: " + (f"{rp['wall_s'] / master:.0f}x faster (target >= 100x); on CPU time "
+                                          f"{rp['cpu_s'] / pm['cpu_s']:.0f}x" if rp else "-"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
