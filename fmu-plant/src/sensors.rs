@@ -1,5 +1,6 @@
 //! Sensor models and the deterministic noise generator.
 
+use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::physics::{Vec3, add, mul, scale};
@@ -25,6 +26,7 @@ impl Rng {
         Rng { s: [next(), next(), next(), next()] }
     }
 
+    #[inline]
     pub fn next_u64(&mut self) -> u64 {
         let s = &mut self.s;
         let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
@@ -38,16 +40,17 @@ impl Rng {
         result
     }
 
-    /// Uniform in (0, 1].
-    fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Standard normal (Box–Muller, one value per call).
+    /// Standard normal: `rand_distr`'s ziggurat (Doornik's ZIGNOR, 256
+    /// layers), exact up to f64 rounding. The fast path, taken ~98.8 % of
+    /// the time, costs one `next_u64`, a table lookup, a multiply and a
+    /// compare (≈ 3–5 ns against ≈ 23 ns for Box–Muller's ln, sqrt and
+    /// cos); the wedges and the tail beyond 3.65 draw more words and call
+    /// exp/ln. Draws a variable number of words, so a stream depends on
+    /// the sampler's algorithm: it is pinned in Cargo.toml and by the
+    /// known-answer test below.
+    #[inline]
     pub fn gaussian(&mut self) -> f64 {
-        let u1 = self.uniform();
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        StandardNormal.sample(self)
     }
 
     /// `v + σ ⊙ n` with n standard normal; draws nothing when σ = 0, so a
@@ -57,6 +60,28 @@ impl Rng {
             return v;
         }
         [v[0] + std * self.gaussian(), v[1] + std * self.gaussian(), v[2] + std * self.gaussian()]
+    }
+}
+
+/// Lets `rand_distr` draw from our generator, so the state stays the four
+/// serialized words. `next_u32` takes the upper half: xoshiro256++'s
+/// low bits are its weakest. `fill_bytes` is not used by the normal
+/// sampler but the trait requires it.
+impl rand_core::TryRng for Rng {
+    type Error = core::convert::Infallible;
+
+    #[inline]
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        Ok((self.next_u64() >> 32) as u32)
+    }
+
+    #[inline]
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        Ok(self.next_u64())
+    }
+
+    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Self::Error> {
+        rand_core::utils::fill_bytes_via_next_word(dst, || self.try_next_u64())
     }
 }
 
@@ -176,5 +201,29 @@ mod tests {
             assert_eq!(got, expected, "seed {seed}");
         }
         assert_eq!(Rng::new(0).s[0], 0xe220a8397b1dcdaf, "splitmix64 seeding");
+    }
+
+    /// Pins the Gaussian stream (rand_distr 0.6.0's ziggurat over our
+    /// xoshiro256++), so that a dependency bump that changes the values is
+    /// seen, not shipped silently. Unlike the test above these are not
+    /// independent reference values: they were recorded from this code once
+    /// its distribution had been checked (tests/noise_distribution.rs);
+    /// only the first (0.8344, layer 159, fast path) was re-derived by hand
+    /// from the first word and rand_distr's table. The first draws pin the
+    /// fast path; the FNV-1a hash of 100 000 draws also
+    /// covers the wedges (~1 %) and the tail (~0.03 %), whose extra words
+    /// shift everything after them; the final state pins how many words
+    /// were drawn.
+    #[test]
+    fn the_gaussian_stream_is_pinned() {
+        let mut rng = Rng::new(42);
+        let first: [u64; 4] = std::array::from_fn(|_| rng.gaussian().to_bits());
+        let mut hash = 0xcbf2_9ce4_8422_2325u64;
+        for _ in 0..100_000 {
+            hash = (hash ^ rng.gaussian().to_bits()).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        assert_eq!(first, [0x3feab3627bf1d0be, 0xbfe07a9388e170e3, 0x3ff6860d5903a0df, 0x3fddb9a0e1db8f0b]);
+        assert_eq!(hash, 0x42505e5b88ba89a7);
+        assert_eq!(rng.s, [0x81f58cd5ade65d91, 0x28814603bcc96eb0, 0x8a8a784ccfe43d7a, 0x298e87c99bc8f578]);
     }
 }
