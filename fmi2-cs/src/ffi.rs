@@ -850,6 +850,8 @@ pub struct CountingAllocator;
 thread_local! {
     // Const-initialised and without destructor: reading it never allocates.
     static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    // Bytes allocated minus bytes freed by this thread (what it holds, if it frees its own).
+    static LIVE_BYTES: std::cell::Cell<isize> = const { std::cell::Cell::new(0) };
 }
 
 impl CountingAllocator {
@@ -858,8 +860,18 @@ impl CountingAllocator {
         ALLOCATIONS.with(|c| c.get())
     }
 
+    /// Heap bytes allocated minus bytes freed by this thread so far: the difference across
+    /// a constructor is what the constructed value holds on the heap.
+    pub fn live_bytes(&self) -> isize {
+        LIVE_BYTES.with(|c| c.get())
+    }
+
     fn count() {
         let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+    }
+
+    fn bytes(delta: isize) {
+        let _ = LIVE_BYTES.try_with(|c| c.set(c.get() + delta));
     }
 }
 
@@ -869,17 +881,20 @@ impl CountingAllocator {
 unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
         Self::count();
+        Self::bytes(layout.size() as isize);
         // SAFETY: forwarded unchanged (see the impl comment).
         unsafe { std::alloc::System.alloc(layout) }
     }
 
     unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        Self::bytes(-(layout.size() as isize));
         // SAFETY: forwarded unchanged.
         unsafe { std::alloc::System.dealloc(ptr, layout) }
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
         Self::count();
+        Self::bytes(new_size as isize - layout.size() as isize);
         // SAFETY: forwarded unchanged.
         unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
     }

@@ -2,7 +2,8 @@
 //! input vector and `fmi2GetReal` of the full output vector of every packaged
 //! FMU, through the exported C ABI of the `.so` in `dist/` (loaded by the
 //! `fmi` importer crate), next to the same step through the pure Rust
-//! instance logic (no C boundary). Numbers only — run with
+//! instance logic (no C boundary), and the memory of one instance (bytes of the instance
+//! value, heap it holds after initialization, allocations per doStep). Numbers only — run with
 //! `cargo bench -p fmi-import-test --bench boundary` after packaging; on a
 //! shared machine compare the ratios of one run.
 
@@ -11,7 +12,13 @@ use std::time::Instant;
 use fmi::fmi2::schema::Causality;
 use fmi_import_test::{Kind, Slave, load};
 use fmi2_cs::Model;
+use fmi2_cs::ffi::CountingAllocator;
 use fmi2_cs::testing::Harness;
+
+// Counts this process's own allocations (the pure-Rust instances below; the `.so` files have
+// their own allocator and are not seen).
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 const FMUS: [&str; 7] = [
     "QuadrotorPlant",
@@ -78,6 +85,28 @@ fn pure<M: Model>(h: f64, steps: usize, resources: &str) -> f64 {
     ns(start, steps)
 }
 
+/// Bytes per instance: the instance value itself plus the heap it holds after initialization
+/// (variable store, names, rule bases, filters), and the allocations of 1000 doSteps.
+fn memory<M: Model>(resources: &str) -> (usize, isize, usize) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(resources).join("resources");
+    let before = ALLOCATOR.live_bytes();
+    let mut m = Harness::<M>::with_context(fmi2_cs::Context { instance_name: "mem".into(), resource_dir: Some(dir) });
+    if M::MODEL_IDENTIFIER == "QuadrotorPlant" {
+        m.set_array("motor_cmd", &[1.776 * 9.81 / 38.0; 4]);
+    }
+    m.init(0.0);
+    m.instance.log.set_all(false);
+    let heap = ALLOCATOR.live_bytes() - before;
+    let inline = std::mem::size_of_val(&m.instance);
+    let n = ALLOCATOR.allocations();
+    let mut t = 0.0;
+    for _ in 0..1000 {
+        m.instance.do_step(t, 0.001);
+        t += 0.001;
+    }
+    (inline, heap, ALLOCATOR.allocations() - n)
+}
+
 fn main() {
     println!("nproc = {}", std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0));
     println!(
@@ -104,5 +133,19 @@ fn main() {
                 get
             );
         }
+    }
+    println!();
+    println!("{:<18} {:>16} {:>16} {:>24}", "FMU", "instance bytes", "heap bytes", "allocations / 1000 doSteps");
+    for name in FMUS {
+        let (inline, heap, allocs) = match name {
+            "QuadrotorPlant" => memory::<QuadrotorPlant::QuadrotorPlant>("fmu-plant"),
+            "QuadPID" => memory::<QuadPID::QuadPid>("fmu-controller"),
+            "QuadFuzzyPID" => memory::<QuadFuzzyPID::QuadFuzzyPid>("fmu-fuzzy-pid"),
+            "QuadMamdani" => memory::<QuadMamdani::QuadMamdani>("fmu-mamdani"),
+            "QuadKalmanPID" => memory::<QuadKalmanPID::QuadKalmanPid>("fmu-kalman-pid"),
+            "QuadAdaptiveFuzzy" => memory::<QuadAdaptiveFuzzy::QuadAdaptiveFuzzy>("fmu-adaptive-fuzzy"),
+            _ => memory::<QuadFaultTolerant::QuadFaultTolerant>("fmu-fault-tolerant"),
+        };
+        println!("{name:<18} {inline:>16} {heap:>16} {allocs:>24}");
     }
 }
