@@ -279,7 +279,8 @@ pub fn instantiate<M: Model>(
             log.error(format_args!("fmi2Instantiate: instanceName is {bad}"));
             return std::ptr::null_mut();
         }
-        if fmu_type != FMI2_COSIMULATION {
+        let model_exchange = fmu_type == FMI2_MODEL_EXCHANGE && M::MODEL_EXCHANGE.is_some();
+        if fmu_type != FMI2_COSIMULATION && !model_exchange {
             let what = if fmu_type == FMI2_MODEL_EXCHANGE {
                 "Model Exchange, which is not supported".to_string()
             } else {
@@ -328,7 +329,8 @@ pub fn instantiate<M: Model>(
         };
         log.event(format_args!("fmi2Instantiate: {} {}", M::MODEL_IDENTIFIER, M::GUID));
         let ctx = crate::Context { instance_name: shown, resource_dir };
-        let handle = Box::new(Handle { tag: tag::<M>(), instance: Instance::<M>::new(log, ctx), states: Vec::new() });
+        let instance = if model_exchange { Instance::<M>::new_model_exchange(log, ctx) } else { Instance::<M>::new(log, ctx) };
+        let handle = Box::new(Handle { tag: tag::<M>(), instance, states: Vec::new() });
         Box::into_raw(handle).cast::<c_void>()
     });
     result.unwrap_or(std::ptr::null_mut())
@@ -629,6 +631,7 @@ pub fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Sta
         match live_state::<M>(states, state) {
             Some(snap) => {
                 inst.core.copy_from(&snap.core);
+                inst.invalidate();
                 Fmi2Status::Ok
             }
             None => bad_state(inst, func),
@@ -839,6 +842,112 @@ pub fn get_boolean_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c
 
 pub fn get_string_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut *const c_char) -> Fmi2Status {
     status_query::<M, _>(c, Func::GetStringStatus, kind, value, |_, _| None)
+}
+
+// ---- Model Exchange (FMI 2.0.4 §3.2). The length arguments nx and ni are
+// checked against the model's numbers in `Instance` before any element is
+// touched; the arrays are then exactly that long (FMI contract).
+
+pub fn set_time<M: Model>(c: Fmi2Component, time: f64) -> Fmi2Status {
+    with_instance::<M>(c, Func::SetTime, |inst| inst.set_time(time))
+}
+
+pub fn set_continuous_states<M: Model>(c: Fmi2Component, x: *const f64, nx: usize) -> Fmi2Status {
+    let func = Func::SetContinuousStates;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, x, nx);
+        // SAFETY: non-null (or nx = 0); the master provides nx states (FMI
+        // contract). A wrong nx is refused before an element is read.
+        let x = unsafe { slice(x, nx) };
+        inst.set_continuous_states(x)
+    })
+}
+
+pub fn enter_event_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    with_instance::<M>(c, Func::EnterEventMode, |inst| inst.enter_event_mode())
+}
+
+pub fn enter_continuous_time_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    with_instance::<M>(c, Func::EnterContinuousTimeMode, |inst| inst.enter_continuous_time_mode())
+}
+
+pub fn new_discrete_states<M: Model>(c: Fmi2Component, event_info: *mut Fmi2EventInfo) -> Fmi2Status {
+    let func = Func::NewDiscreteStates;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, event_info);
+        let update = match inst.new_discrete_states() {
+            Ok(update) => update,
+            Err(status) => return status,
+        };
+        let info = Fmi2EventInfo {
+            new_discrete_states_needed: c_int::from(update.new_discrete_states_needed),
+            terminate_simulation: c_int::from(update.terminate_simulation),
+            nominals_of_continuous_states_changed: 0,
+            values_of_continuous_states_changed: c_int::from(update.values_of_continuous_states_changed),
+            next_event_time_defined: c_int::from(update.next_event_time.is_some()),
+            next_event_time: update.next_event_time.unwrap_or(0.0),
+        };
+        // SAFETY: non-null; points to the master's fmi2EventInfo (FMI
+        // contract), written as a whole.
+        unsafe { *event_info = info };
+        Fmi2Status::Ok
+    })
+}
+
+pub fn completed_integrator_step<M: Model>(
+    c: Fmi2Component,
+    _no_set_prior: c_int,
+    enter_event_mode: *mut c_int,
+    terminate_simulation: *mut c_int,
+) -> Fmi2Status {
+    let func = Func::CompletedIntegratorStep;
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, enter_event_mode);
+        non_null!(inst, func, terminate_simulation);
+        let status = inst.completed_integrator_step();
+        // SAFETY: both non-null, pointing to the master's fmi2Boolean
+        // variables (FMI contract). No step events, no termination.
+        unsafe {
+            *enter_event_mode = 0;
+            *terminate_simulation = 0;
+        }
+        status
+    })
+}
+
+/// The shared body of the four functions that fill an array of nx or ni
+/// reals.
+fn fill_reals<M: Model>(
+    c: Fmi2Component,
+    func: Func,
+    out: *mut f64,
+    n: usize,
+    fill: impl FnOnce(&mut Instance<M>, &mut [f64]) -> Fmi2Status,
+) -> Fmi2Status {
+    with_instance::<M>(c, func, |inst| {
+        non_null!(inst, func, out, n);
+        // SAFETY: non-null (or n = 0); the master provides room for n reals
+        // (FMI contract); `fill` refuses an n that is not the model's before
+        // writing.
+        let out = unsafe { slice_mut(out, n) };
+        fill(inst, out)
+    })
+}
+
+pub fn get_derivatives<M: Model>(c: Fmi2Component, derivatives: *mut f64, nx: usize) -> Fmi2Status {
+    fill_reals::<M>(c, Func::GetDerivatives, derivatives, nx, |inst, out| inst.get_derivatives(out))
+}
+
+pub fn get_event_indicators<M: Model>(c: Fmi2Component, indicators: *mut f64, ni: usize) -> Fmi2Status {
+    fill_reals::<M>(c, Func::GetEventIndicators, indicators, ni, |inst, out| inst.get_event_indicators(out))
+}
+
+pub fn get_continuous_states<M: Model>(c: Fmi2Component, x: *mut f64, nx: usize) -> Fmi2Status {
+    fill_reals::<M>(c, Func::GetContinuousStates, x, nx, |inst, out| inst.get_continuous_states(out))
+}
+
+pub fn get_nominals_of_continuous_states<M: Model>(c: Fmi2Component, x_nominal: *mut f64, nx: usize) -> Fmi2Status {
+    fill_reals::<M>(c, Func::GetNominalsOfContinuousStates, x_nominal, nx, |inst, out| inst.get_nominals(out))
 }
 
 /// A global allocator that counts allocations per thread, for tests that

@@ -1,14 +1,15 @@
-//! One FMU instance: the call-sequence state machine, value-reference loops
-//! and `doStep`, in safe Rust. [`crate::ffi`] turns C arguments into the
+//! One FMU instance: the call-sequence state machine, value-reference loops,
+//! `doStep` and the Model Exchange calls, in safe Rust. [`crate::ffi`] turns C arguments into the
 //! slices and values these methods take.
 
 use crate::log::Log;
 use crate::types::Fmi2Status as Status;
 use crate::vars::{Causality, OutOfRange, VarType, Variability, Vars};
-use crate::{Context, Model};
+use crate::{Context, EventUpdate, Model};
 
-/// The FMI 2.0 Co-Simulation states (FMI 2.0.4 §4.2.4), as bits so that
-/// each function's allowed states are one mask.
+/// The FMI 2.0 call states (Co-Simulation FMI 2.0.4 §4.2.4, Model Exchange
+/// §3.2.3), as bits so that each function's allowed states are one mask.
+/// (The values are stored in serialized FMU states: never renumber.)
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[repr(u16)]
 pub enum CallState {
@@ -19,12 +20,26 @@ pub enum CallState {
     Terminated = 1 << 7,
     Error = 1 << 8,
     Fatal = 1 << 9,
+    /// Model Exchange: discrete states may change (event iteration).
+    EventMode = 1 << 10,
+    /// Model Exchange: the master integrates the continuous states.
+    ContinuousTimeMode = 1 << 11,
 }
 
 impl CallState {
     pub fn from_bits(bits: u16) -> Option<Self> {
         use CallState::*;
-        [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal]
+        [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            Terminated,
+            Error,
+            Fatal,
+            EventMode,
+            ContinuousTimeMode,
+        ]
             .into_iter()
             .find(|s| *s as u16 == bits)
     }
@@ -37,8 +52,14 @@ const STEP_FAILED: u16 = CallState::StepFailed as u16;
 const TERMINATED: u16 = CallState::Terminated as u16;
 const ERROR: u16 = CallState::Error as u16;
 const FATAL: u16 = CallState::Fatal as u16;
-const ANY_BUT_FATAL: u16 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
-const AFTER_INIT: u16 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+const EVENT_MODE: u16 = CallState::EventMode as u16;
+const CONTINUOUS_TIME: u16 = CallState::ContinuousTimeMode as u16;
+const ANY_BUT_FATAL: u16 =
+    INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR | EVENT_MODE | CONTINUOUS_TIME;
+const AFTER_INIT: u16 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR | EVENT_MODE | CONTINUOUS_TIME;
+/// Not a state: marks the Model Exchange functions, refused for an instance
+/// instantiated for Co-Simulation (whatever its state).
+const ME_ONLY: u16 = 1 << 15;
 
 /// Functions that run without an instance (no state check).
 const NO_INSTANCE: u16 = 0;
@@ -105,11 +126,33 @@ pub struct Instance<M: Model> {
     /// In initialization mode: whether the outputs in the store were
     /// computed from the current parameters (see [`Instance::get`]).
     outputs_current: bool,
+    /// Instantiated with `fmuType = fmi2ModelExchange`.
+    pub model_exchange: bool,
+    /// Model Exchange: time, states or inputs changed since the last
+    /// [`crate::ModelExchange::evaluate`].
+    stale: bool,
+    /// Model Exchange: the event indicators of the last evaluation.
+    indicators: Vec<f64>,
 }
 
 impl<M: Model> Instance<M> {
     pub fn new(log: Log, ctx: Context) -> Self {
-        Instance { log, core: Core::new(&ctx), ctx, outputs_current: false }
+        Instance {
+            log,
+            core: Core::new(&ctx),
+            ctx,
+            outputs_current: false,
+            model_exchange: false,
+            stale: true,
+            indicators: Vec::new(),
+        }
+    }
+
+    /// An instance for Model Exchange (only for a model whose
+    /// [`Model::MODEL_EXCHANGE`] is `Some`).
+    pub fn new_model_exchange(log: Log, ctx: Context) -> Self {
+        let ni = M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicators);
+        Instance { model_exchange: true, indicators: vec![0.0; ni], ..Self::new(log, ctx) }
     }
 
     /// FMI 2.0.4 §4.2.4: in initialization mode a master may read outputs
@@ -137,7 +180,15 @@ impl<M: Model> Instance<M> {
 
     /// The call-sequence check every function runs first.
     pub fn check_state(&mut self, func: Func) -> Result<(), Status> {
-        if func.allowed_states() & self.core.state as u16 != 0 {
+        let allowed = func.allowed_states();
+        if allowed & ME_ONLY != 0 && !self.model_exchange {
+            self.log.error(format_args!(
+                "{}: a Model Exchange function, but this instance was instantiated for Co-Simulation",
+                func.name()
+            ));
+            return Err(Status::Error);
+        }
+        if allowed & self.core.state as u16 != 0 {
             return Ok(());
         }
         let state = self.core.state;
@@ -187,7 +238,14 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.check_outputs_finite("fmi2ExitInitializationMode") {
             return s;
         }
-        self.core.state = CallState::StepComplete;
+        if self.model_exchange {
+            // FMI 2.0.4 §3.2.3: event mode follows; the master iterates
+            // fmi2NewDiscreteStates before continuous time starts.
+            self.core.state = CallState::EventMode;
+            self.stale = true;
+        } else {
+            self.core.state = CallState::StepComplete;
+        }
         Status::Ok
     }
 
@@ -199,6 +257,7 @@ impl<M: Model> Instance<M> {
     /// Back to the just-instantiated state; the logger settings stay.
     pub fn reset(&mut self) -> Status {
         self.core = Core::new(&self.ctx);
+        self.stale = true;
         Status::Ok
     }
 
@@ -217,6 +276,9 @@ impl<M: Model> Instance<M> {
         convert: impl Fn(f64) -> T,
     ) -> Status {
         self.refresh_initial_outputs();
+        if let Err(s) = self.refresh_model_exchange(func) {
+            return s;
+        }
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let Some((row, _)) = self.core.vars.locate(vr) else {
                 return self.unknown_vr(func, vr);
@@ -264,6 +326,14 @@ impl<M: Model> Instance<M> {
                 }
             }
             Causality::Input => {}
+            Causality::Local => {
+                return fail(self, format_args!("is a local variable (a state or derivative) and cannot be set"));
+            }
+        }
+        if self.core.state == CallState::ContinuousTimeMode
+            && !(var.causality == Causality::Input && var.variability == Variability::Continuous)
+        {
+            return fail(self, format_args!("only continuous inputs may be set in continuous-time mode"));
         }
         if !x.is_finite() {
             return fail(self, format_args!("value {x} is not finite"));
@@ -305,6 +375,7 @@ impl<M: Model> Instance<M> {
         // store to undo is affordable (the step path never gets here).
         let undo = before_run.then(|| (self.core.vars.clone(), self.core.model.clone()));
         self.outputs_current = false;
+        self.stale = true;
         for (i, &vr) in vrs.iter().enumerate() {
             // Checked above: cannot fail now.
             let Ok(x) = self.check_set(func, vr, values(i)) else { return Status::Error };
@@ -335,8 +406,8 @@ impl<M: Model> Instance<M> {
         let var = self.core.vars.table()[row];
         let why = if var.ty != VarType::String {
             Some(format!("is a {:?} variable; use the matching fmi2Set function", var.ty))
-        } else if var.causality == Causality::Output {
-            Some("is an output and cannot be set".to_string())
+        } else if matches!(var.causality, Causality::Output | Causality::Local) {
+            Some("is not a parameter or input and cannot be set".to_string())
         } else if var.variability != Variability::Tunable
             && !matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode)
         {
@@ -368,6 +439,7 @@ impl<M: Model> Instance<M> {
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
         let undo = self.core.vars.clone();
         self.outputs_current = false;
+        self.stale = true;
         for (&vr, value) in vrs.iter().zip(values) {
             if let Err(message) = self.core.vars.set_text(vr, value, true) {
                 self.core.vars = undo;
@@ -455,5 +527,225 @@ impl<M: Model> Instance<M> {
             return Err(Status::Error);
         }
         Ok(())
+    }
+}
+
+/// Model Exchange (FMI 2.0.4 §3.2). The layer keeps the continuous states in
+/// the model's state rows of the store and the event indicators in the
+/// instance; the model recomputes outputs, derivatives and indicators in
+/// [`crate::ModelExchange::evaluate`], lazily, when the master asks after
+/// a change of time, states or inputs (as Reference-FMUs' `isDirtyValues`).
+impl<M: Model> Instance<M> {
+    /// Marks everything derived from time, states and inputs as stale
+    /// (after `fmi2SetFMUstate`, say).
+    pub fn invalidate(&mut self) {
+        self.stale = true;
+    }
+
+    /// Recomputes the model's outputs, derivatives and indicators if time,
+    /// states or inputs changed since the last evaluation. In initialization
+    /// mode the model is not initialized yet: a trial copy is (as for the
+    /// initial outputs) and evaluated at the start time.
+    fn refresh_model_exchange(&mut self, func: Func) -> Result<(), Status> {
+        if !self.model_exchange {
+            return Ok(());
+        }
+        let core = &mut self.core;
+        match core.state {
+            CallState::InitializationMode => {
+                let mut trial = core.model.clone();
+                let muted = self.log.mute();
+                let result = trial.initialize(&mut core.vars, &self.ctx, core.start_time, &mut self.log);
+                self.log.unmute(muted);
+                if let Err(message) = result {
+                    self.log.error(format_args!("{}: the initial state cannot be computed: {message}", func.name()));
+                    return Err(Status::Error);
+                }
+                let Some(me) = trial.model_exchange() else { return Err(self.no_model_exchange(func)) };
+                me.evaluate(&mut core.vars, core.start_time, &mut self.indicators);
+                self.stale = true;
+            }
+            CallState::EventMode | CallState::ContinuousTimeMode | CallState::Terminated | CallState::Error
+                if self.stale =>
+            {
+                let Some(me) = core.model.model_exchange() else { return Err(self.no_model_exchange(func)) };
+                me.evaluate(&mut core.vars, core.time, &mut self.indicators);
+                self.stale = false;
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn no_model_exchange(&mut self, func: Func) -> Status {
+        self.log.error(format_args!("{}: {} does not implement Model Exchange", func.name(), M::MODEL_IDENTIFIER));
+        Status::Error
+    }
+
+    /// nx or ni as the master passed it against the model's number.
+    fn check_count(&mut self, func: Func, what: &str, given: usize, expected: usize) -> Result<(), Status> {
+        if given == expected {
+            return Ok(());
+        }
+        self.log.error(format_args!(
+            "{}: {what} is {given}, but {} has {expected}",
+            func.name(),
+            M::MODEL_IDENTIFIER
+        ));
+        Err(Status::Error)
+    }
+
+    fn number_of_states(&self) -> usize {
+        self.core.vars.state_vrs().len()
+    }
+
+    pub fn set_time(&mut self, time: f64) -> Status {
+        if !time.is_finite() {
+            self.log.error(format_args!("fmi2SetTime: time {time} is not finite"));
+            return Status::Error;
+        }
+        self.core.time = time;
+        self.stale = true;
+        Status::Ok
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        let func = Func::SetContinuousStates;
+        if let Err(s) = self.check_count(func, "nx", x.len(), self.number_of_states()) {
+            return s;
+        }
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            let name = self.core.vars.name_of(self.core.vars.state_vrs()[k]);
+            self.log.error(format_args!("fmi2SetContinuousStates: x[{k}] ({name}) = {} is not finite", x[k]));
+            return Status::Error;
+        }
+        let core = &mut self.core;
+        let Some(me) = core.model.model_exchange() else { return self.no_model_exchange(func) };
+        me.set_continuous_states(x);
+        for (k, &value) in x.iter().enumerate() {
+            let vr = core.vars.state_vrs()[k] as usize;
+            core.vars.set_raw(vr, value, false);
+        }
+        self.stale = true;
+        Status::Ok
+    }
+
+    pub fn enter_event_mode(&mut self) -> Status {
+        self.core.state = CallState::EventMode;
+        Status::Ok
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        self.core.state = CallState::ContinuousTimeMode;
+        Status::Ok
+    }
+
+    /// One event-iteration step. A model error puts the instance in the
+    /// Error state (FMI 2.0.4 §2.1.3: fmi2Error, only reading and freeing
+    /// remain possible).
+    pub fn new_discrete_states(&mut self) -> Result<EventUpdate, Status> {
+        let func = Func::NewDiscreteStates;
+        let core = &mut self.core;
+        let time = core.time;
+        let Some(me) = core.model.model_exchange() else { return Err(self.no_model_exchange(func)) };
+        let result = me.event_update(&mut core.vars, time, &mut self.log);
+        self.stale = true;
+        match result {
+            Ok(update) => {
+                if let Some(t) = update.next_event_time
+                    && !(t.is_finite() && t > time)
+                {
+                    self.log.error(format_args!(
+                        "fmi2NewDiscreteStates at t = {time}: next event time {t} is not after the current time"
+                    ));
+                    self.core.state = CallState::Error;
+                    return Err(Status::Error);
+                }
+                Ok(update)
+            }
+            Err(message) => {
+                self.log.error(format_args!("fmi2NewDiscreteStates at t = {time}: {message}"));
+                self.core.state = CallState::Error;
+                Err(Status::Error)
+            }
+        }
+    }
+
+    /// The states are accepted as they are: no step event, no termination.
+    /// The outputs at the accepted point must be finite (else Error state,
+    /// as a failed `fmi2DoStep`).
+    pub fn completed_integrator_step(&mut self) -> Status {
+        let func = Func::CompletedIntegratorStep;
+        if let Err(s) = self.refresh_model_exchange(func) {
+            return s;
+        }
+        if let Err(s) = self.check_outputs_finite(func.name()) {
+            self.core.state = CallState::Error;
+            return s;
+        }
+        Status::Ok
+    }
+
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
+        let func = Func::GetDerivatives;
+        if let Err(s) = self.check_count(func, "nx", dx.len(), self.number_of_states()) {
+            return s;
+        }
+        if let Err(s) = self.refresh_model_exchange(func) {
+            return s;
+        }
+        let vars = &self.core.vars;
+        for (slot, &vr) in dx.iter_mut().zip(vars.derivative_vrs()) {
+            *slot = vars.raw(vr as usize);
+        }
+        if let Some(k) = dx.iter().position(|v| !v.is_finite()) {
+            let name = vars.name_of(vars.derivative_vrs()[k]);
+            let time = self.core.time;
+            self.log.error(format_args!("fmi2GetDerivatives at t = {time}: {name} = {}; the model state is invalid", dx[k]));
+            self.core.state = CallState::Error;
+            return Status::Error;
+        }
+        Status::Ok
+    }
+
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
+        let func = Func::GetEventIndicators;
+        if let Err(s) = self.check_count(func, "ni", z.len(), self.indicators.len()) {
+            return s;
+        }
+        if let Err(s) = self.refresh_model_exchange(func) {
+            return s;
+        }
+        z.copy_from_slice(&self.indicators);
+        Status::Ok
+    }
+
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
+        let func = Func::GetContinuousStates;
+        if let Err(s) = self.check_count(func, "nx", x.len(), self.number_of_states()) {
+            return s;
+        }
+        if let Err(s) = self.refresh_model_exchange(func) {
+            return s;
+        }
+        let vars = &self.core.vars;
+        for (slot, &vr) in x.iter_mut().zip(vars.state_vrs()) {
+            *slot = vars.raw(vr as usize);
+        }
+        Status::Ok
+    }
+
+    /// From the table (`nominal`, default 1).
+    pub fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
+        let func = Func::GetNominalsOfContinuousStates;
+        if let Err(s) = self.check_count(func, "nx", nominals.len(), self.number_of_states()) {
+            return s;
+        }
+        let vars = &self.core.vars;
+        for (slot, &vr) in nominals.iter_mut().zip(vars.state_vrs()) {
+            let (row, _) = vars.locate(vr).unwrap_or((0, 0));
+            *slot = vars.table()[row].nominal.unwrap_or(1.0);
+        }
+        Status::Ok
     }
 }

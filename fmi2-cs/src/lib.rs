@@ -1,4 +1,6 @@
-//! The one FMI 2.0 Co-Simulation layer shared by every FMU of this project.
+//! The one FMI 2.0 layer shared by every FMU of this project: Co-Simulation
+//! for every model, Model Exchange for the models that offer it
+//! ([`ModelExchange`]).
 //!
 //! A model implements [`Model`] — plain safe Rust that never sees an
 //! `fmi2*` type — and its `cdylib` crate calls [`export_fmi2!`] once. This
@@ -28,7 +30,7 @@ pub mod units;
 pub mod vars;
 pub mod xml;
 
-pub use instance::FMI2_CS_FUNCTIONS;
+pub use instance::{FMI2_CS_FUNCTIONS, FMI2_FUNCTIONS};
 pub use log::Log;
 pub use types::Fmi2Status;
 pub use vars::{Causality, OutOfRange, VarType, Variability, Variable, Vars};
@@ -64,6 +66,52 @@ pub struct Context {
     /// `None` when the master gave none, or a location that is not a
     /// `file:` URI on this machine (logged as a warning at instantiation).
     pub resource_dir: Option<std::path::PathBuf>,
+}
+
+/// What a model offering Model Exchange declares statically (the model
+/// description's `numberOfEventIndicators`). Its continuous states are the
+/// rows of its variable table that a derivative row names
+/// ([`Variable::derivative`], [`vars::state_rows`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ModelExchangeInfo {
+    pub event_indicators: usize,
+}
+
+/// What one event-iteration step ([`ModelExchange::event_update`],
+/// `fmi2NewDiscreteStates`) tells the master.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventUpdate {
+    /// Another iteration is needed at the same time instant.
+    pub new_discrete_states_needed: bool,
+    pub terminate_simulation: bool,
+    /// The model changed its continuous states (a reset at the event); the
+    /// master reads them again with `fmi2GetContinuousStates`.
+    pub values_of_continuous_states_changed: bool,
+    /// The next time event, if one is scheduled.
+    pub next_event_time: Option<f64>,
+}
+
+/// Model Exchange (FMI 2.0 §3) in the model's own terms. A model opts in
+/// by setting [`Model::MODEL_EXCHANGE`] and returning itself from
+/// [`Model::model_exchange`]; the layer does the call sequence, pointer and
+/// length checks. The continuous-state vector is the model's state rows in
+/// table order ([`vars::state_rows`]); the layer keeps its values in those
+/// rows of the store, and reads derivatives from the derivative rows.
+/// Nothing here may allocate (it runs on every integrator evaluation).
+pub trait ModelExchange {
+    /// The master's new continuous states (length: the number of states).
+    fn set_continuous_states(&mut self, x: &[f64]);
+
+    /// Everything at `time` for the current continuous states, discrete
+    /// states and inputs: every output, the state rows and the derivative
+    /// rows of `vars`, and the event indicators into `z`.
+    fn evaluate(&mut self, vars: &mut Vars, time: f64, z: &mut [f64]);
+
+    /// One step of event iteration at `time` (`fmi2NewDiscreteStates`):
+    /// state events (an indicator changed sign), time events, and the
+    /// first iteration after initialization. An error puts the instance in
+    /// the Error state.
+    fn event_update(&mut self, vars: &mut Vars, time: f64, log: &mut Log) -> Result<EventUpdate, String>;
 }
 
 /// The default experiment written into the model description.
@@ -109,6 +157,16 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// Advances from `time` by `step` (> 0) and writes the outputs at
     /// `time + step`. Must not allocate.
     fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult;
+
+    /// `Some` for a model that also offers Model Exchange (then
+    /// [`Model::model_exchange`] returns the model); Co-Simulation only by
+    /// default, and an instantiation for Model Exchange is refused.
+    const MODEL_EXCHANGE: Option<ModelExchangeInfo> = None;
+
+    /// The model's Model Exchange interface (see [`ModelExchange`]).
+    fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange> {
+        None
+    }
 }
 
 /// Declares a model's variable table and the plain enum that names its
@@ -144,8 +202,9 @@ macro_rules! variables {
     };
 }
 
-/// Exports every FMI 2.0 common and Co-Simulation function for one model
-/// type. Call it once, at the root of the model's `cdylib` crate.
+/// Exports every FMI 2.0 function (common, Co-Simulation, Model Exchange)
+/// for one model type; the Model Exchange functions refuse instances that
+/// were not instantiated for Model Exchange. Call it once, at the root of the model's `cdylib` crate.
 ///
 /// Each generated symbol is a one-line forward to the generic entry point
 /// in [`ffi`], which does the pointer checks, catches panics and runs the
@@ -162,8 +221,8 @@ macro_rules! export_fmi2 {
     };
 }
 
-/// THE table of FMI 2.0 functions (common + Co-Simulation, FMI 2.0.4
-/// §2.1 and §4.2): variant of [`instance::Func`], C symbol, the call states
+/// THE table of FMI 2.0 functions (common, Co-Simulation and Model
+/// Exchange, FMI 2.0.4 §2.1, §4.2 and §3.2): variant of [`instance::Func`], C symbol, the call states
 /// it is allowed in (as in modelica/Reference-FMUs `fmi2Functions.c`; the
 /// masks are defined in [`instance`]), C signature, and the generic entry
 /// point of [`ffi`] it forwards to. It hands the whole list to `$callback`,
@@ -194,7 +253,7 @@ macro_rules! __fmi2_function_table {
                 => enter_initialization_mode::<M>(c);
             ExitInitializationMode fmi2ExitInitializationMode [INIT] (c: Fmi2Component) -> Fmi2Status
                 => exit_initialization_mode::<M>(c);
-            Terminate fmi2Terminate [STEP_COMPLETE | STEP_FAILED] (c: Fmi2Component) -> Fmi2Status
+            Terminate fmi2Terminate [STEP_COMPLETE | STEP_FAILED | EVENT_MODE | CONTINUOUS_TIME] (c: Fmi2Component) -> Fmi2Status
                 => terminate::<M>(c);
             Reset fmi2Reset [ANY_BUT_FATAL] (c: Fmi2Component) -> Fmi2Status
                 => reset::<M>(c);
@@ -211,16 +270,17 @@ macro_rules! __fmi2_function_table {
             GetString fmi2GetString [INSTANTIATED | AFTER_INIT]
                 (c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status
                 => get_string::<M>(c, vr, n, value);
-            SetReal fmi2SetReal [INSTANTIATED | INIT | STEP_COMPLETE]
+            // Continuous-time mode: Real inputs only (checked per variable).
+            SetReal fmi2SetReal [INSTANTIATED | INIT | STEP_COMPLETE | EVENT_MODE | CONTINUOUS_TIME]
                 (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status
                 => set_real::<M>(c, vr, n, value);
-            SetInteger fmi2SetInteger [INSTANTIATED | INIT | STEP_COMPLETE]
+            SetInteger fmi2SetInteger [INSTANTIATED | INIT | STEP_COMPLETE | EVENT_MODE]
                 (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status
                 => set_integer::<M>(c, vr, n, value);
-            SetBoolean fmi2SetBoolean [INSTANTIATED | INIT | STEP_COMPLETE]
+            SetBoolean fmi2SetBoolean [INSTANTIATED | INIT | STEP_COMPLETE | EVENT_MODE]
                 (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const c_int) -> Fmi2Status
                 => set_boolean::<M>(c, vr, n, value);
-            SetString fmi2SetString [INSTANTIATED | INIT | STEP_COMPLETE]
+            SetString fmi2SetString [INSTANTIATED | INIT | STEP_COMPLETE | EVENT_MODE]
                 (c: Fmi2Component, vr: *const c_uint, n: usize, value: *const *const c_char) -> Fmi2Status
                 => set_string::<M>(c, vr, n, value);
             GetFmuState fmi2GetFMUstate [ANY_BUT_FATAL] (c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status
@@ -267,6 +327,36 @@ macro_rules! __fmi2_function_table {
             GetStringStatus fmi2GetStringStatus [STATUS_QUERY]
                 (c: Fmi2Component, kind: c_int, value: *mut *const c_char) -> Fmi2Status
                 => get_string_status::<M>(c, kind, value);
+            // ---- Model Exchange (FMI 2.0.4 §3.2; masks as Reference-FMUs)
+            SetTime fmi2SetTime [ME_ONLY | EVENT_MODE | CONTINUOUS_TIME] (c: Fmi2Component, time: f64) -> Fmi2Status
+                => set_time::<M>(c, time);
+            SetContinuousStates fmi2SetContinuousStates [ME_ONLY | CONTINUOUS_TIME]
+                (c: Fmi2Component, x: *const f64, nx: usize) -> Fmi2Status
+                => set_continuous_states::<M>(c, x, nx);
+            EnterEventMode fmi2EnterEventMode [ME_ONLY | EVENT_MODE | CONTINUOUS_TIME] (c: Fmi2Component) -> Fmi2Status
+                => enter_event_mode::<M>(c);
+            NewDiscreteStates fmi2NewDiscreteStates [ME_ONLY | EVENT_MODE]
+                (c: Fmi2Component, event_info: *mut Fmi2EventInfo) -> Fmi2Status
+                => new_discrete_states::<M>(c, event_info);
+            EnterContinuousTimeMode fmi2EnterContinuousTimeMode [ME_ONLY | EVENT_MODE] (c: Fmi2Component) -> Fmi2Status
+                => enter_continuous_time_mode::<M>(c);
+            CompletedIntegratorStep fmi2CompletedIntegratorStep [ME_ONLY | CONTINUOUS_TIME]
+                (c: Fmi2Component, no_set_prior: c_int, enter_event_mode: *mut c_int, terminate_simulation: *mut c_int)
+                -> Fmi2Status
+                => completed_integrator_step::<M>(c, no_set_prior, enter_event_mode, terminate_simulation);
+            GetDerivatives fmi2GetDerivatives [ME_ONLY | EVENT_MODE | CONTINUOUS_TIME | TERMINATED | ERROR]
+                (c: Fmi2Component, derivatives: *mut f64, nx: usize) -> Fmi2Status
+                => get_derivatives::<M>(c, derivatives, nx);
+            GetEventIndicators fmi2GetEventIndicators [ME_ONLY | INIT | EVENT_MODE | CONTINUOUS_TIME | TERMINATED | ERROR]
+                (c: Fmi2Component, indicators: *mut f64, ni: usize) -> Fmi2Status
+                => get_event_indicators::<M>(c, indicators, ni);
+            GetContinuousStates fmi2GetContinuousStates [ME_ONLY | INIT | EVENT_MODE | CONTINUOUS_TIME | TERMINATED | ERROR]
+                (c: Fmi2Component, x: *mut f64, nx: usize) -> Fmi2Status
+                => get_continuous_states::<M>(c, x, nx);
+            GetNominalsOfContinuousStates fmi2GetNominalsOfContinuousStates
+                [ME_ONLY | INSTANTIATED | EVENT_MODE | CONTINUOUS_TIME | TERMINATED | ERROR]
+                (c: Fmi2Component, x_nominal: *mut f64, nx: usize) -> Fmi2Status
+                => get_nominals_of_continuous_states::<M>(c, x_nominal, nx);
         }
     };
 }
@@ -299,7 +389,7 @@ macro_rules! __fmi2_exports {
 #[macro_export]
 macro_rules! __fmi2_func_enum {
     ([] $($variant:ident $cname:ident [$($states:tt)*] ($($args:tt)*) -> $ret:ty => $body:expr;)*) => {
-        /// Every FMI 2.0 Co-Simulation function, from the function table.
+        /// Every FMI 2.0 function, from the function table.
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         pub enum Func {
             $($variant),*
@@ -324,9 +414,13 @@ macro_rules! __fmi2_func_enum {
             }
         }
 
-        /// Every function a Co-Simulation FMU must export; packaging checks
-        /// the built library's dynamic symbols against this list.
-        pub const FMI2_CS_FUNCTIONS: &[&str] = &[$(stringify!($cname)),*];
+        /// Every function an FMU of this layer exports (common,
+        /// Co-Simulation and Model Exchange); packaging checks the built
+        /// library's dynamic symbols against this list.
+        pub const FMI2_FUNCTIONS: &[&str] = &[$(stringify!($cname)),*];
+
+        /// The former name of [`FMI2_FUNCTIONS`], kept for existing callers.
+        pub const FMI2_CS_FUNCTIONS: &[&str] = FMI2_FUNCTIONS;
     };
 }
 

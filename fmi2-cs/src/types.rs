@@ -43,6 +43,19 @@ pub struct Fmi2CallbackFunctions {
 pub const FMI2_MODEL_EXCHANGE: i32 = 0;
 pub const FMI2_COSIMULATION: i32 = 1;
 
+/// `fmi2EventInfo` (Model Exchange, `fmi2NewDiscreteStates`); the
+/// booleans are `fmi2Boolean` (`int`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Fmi2EventInfo {
+    pub new_discrete_states_needed: i32,
+    pub terminate_simulation: i32,
+    pub nominals_of_continuous_states_changed: i32,
+    pub values_of_continuous_states_changed: i32,
+    pub next_event_time_defined: i32,
+    pub next_event_time: f64,
+}
+
 /// `fmi2StatusKind`.
 pub const FMI2_DO_STEP_STATUS: i32 = 0;
 pub const FMI2_PENDING_STATUS: i32 = 1;

@@ -30,6 +30,7 @@ pub const UNITS: &[Unit] = &[
     u("1/s3", 0, 0, -3, 0),
     u("N", 1, 1, -2, 0),
     u("N.m", 1, 2, -2, 0),
+    u("N/s", 1, 1, -3, 0),
     u("kg.m2", 1, 2, 0, 0),
     u("N.s/m", 1, 0, -1, 0),
     // N m s / rad: rotational damping torque per angular rate.

@@ -28,6 +28,9 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// A Model Exchange continuous state or its derivative (FMI `local`):
+    /// written by the model, read by the master, never set with `fmi2Set*`.
+    Local,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,6 +71,15 @@ pub struct Variable {
     pub max: Option<f64>,
     pub out_of_range: OutOfRange,
     pub description: &'static str,
+    /// A derivative row: the name of the continuous-state row (same `len`)
+    /// it is the time derivative of (Model Exchange).
+    pub derivative_of: Option<&'static str>,
+    /// Nominal value of a continuous state (`fmi2GetNominalsOfContinuousStates`
+    /// and the `nominal` attribute); `None` = 1.
+    pub nominal: Option<f64>,
+    /// Rows (by name) this output or derivative depends on directly, for
+    /// `<ModelStructure>` (every element of each row). Empty = none.
+    pub depends_on: &'static [&'static str],
 }
 
 impl Variable {
@@ -93,6 +105,9 @@ impl Variable {
             max: None,
             out_of_range: OutOfRange::Reject,
             description,
+            derivative_of: None,
+            nominal: None,
+            depends_on: &[],
         }
     }
 
@@ -137,6 +152,36 @@ impl Variable {
     /// A discrete Boolean output.
     pub const fn boolean_output(name: &'static str, description: &'static str) -> Self {
         Self::base(name, 1, VarType::Boolean, Causality::Output, Variability::Discrete, &[], description)
+    }
+
+    /// A Model Exchange continuous state (Real, `local`, continuous, no
+    /// start: its initial value is calculated at initialization).
+    pub const fn state(name: &'static str, len: usize, description: &'static str) -> Self {
+        Self::base(name, len, VarType::Real, Causality::Local, Variability::Continuous, &[], description)
+    }
+
+    /// The time derivative of the continuous-state row `of` (same `len`),
+    /// named `der(...)` element by element.
+    pub const fn derivative(
+        name: &'static str,
+        of: &'static str,
+        len: usize,
+        description: &'static str,
+    ) -> Self {
+        let mut v = Self::state(name, len, description);
+        v.derivative_of = Some(of);
+        v
+    }
+
+    pub const fn nominal(mut self, nominal: f64) -> Self {
+        self.nominal = Some(nominal);
+        self
+    }
+
+    /// The rows (by name) an output or a derivative depends on directly.
+    pub const fn depends_on(mut self, rows: &'static [&'static str]) -> Self {
+        self.depends_on = rows;
+        self
     }
 
     pub const fn unit(mut self, unit: &'static str) -> Self {
@@ -187,9 +232,16 @@ impl Variable {
         }
     }
 
-    /// FMI name of element `k` (0-based): `name` or `name[k+1]`.
+    /// FMI name of element `k` (0-based): `name` or `name[k+1]`; a
+    /// derivative row's elements are `der(state[k+1])` (FMI structured
+    /// naming puts the index inside `der(...)`).
     pub fn element_name(&self, k: usize) -> String {
-        if self.len == 1 { self.name.to_string() } else { format!("{}[{}]", self.name, k + 1) }
+        match self.derivative_of {
+            Some(of) if self.len > 1 => format!("der({of}[{}])", k + 1),
+            Some(of) => format!("der({of})"),
+            None if self.len == 1 => self.name.to_string(),
+            None => format!("{}[{}]", self.name, k + 1),
+        }
     }
 }
 
@@ -217,7 +269,19 @@ pub fn check_table(table: &[Variable]) -> Result<(), String> {
             }
             continue;
         }
-        let needs_start = v.causality != Causality::Output;
+        if let Some(of) = v.derivative_of {
+            match table.iter().find(|w| w.name == of) {
+                Some(w) if w.causality == Causality::Local && w.derivative_of.is_none() && w.len == v.len => {}
+                _ => return Err(format!("{}: derivative_of {of:?} is not a state row of {} elements", v.name, v.len)),
+            }
+        }
+        if let Some(dep) = v.depends_on.iter().find(|d| !table.iter().any(|w| w.name == **d)) {
+            return Err(format!("{}: depends on unknown row {dep:?}", v.name));
+        }
+        if v.nominal.is_some_and(|n| !(n > 0.0 && n.is_finite())) {
+            return Err(format!("{}: nominal must be positive", v.name));
+        }
+        let needs_start = matches!(v.causality, Causality::Input | Causality::Parameter);
         match (needs_start, v.start.len()) {
             (true, 0) => return Err(format!("{}: inputs and parameters need a start value", v.name)),
             (false, n) if n > 0 => return Err(format!("{}: outputs have no start value", v.name)),
@@ -245,6 +309,26 @@ pub fn check_table(table: &[Variable]) -> Result<(), String> {
     Ok(())
 }
 
+/// The continuous states of a table: `(state row, derivative row)` for
+/// every derivative row, in table order — the order of the state vector of
+/// `fmi2GetContinuousStates` and `fmi2GetDerivatives` (each row's elements
+/// in turn).
+pub fn state_rows(table: &[Variable]) -> Vec<(usize, usize)> {
+    table
+        .iter()
+        .enumerate()
+        .filter_map(|(d, v)| {
+            let of = v.derivative_of?;
+            table.iter().position(|w| w.name == of).map(|s| (s, d))
+        })
+        .collect()
+}
+
+/// The number of continuous states of a table (elements of its state rows).
+pub fn number_of_states(table: &[Variable]) -> usize {
+    state_rows(table).iter().map(|&(s, _)| table[s].len).sum()
+}
+
 /// The flat value store of one instance: one `f64` per scalar variable,
 /// indexed by value reference. Allocated once at instantiation; nothing on
 /// the step/get/set path allocates.
@@ -257,6 +341,10 @@ pub struct Vars {
     row_of: Box<[u16]>,
     /// Value references of the outputs (checked for finiteness each step).
     outputs: Box<[u32]>,
+    /// Value references of the continuous states and of their derivatives,
+    /// in state-vector order ([`state_rows`]).
+    states: Box<[u32]>,
+    derivatives: Box<[u32]>,
     values: Box<[f64]>,
     /// Whether the master has set this value reference since instantiation
     /// (used by presets, which fill only what the user did not set).
@@ -278,6 +366,14 @@ impl Vars {
             .filter(|&vr| table[row_of[vr] as usize].causality == Causality::Output)
             .map(|vr| vr as u32)
             .collect();
+        let mut states = Vec::new();
+        let mut derivatives = Vec::new();
+        for (s, d) in state_rows(table) {
+            for k in 0..table[s].len {
+                states.push((offsets[s] + k) as u32);
+                derivatives.push((offsets[d] + k) as u32);
+            }
+        }
         let texts: Vec<(u32, CString)> = (0..n)
             .filter(|&vr| table[row_of[vr] as usize].ty == VarType::String)
             .map(|vr| (vr as u32, CString::default()))
@@ -287,6 +383,8 @@ impl Vars {
             offsets: offsets.into_boxed_slice(),
             row_of: row_of.into_boxed_slice(),
             outputs: outputs.into_boxed_slice(),
+            states: states.into_boxed_slice(),
+            derivatives: derivatives.into_boxed_slice(),
             values: vec![0.0; n].into_boxed_slice(),
             explicit: vec![false; n].into_boxed_slice(),
             texts: texts.into_boxed_slice(),
@@ -441,6 +539,16 @@ impl Vars {
     /// Value references of every output, in order.
     pub fn output_vrs(&self) -> &[u32] {
         &self.outputs
+    }
+
+    /// Value references of the continuous states, in state-vector order.
+    pub fn state_vrs(&self) -> &[u32] {
+        &self.states
+    }
+
+    /// Value references of the state derivatives, in state-vector order.
+    pub fn derivative_vrs(&self) -> &[u32] {
+        &self.derivatives
     }
 
     pub fn values(&self) -> &[f64] {

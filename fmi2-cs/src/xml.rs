@@ -53,6 +53,7 @@ fn causality(v: &Variable) -> &'static str {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
         Causality::Output => "output",
+        Causality::Local => "local",
     }
 }
 
@@ -73,13 +74,21 @@ pub fn model_description<M: Model>(version: &str) -> String {
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" version="{}" generationTool="fmi2-cs {}" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" version="{}" generationTool="fmi2-cs {}" variableNamingConvention="structured" numberOfEventIndicators="{}" license="MIT OR Apache-2.0">"#,
         escape(M::MODEL_NAME),
         escape(M::GUID),
         escape(M::DESCRIPTION),
         escape(version),
         env!("CARGO_PKG_VERSION"),
+        M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicators),
     );
+    if M::MODEL_EXCHANGE.is_some() {
+        let _ = writeln!(
+            w,
+            r#"  <ModelExchange modelIdentifier="{}" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+            escape(M::MODEL_IDENTIFIER)
+        );
+    }
     let _ = writeln!(
         w,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
@@ -119,13 +128,41 @@ pub fn model_description<M: Model>(version: &str) -> String {
     );
 
     let _ = writeln!(w, "  <ModelVariables>");
+    // Index (1-based, = value reference + 1) of element 0 of each row.
+    let mut first_index = Vec::with_capacity(table.len());
+    let mut next = 1usize;
+    for v in table {
+        first_index.push(next);
+        next += v.len;
+    }
+    let row_named = |name: &str| table.iter().position(|w| w.name == name);
+    // The indices a row's `depends_on` names, ascending.
+    let dependencies = |v: &Variable| {
+        let mut deps: Vec<usize> = v
+            .depends_on
+            .iter()
+            .filter_map(|d| row_named(d))
+            .flat_map(|g| first_index[g]..first_index[g] + table[g].len)
+            .collect();
+        deps.sort_unstable();
+        deps.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
+    };
     let mut vr = 0usize;
     let mut outputs = Vec::new();
+    let mut derivatives = Vec::new();
+    let mut initial_unknowns = Vec::new();
     for v in table {
         for k in 0..v.len {
             let index = vr + 1;
             if v.causality == Causality::Output {
-                outputs.push(index);
+                outputs.push((index, dependencies(v)));
+            }
+            if v.derivative_of.is_some() {
+                derivatives.push((index, dependencies(v)));
+            }
+            // Outputs, states and derivatives are calculated at initialization.
+            if matches!(v.causality, Causality::Output | Causality::Local) {
+                initial_unknowns.push(index);
             }
             let _ = writeln!(w, "    <!-- index {index} -->");
             let _ = writeln!(
@@ -155,6 +192,12 @@ pub fn model_description<M: Model>(version: &str) -> String {
             if let Some(s) = v.start_of(k) {
                 let _ = write!(attrs, r#" start="{}""#, value_text(v.ty, s));
             }
+            if let Some(of) = v.derivative_of.and_then(row_named) {
+                let _ = write!(attrs, r#" derivative="{}""#, first_index[of] + k);
+            }
+            if let Some(n) = v.nominal {
+                let _ = write!(attrs, r#" nominal="{}""#, real(n));
+            }
             let _ = writeln!(w, "      <{tag}{attrs}/>");
             let _ = writeln!(w, "    </ScalarVariable>");
             vr += 1;
@@ -162,18 +205,28 @@ pub fn model_description<M: Model>(version: &str) -> String {
     }
     let _ = writeln!(w, "  </ModelVariables>");
 
-    // Outputs are written only by fmi2DoStep and fmi2ExitInitializationMode,
-    // never recomputed when an input is set: no direct feed-through, hence
-    // empty dependency lists. Initial unknowns: every output (calculated
-    // during initialization from parameters and the initial state).
+    // Co-Simulation: outputs are written only by fmi2DoStep and
+    // fmi2ExitInitializationMode, never recomputed when an input is set: no
+    // direct feed-through, hence empty dependency lists. A model offering
+    // Model Exchange names, per output row, the states and inputs its value
+    // is computed from (`depends_on`), and per derivative row those of the
+    // derivative. Initial unknowns: every output, state and derivative
+    // (calculated during initialization from parameters and inputs).
     let _ = writeln!(w, "  <ModelStructure>");
     let _ = writeln!(w, "    <Outputs>");
-    for i in &outputs {
-        let _ = writeln!(w, r#"      <Unknown index="{i}" dependencies=""/>"#);
+    for (i, deps) in &outputs {
+        let _ = writeln!(w, r#"      <Unknown index="{i}" dependencies="{deps}"/>"#);
     }
     let _ = writeln!(w, "    </Outputs>");
+    if !derivatives.is_empty() {
+        let _ = writeln!(w, "    <Derivatives>");
+        for (i, deps) in &derivatives {
+            let _ = writeln!(w, r#"      <Unknown index="{i}" dependencies="{deps}"/>"#);
+        }
+        let _ = writeln!(w, "    </Derivatives>");
+    }
     let _ = writeln!(w, "    <InitialUnknowns>");
-    for i in &outputs {
+    for i in &initial_unknowns {
         let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
     }
     let _ = writeln!(w, "    </InitialUnknowns>");
@@ -240,9 +293,13 @@ pub fn guid_for(model_identifier: &str, table: &[Variable]) -> String {
             v.name, v.len, v.ty, v.causality, v.variability, v.unit, v.start, v.min, v.max, v.out_of_range
         );
         // Only String rows add their start text, so the GUIDs of tables
-        // without String variables stay what they were.
+        // without String variables stay what they were; likewise the Model
+        // Exchange attributes only where they are set.
         if v.ty == VarType::String {
             let _ = write!(text, ":{:?}", v.start_text);
+        }
+        if v.derivative_of.is_some() || v.nominal.is_some() || !v.depends_on.is_empty() {
+            let _ = write!(text, ":{:?}:{:?}:{:?}", v.derivative_of, v.nominal, v.depends_on);
         }
     }
     let a = crate::codec::fnv1a64(text.as_bytes());
