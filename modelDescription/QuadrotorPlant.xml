@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{96e30d90-a845-9ffb-a96f-e4cdee4e9c08}" description="6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale/dead/stuck faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{e8dc1e5f-1f98-2084-4628-42a2af7f7bc5}" description="6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale/dead/stuck faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="2" license="MIT OR Apache-2.0">
+  <ModelExchange modelIdentifier="QuadrotorPlant" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -10,8 +11,10 @@
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
     <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N/s"><BaseUnit kg="1" m="1" s="-3"/></Unit>
     <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
     <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
@@ -493,47 +496,202 @@
     <ScalarVariable name="gyro_axis_fault_time" valueReference="116" description="Time from which gyro_axis_fault acts (separate from gyro_fault_time, so e.g. a bias from t = 0 and a dead roll axis from t = 5 s combine)" causality="parameter" variability="fixed">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="state.position[1]" valueReference="117" description="Model Exchange state: position, world frame (z up)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="state.position[2]" valueReference="118" description="Model Exchange state: position, world frame (z up)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="state.position[3]" valueReference="119" description="Model Exchange state: position, world frame (z up)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="state.velocity[1]" valueReference="120" description="Model Exchange state: velocity, world frame (z up)" causality="local" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="state.velocity[2]" valueReference="121" description="Model Exchange state: velocity, world frame (z up)" causality="local" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="state.velocity[3]" valueReference="122" description="Model Exchange state: velocity, world frame (z up)" causality="local" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="state.attitude[1]" valueReference="123" description="Model Exchange state: attitude quaternion [w, x, y, z], body to world. The model uses it normalized and renormalizes the state at every event" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="state.attitude[2]" valueReference="124" description="Model Exchange state: attitude quaternion [w, x, y, z], body to world. The model uses it normalized and renormalizes the state at every event" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="state.attitude[3]" valueReference="125" description="Model Exchange state: attitude quaternion [w, x, y, z], body to world. The model uses it normalized and renormalizes the state at every event" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="state.attitude[4]" valueReference="126" description="Model Exchange state: attitude quaternion [w, x, y, z], body to world. The model uses it normalized and renormalizes the state at every event" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="state.body_rate[1]" valueReference="127" description="Model Exchange state: body rates p, q" causality="local" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="state.body_rate[2]" valueReference="128" description="Model Exchange state: body rates p, q" causality="local" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="state.yaw_momentum_rate" valueReference="129" description="Model Exchange state: total yaw-momentum rate r - (J_r/J_z)*sum_i s_i*Omega_i, from which the body rate r follows (r itself when rotor_inertia = 0). On the ground it is held and set again at lift-off" causality="local" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="state.rotor_thrust[1]" valueReference="130" description="Model Exchange state: thrust of each rotor after the motor lag" causality="local" variability="continuous">
+      <Real unit="N" nominal="5.0"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="state.rotor_thrust[2]" valueReference="131" description="Model Exchange state: thrust of each rotor after the motor lag" causality="local" variability="continuous">
+      <Real unit="N" nominal="5.0"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="state.rotor_thrust[3]" valueReference="132" description="Model Exchange state: thrust of each rotor after the motor lag" causality="local" variability="continuous">
+      <Real unit="N" nominal="5.0"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="state.rotor_thrust[4]" valueReference="133" description="Model Exchange state: thrust of each rotor after the motor lag" causality="local" variability="continuous">
+      <Real unit="N" nominal="5.0"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="der(state.position[1])" valueReference="134" description="Derivative of state.position" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="118"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="der(state.position[2])" valueReference="135" description="Derivative of state.position" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="119"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="der(state.position[3])" valueReference="136" description="Derivative of state.position" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="120"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="der(state.velocity[1])" valueReference="137" description="Derivative of state.velocity" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="121"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="der(state.velocity[2])" valueReference="138" description="Derivative of state.velocity" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="122"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="der(state.velocity[3])" valueReference="139" description="Derivative of state.velocity" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="123"/>
+    </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable name="der(state.attitude[1])" valueReference="140" description="Derivative of state.attitude" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="124"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable name="der(state.attitude[2])" valueReference="141" description="Derivative of state.attitude" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="125"/>
+    </ScalarVariable>
+    <!-- index 143 -->
+    <ScalarVariable name="der(state.attitude[3])" valueReference="142" description="Derivative of state.attitude" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="126"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable name="der(state.attitude[4])" valueReference="143" description="Derivative of state.attitude" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="127"/>
+    </ScalarVariable>
+    <!-- index 145 -->
+    <ScalarVariable name="der(state.body_rate[1])" valueReference="144" description="Derivative of state.body_rate" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="128"/>
+    </ScalarVariable>
+    <!-- index 146 -->
+    <ScalarVariable name="der(state.body_rate[2])" valueReference="145" description="Derivative of state.body_rate" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="129"/>
+    </ScalarVariable>
+    <!-- index 147 -->
+    <ScalarVariable name="der(state.yaw_momentum_rate)" valueReference="146" description="Derivative of state.yaw_momentum_rate" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="130"/>
+    </ScalarVariable>
+    <!-- index 148 -->
+    <ScalarVariable name="der(state.rotor_thrust[1])" valueReference="147" description="Derivative of state.rotor_thrust" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="131"/>
+    </ScalarVariable>
+    <!-- index 149 -->
+    <ScalarVariable name="der(state.rotor_thrust[2])" valueReference="148" description="Derivative of state.rotor_thrust" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="132"/>
+    </ScalarVariable>
+    <!-- index 150 -->
+    <ScalarVariable name="der(state.rotor_thrust[3])" valueReference="149" description="Derivative of state.rotor_thrust" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="133"/>
+    </ScalarVariable>
+    <!-- index 151 -->
+    <ScalarVariable name="der(state.rotor_thrust[4])" valueReference="150" description="Derivative of state.rotor_thrust" causality="local" variability="continuous">
+      <Real unit="N/s" derivative="134"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies=""/>
-      <Unknown index="29" dependencies=""/>
-      <Unknown index="30" dependencies=""/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies=""/>
-      <Unknown index="39" dependencies=""/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
-      <Unknown index="42" dependencies=""/>
-      <Unknown index="43" dependencies=""/>
-      <Unknown index="44" dependencies=""/>
-      <Unknown index="45" dependencies=""/>
-      <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies=""/>
-      <Unknown index="48" dependencies=""/>
-      <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies=""/>
-      <Unknown index="51" dependencies=""/>
-      <Unknown index="52" dependencies=""/>
-      <Unknown index="53" dependencies=""/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies=""/>
-      <Unknown index="58" dependencies=""/>
-      <Unknown index="59" dependencies=""/>
-      <Unknown index="60" dependencies=""/>
-      <Unknown index="61" dependencies=""/>
+      <Unknown index="27" dependencies="118 119 120"/>
+      <Unknown index="28" dependencies="118 119 120"/>
+      <Unknown index="29" dependencies="118 119 120"/>
+      <Unknown index="30" dependencies="121 122 123"/>
+      <Unknown index="31" dependencies="121 122 123"/>
+      <Unknown index="32" dependencies="121 122 123"/>
+      <Unknown index="33" dependencies="124 125 126 127"/>
+      <Unknown index="34" dependencies="124 125 126 127"/>
+      <Unknown index="35" dependencies="124 125 126 127"/>
+      <Unknown index="36" dependencies="128 129 130 131 132 133 134"/>
+      <Unknown index="37" dependencies="128 129 130 131 132 133 134"/>
+      <Unknown index="38" dependencies="128 129 130 131 132 133 134"/>
+      <Unknown index="39" dependencies="118 119 120"/>
+      <Unknown index="40" dependencies="118 119 120"/>
+      <Unknown index="41" dependencies="118 119 120"/>
+      <Unknown index="42" dependencies="121 122 123"/>
+      <Unknown index="43" dependencies="121 122 123"/>
+      <Unknown index="44" dependencies="121 122 123"/>
+      <Unknown index="45" dependencies="124 125 126 127"/>
+      <Unknown index="46" dependencies="124 125 126 127"/>
+      <Unknown index="47" dependencies="124 125 126 127"/>
+      <Unknown index="48" dependencies="9 10 11 12 13 14 15 16 17 128 129 130 131 132 133 134"/>
+      <Unknown index="49" dependencies="9 10 11 12 13 14 15 16 17 128 129 130 131 132 133 134"/>
+      <Unknown index="50" dependencies="9 10 11 12 13 14 15 16 17 128 129 130 131 132 133 134"/>
+      <Unknown index="51" dependencies="18 19 20 24 25 26 121 122 123 124 125 126 127 131 132 133 134"/>
+      <Unknown index="52" dependencies="18 19 20 24 25 26 121 122 123 124 125 126 127 131 132 133 134"/>
+      <Unknown index="53" dependencies="18 19 20 24 25 26 121 122 123 124 125 126 127 131 132 133 134"/>
+      <Unknown index="54" dependencies="131 132 133 134"/>
+      <Unknown index="55" dependencies="131 132 133 134"/>
+      <Unknown index="56" dependencies="131 132 133 134"/>
+      <Unknown index="57" dependencies="131 132 133 134"/>
+      <Unknown index="58" dependencies="5 6 7 8"/>
+      <Unknown index="59" dependencies="5 6 7 8"/>
+      <Unknown index="60" dependencies="5 6 7 8"/>
+      <Unknown index="61" dependencies="5 6 7 8"/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="143" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="144" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="145" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="146" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="147" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="148" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+      <Unknown index="151" dependencies="1 2 3 4 5 6 7 8 18 19 20 21 22 23 24 25 26 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="27"/>
       <Unknown index="28"/>
@@ -572,6 +730,40 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -4,7 +4,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use fmi2_cs::{Context, DefaultExperiment, Log, Model, ModelResult, Variable as V, Vars};
+use fmi2_cs::{
+    Context, DefaultExperiment, EventUpdate, Log, Model, ModelExchange, ModelExchangeInfo, ModelResult, Variable as V,
+    Vars,
+};
 
 use airframe::PAPER_002;
 
@@ -33,20 +36,20 @@ fmi2_cs::variables! {
     Wind => V::input("wind", 3, &[0.0],
         "Wind velocity, world frame (z up); drag acts on the velocity relative to it").unit("m/s").range(-100.0, 100.0),
     // ---- outputs
-    Position => V::output("position", 3, "True position, world frame (z up, altitude above the ground plane)").unit("m"),
-    Velocity => V::output("velocity", 3, "True velocity, world frame (z up)").unit("m/s"),
+    Position => V::output("position", 3, "True position, world frame (z up, altitude above the ground plane)").unit("m").depends_on(&["state.position"]),
+    Velocity => V::output("velocity", 3, "True velocity, world frame (z up)").unit("m/s").depends_on(&["state.velocity"]),
     Attitude => V::output("attitude", 3,
         "True attitude as ZYX Euler angles [roll, pitch, yaw]. Positive roll lifts the left side (accelerates toward -y); positive pitch is nose DOWN (accelerates toward +x); positive yaw turns the nose left (counter-clockwise seen from above)")
-        .unit("rad"),
-    BodyRate => V::output("body_rate", 3, "True body angular rates p, q, r about body x (forward), y (left), z (up)").unit("rad/s"),
-    PositionMeasured => V::output("position_measured", 3, "Measured position, world frame: truth plus Gaussian noise (position_noise_std)").unit("m"),
-    VelocityMeasured => V::output("velocity_measured", 3, "Measured velocity, world frame: truth plus Gaussian noise (velocity_noise_std)").unit("m/s"),
-    AttitudeMeasured => V::output("attitude_measured", 3, "Measured roll, pitch, yaw (same signs as attitude) plus Gaussian noise (attitude_noise_std); yaw wrapped to (-pi, pi]").unit("rad"),
-    Gyro => V::output("gyro", 3, "Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)").unit("rad/s"),
-    Accelerometer => V::output("accelerometer", 3, "Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise").unit("m/s2"),
-    RotorThrust => V::output("rotor_thrust", 4, "Actual thrust of each rotor after the motor lag, saturation and effectiveness").unit("N"),
+        .unit("rad").depends_on(&["state.attitude"]),
+    BodyRate => V::output("body_rate", 3, "True body angular rates p, q, r about body x (forward), y (left), z (up)").unit("rad/s").depends_on(BODY_RATE_STATES),
+    PositionMeasured => V::output("position_measured", 3, "Measured position, world frame: truth plus Gaussian noise (position_noise_std)").unit("m").depends_on(&["state.position"]),
+    VelocityMeasured => V::output("velocity_measured", 3, "Measured velocity, world frame: truth plus Gaussian noise (velocity_noise_std)").unit("m/s").depends_on(&["state.velocity"]),
+    AttitudeMeasured => V::output("attitude_measured", 3, "Measured roll, pitch, yaw (same signs as attitude) plus Gaussian noise (attitude_noise_std); yaw wrapped to (-pi, pi]").unit("rad").depends_on(&["state.attitude"]),
+    Gyro => V::output("gyro", 3, "Gyro reading, body frame: gyro_scale*body_rate + gyro_bias + gyro_drift*(t - gyro_fault_time) + noise (faults from gyro_fault_time on)").unit("rad/s").depends_on(GYRO_DEPENDENCIES),
+    Accelerometer => V::output("accelerometer", 3, "Specific force in the body frame, R^T (a - g): +gravity on body z at rest or in hover, 0 in free fall; plus noise").unit("m/s2").depends_on(ACCELEROMETER_DEPENDENCIES),
+    RotorThrust => V::output("rotor_thrust", 4, "Actual thrust of each rotor after the motor lag, saturation and effectiveness").unit("N").depends_on(&["state.rotor_thrust"]),
     RotorHealth => V::output("rotor_health", 4,
-        "Rotor effectiveness actually applied in the last sub-step (rotor_effectiveness times the fault schedule), clamped to [0, 1]: 1 healthy, 0 complete loss. Ground truth for fault detection studies; a controller's input of the same name connects by name"),
+        "Rotor effectiveness actually applied in the last sub-step (rotor_effectiveness times the fault schedule), clamped to [0, 1]: 1 healthy, 0 complete loss. Ground truth for fault detection studies; a controller's input of the same name connects by name").depends_on(&["rotor_effectiveness"]),
     TouchdownSpeed => V::output("touchdown_speed", 1,
         "Full speed (horizontal included) at the last touch-down on the ground plane (0 before any). A lift-off is not a touch-down: returns to z = 0 within 1e-6 m of a lift-off leave it unchanged")
         .unit("m/s"),
@@ -114,7 +117,60 @@ fmi2_cs::variables! {
     GyroStuckValue => V::parameter("gyro_stuck_value", 3, &[0.0], "Reading of an axis with gyro_axis_fault = 2 (stuck)").unit("rad/s").range(-100.0, 100.0),
     GyroAxisFaultTime => V::parameter("gyro_axis_fault_time", 1, &[0.0],
         "Time from which gyro_axis_fault acts (separate from gyro_fault_time, so e.g. a bias from t = 0 and a dead roll axis from t = 5 s combine)").unit("s"),
+    // ---- Model Exchange: continuous states and their derivatives (local;
+    // last in the table, so the value references above stay as they were)
+    StatePosition => V::state("state.position", 3, "Model Exchange state: position, world frame (z up)").unit("m"),
+    StateVelocity => V::state("state.velocity", 3, "Model Exchange state: velocity, world frame (z up)").unit("m/s"),
+    StateAttitude => V::state("state.attitude", 4,
+        "Model Exchange state: attitude quaternion [w, x, y, z], body to world. The model uses it normalized and renormalizes the state at every event"),
+    StateBodyRate => V::state("state.body_rate", 2, "Model Exchange state: body rates p, q").unit("rad/s"),
+    StateYawMomentumRate => V::state("state.yaw_momentum_rate", 1,
+        "Model Exchange state: total yaw-momentum rate r - (J_r/J_z)*sum_i s_i*Omega_i, from which the body rate r follows (r itself when rotor_inertia = 0). On the ground it is held and set again at lift-off")
+        .unit("rad/s"),
+    StateRotorThrust => V::state("state.rotor_thrust", 4, "Model Exchange state: thrust of each rotor after the motor lag").unit("N").nominal(5.0),
+    DerPosition => V::derivative("der(state.position)", "state.position", 3, "Derivative of state.position").unit("m/s").depends_on(DYNAMICS),
+    DerVelocity => V::derivative("der(state.velocity)", "state.velocity", 3, "Derivative of state.velocity").unit("m/s2").depends_on(DYNAMICS),
+    DerAttitude => V::derivative("der(state.attitude)", "state.attitude", 4, "Derivative of state.attitude").unit("1/s").depends_on(DYNAMICS),
+    DerBodyRate => V::derivative("der(state.body_rate)", "state.body_rate", 2, "Derivative of state.body_rate").unit("rad/s2").depends_on(DYNAMICS),
+    DerYawMomentumRate => V::derivative("der(state.yaw_momentum_rate)", "state.yaw_momentum_rate", 1, "Derivative of state.yaw_momentum_rate")
+        .unit("rad/s2").depends_on(DYNAMICS),
+    DerRotorThrust => V::derivative("der(state.rotor_thrust)", "state.rotor_thrust", 4, "Derivative of state.rotor_thrust").unit("N/s").depends_on(DYNAMICS),
 }
+
+/// Model Exchange: the continuous states (state-vector order).
+const STATES: [&str; 6] =
+    ["state.position", "state.velocity", "state.attitude", "state.body_rate", "state.yaw_momentum_rate", "state.rotor_thrust"];
+/// What the derivatives are computed from: every state and the inputs of
+/// the dynamics (not the gyro fault inputs, which act on the reading only).
+const DYNAMICS: &[&str] = &[
+    STATES[0],
+    STATES[1],
+    STATES[2],
+    STATES[3],
+    STATES[4],
+    STATES[5],
+    "motor_cmd",
+    "rotor_effectiveness",
+    "force_disturbance",
+    "torque_disturbance",
+    "wind",
+];
+/// r follows from the yaw-momentum rate and the rotor speeds.
+const BODY_RATE_STATES: &[&str] = &["state.body_rate", "state.yaw_momentum_rate", "state.rotor_thrust"];
+const GYRO_DEPENDENCIES: &[&str] =
+    &["state.body_rate", "state.yaw_momentum_rate", "state.rotor_thrust", "gyro_bias", "gyro_drift", "gyro_scale"];
+/// Specific force R^T (a - g): thrust, attitude, drag on the velocity
+/// relative to the wind, the force disturbance.
+const ACCELEROMETER_DEPENDENCIES: &[&str] =
+    &["state.velocity", "state.attitude", "state.rotor_thrust", "force_disturbance", "wind"];
+
+/// Number of continuous states (Model Exchange): position 3, velocity 3,
+/// quaternion 4, p and q 2, yaw-momentum rate 1, rotor thrusts 4.
+pub const NUMBER_OF_STATES: usize = 17;
+/// Event indicators: 0 touch-down (altitude while flying), 1 lift-off (net
+/// upward force at rest while on the ground) or, just after a lift-off,
+/// the altitude above [`LIFTOFF_CLEARANCE`].
+pub const NUMBER_OF_EVENT_INDICATORS: usize = 2;
 
 use PlantVar as P;
 
@@ -157,8 +213,12 @@ pub struct QuadrotorPlant {
     gyro_axis_fault: GyroAxisFault,
     rotor_fault_announced: bool,
     gyro_fault_announced: bool,
-    /// Input of the last sub-step (for the accelerometer at the step end).
+    /// Input of the last sub-step (for the accelerometer at the step end);
+    /// in Model Exchange the input of the last evaluation.
     last_input: Input,
+    /// Model Exchange: the first event iteration has run (it warns once
+    /// that sensor noise is not applied).
+    me_started: bool,
 }
 
 fn v3(vars: &Vars, row: PlantVar) -> Vec3 {
@@ -327,8 +387,82 @@ impl QuadrotorPlant {
         }
     }
 
-    /// Writes every output for the state at `time`.
+    /// Writes every output for the state at `time`, with the sensor noise
+    /// of the parameters.
     fn write_outputs(&mut self, vars: &mut Vars, time: f64) {
+        self.write_outputs_with(vars, time, self.noise);
+    }
+
+    /// The input of the dynamics at a time in Model Exchange: the master's
+    /// inputs with the scheduled rotor fault once its time event has passed.
+    fn me_input(&self, vars: &Vars) -> Input {
+        let mut u = Self::input_from(vars);
+        if self.fault_rotor > 0 && self.rotor_fault_announced {
+            u.rotor_effectiveness[self.fault_rotor - 1] *= self.fault_effectiveness;
+        }
+        u
+    }
+
+    /// The Model Exchange state vector of the current state ([`NUMBER_OF_STATES`],
+    /// table order): the yaw slot holds the total yaw-momentum rate.
+    fn me_states(&self) -> [f64; NUMBER_OF_STATES] {
+        let s = &self.state;
+        let r_tilde = s.body_rate[2] - physics::spin_rate_offset(&self.params, &s.rotor_thrust);
+        let mut x = [0.0; NUMBER_OF_STATES];
+        x[0..3].copy_from_slice(&s.position);
+        x[3..6].copy_from_slice(&s.velocity);
+        x[6..10].copy_from_slice(&s.attitude);
+        x[10..12].copy_from_slice(&s.body_rate[..2]);
+        x[12] = r_tilde;
+        x[13..17].copy_from_slice(&s.rotor_thrust);
+        x
+    }
+
+    /// Writes the state rows from the current state.
+    fn write_states(&self, vars: &mut Vars) {
+        let x = self.me_states();
+        vars.set(P::StatePosition, &x[0..3]);
+        vars.set(P::StateVelocity, &x[3..6]);
+        vars.set(P::StateAttitude, &x[6..10]);
+        vars.set(P::StateBodyRate, &x[10..12]);
+        vars.set(P::StateYawMomentumRate, &x[12..13]);
+        vars.set(P::StateRotorThrust, &x[13..17]);
+    }
+
+    /// Writes the derivative rows for the current state and input `u`: the
+    /// momentum-form dynamics in flight (as the RK4 integrates them, with
+    /// the quaternion normalized), only the motor lag on the ground.
+    fn write_derivatives(&self, vars: &mut Vars, u: &Input) {
+        let p = &self.params;
+        let demanded = physics::demanded_thrust(p, u);
+        let d = if self.on_ground {
+            let lag: [f64; 4] =
+                std::array::from_fn(|i| (demanded[i] - self.state.rotor_thrust[i]) / p.rotor_time_constant);
+            State { attitude: [0.0; 4], rotor_thrust: lag, ..State::default() }
+        } else {
+            let mut y = self.state;
+            y.normalize_attitude();
+            y.body_rate[2] -= physics::spin_rate_offset(p, &y.rotor_thrust);
+            physics::momentum_form_derivatives(p, &y, u, &demanded)
+        };
+        vars.set(P::DerPosition, &d.position);
+        vars.set(P::DerVelocity, &d.velocity);
+        vars.set(P::DerAttitude, &d.attitude);
+        vars.set(P::DerBodyRate, &d.body_rate[..2]);
+        vars.set(P::DerYawMomentumRate, &d.body_rate[2..]);
+        vars.set(P::DerRotorThrust, &d.rotor_thrust);
+    }
+
+    /// The next scheduled time event after `time`: the rotor fault and the
+    /// gyro fault times (the gyro reading switches there).
+    fn next_time_event(&self, time: f64) -> Option<f64> {
+        let rotor = (self.fault_rotor > 0 && !self.rotor_fault_announced).then_some(self.fault_time);
+        let gyro = Some(self.gyro_fault_time);
+        let axis = self.gyro_axis_fault.mode.iter().any(|&m| m != 0).then_some(self.gyro_axis_fault.time);
+        [rotor, gyro, axis].into_iter().flatten().filter(|&t| t > time).reduce(f64::min)
+    }
+
+    fn write_outputs_with(&mut self, vars: &mut Vars, time: f64, noise: NoiseStd) {
         let s = self.state;
         let p = &self.params;
         let attitude = physics::euler_from_quat(s.attitude);
@@ -348,7 +482,7 @@ impl QuadrotorPlant {
         let accel_world = if self.on_ground { [0.0; 3] } else { physics::acceleration(p, &s, &self.last_input) };
         let specific_force = sensors::specific_force(&physics::rotation(s.attitude), accel_world, p.gravity);
 
-        let n = self.noise;
+        let n = noise;
         let position = self.rng.perturb(s.position, n.position);
         let velocity = self.rng.perturb(s.velocity, n.velocity);
         let mut attitude_m = self.rng.perturb(attitude, n.attitude);
@@ -366,7 +500,7 @@ impl QuadrotorPlant {
 impl Model for QuadrotorPlant {
     const MODEL_IDENTIFIER: &'static str = "QuadrotorPlant";
     const MODEL_NAME: &'static str = "QuadrotorPlant";
-    const GUID: &'static str = "{96e30d90-a845-9ffb-a96f-e4cdee4e9c08}";
+    const GUID: &'static str = "{e8dc1e5f-1f98-2084-4628-42a2af7f7bc5}";
     const DESCRIPTION: &'static str = "6-DOF quadrotor (Newton-Euler, quaternion attitude) with first-order rotor lag, rotor-effectiveness faults, gyro bias/drift/scale/dead/stuck faults, disturbances, wind, sensor noise and a ground plane. World z up; body x forward, y left, z up; positive pitch is nose down.";
     const VARIABLES: &'static [fmi2_cs::Variable] = PlantVar::TABLE;
     const DEFAULT_EXPERIMENT: DefaultExperiment =
@@ -394,6 +528,7 @@ impl Model for QuadrotorPlant {
             rotor_fault_announced: false,
             gyro_fault_announced: false,
             last_input: Input::default(),
+            me_started: false,
         }
     }
 
@@ -480,6 +615,9 @@ impl Model for QuadrotorPlant {
             if self.on_ground { "on the ground" } else { "in the air" }
         ));
         self.write_outputs(vars, start_time);
+        self.write_states(vars);
+        let u = self.last_input;
+        self.write_derivatives(vars, &u);
         Ok(())
     }
 
@@ -515,6 +653,169 @@ impl Model for QuadrotorPlant {
             ));
         }
         self.write_outputs(vars, end);
+        self.write_states(vars);
+        let u = self.last_input;
+        self.write_derivatives(vars, &u);
         Ok(())
     }
+
+    const MODEL_EXCHANGE: Option<ModelExchangeInfo> =
+        Some(ModelExchangeInfo { event_indicators: NUMBER_OF_EVENT_INDICATORS });
+
+    fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange> {
+        Some(self)
+    }
 }
+
+/// Model Exchange: the same vehicle, integrated by the master. Sensor
+/// outputs are noise-free (the noise parameters are not applied: a random
+/// value per evaluation would make the right-hand side of the integrator's
+/// outputs discontinuous and the run depend on the solver's evaluation
+/// points). The ground and the fault schedule become events: touch-down
+/// (indicator 0, the altitude) resets the vehicle to rest with the
+/// Co-Simulation rule (crash above crash_speed or crash_tilt, else level,
+/// keeping the heading), lift-off (indicator 1, the net upward force at
+/// rest) releases it; fault_time, gyro_fault_time and gyro_axis_fault_time
+/// are time events. The quaternion is used normalized and renormalized at
+/// every event.
+impl ModelExchange for QuadrotorPlant {
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let s = &mut self.state;
+        s.position.copy_from_slice(&x[0..3]);
+        s.velocity.copy_from_slice(&x[3..6]);
+        s.attitude.copy_from_slice(&x[6..10]);
+        s.rotor_thrust.copy_from_slice(&x[13..17]);
+        if self.on_ground {
+            // Resting: the yaw-momentum slot is held (derivative 0) while
+            // the rotors spin up; the body does not turn.
+            s.body_rate = [0.0; 3];
+        } else {
+            s.body_rate = [x[10], x[11], x[12] + physics::spin_rate_offset(&self.params, &s.rotor_thrust)];
+        }
+    }
+
+    fn evaluate(&mut self, vars: &mut Vars, time: f64, z: &mut [f64]) {
+        let u = self.me_input(vars);
+        self.last_input = u;
+        let mut unit = self.state;
+        unit.normalize_attitude();
+        let integrated = std::mem::replace(&mut self.state, unit);
+        self.write_outputs_with(vars, time, NoiseStd::default());
+        self.write_derivatives(vars, &u);
+        self.state = integrated;
+        let p = &self.params;
+        let (a, b) = physics::vertical_force_at_rest(p, unit.attitude, &u);
+        let lift = a * unit.rotor_thrust.iter().sum::<f64>() + b;
+        z[0] = if self.on_ground { 1.0 } else { unit.position[2] };
+        z[1] = match (self.on_ground, self.crashed, self.lifting_off) {
+            (true, false, _) => lift,
+            (false, _, true) => unit.position[2] - LIFTOFF_CLEARANCE,
+            _ => 1.0,
+        };
+    }
+
+    fn event_update(&mut self, vars: &mut Vars, time: f64, log: &mut Log) -> Result<EventUpdate, String> {
+        if !self.me_started {
+            self.me_started = true;
+            let n = self.noise;
+            if [n.position, n.velocity, n.attitude, n.gyro, n.accelerometer].iter().any(|&s| s > 0.0) {
+                log.warning(format_args!(
+                    "Model Exchange: the *_noise_std parameters are not applied; the sensor outputs are noise-free"
+                ));
+            }
+        }
+        if !self.state.is_finite() {
+            return Err(format!("the vehicle state is non-finite (position {:?})", self.state.position));
+        }
+        let before = self.state;
+        self.state.normalize_attitude();
+        if self.fault_rotor > 0 && !self.rotor_fault_announced && time >= self.fault_time {
+            self.rotor_fault_announced = true;
+            log.event(format_args!(
+                "scheduled fault: rotor {} effectiveness x {} from t = {time:.4} s",
+                self.fault_rotor, self.fault_effectiveness
+            ));
+        }
+        if !self.gyro_fault_announced && time >= self.gyro_fault_time && self.gyro_fault_time > 0.0 {
+            self.gyro_fault_announced = true;
+            log.event(format_args!("gyro fault inputs active from t = {} s", self.gyro_fault_time));
+        }
+        let u = self.me_input(vars);
+        let p = self.params.clone();
+        let lift = |s: &State| {
+            let (a, b) = physics::vertical_force_at_rest(&p, s.attitude, &u);
+            a * s.rotor_thrust.iter().sum::<f64>() + b
+        };
+        let mut again = false;
+        let s = &mut self.state;
+        if self.on_ground {
+            if !self.crashed && lift(s) > 0.0 {
+                s.velocity = [0.0; 3];
+                s.body_rate = [0.0; 3];
+                self.on_ground = false;
+                self.lifting_off = true;
+                log.event(format_args!("lift-off at t = {time:.9} s"));
+            }
+        } else if self.lifting_off && s.position[2] > LIFTOFF_CLEARANCE {
+            self.lifting_off = false;
+        } else if s.position[2] < 0.0 || (s.position[2] <= GROUND_EVENT_TOLERANCE && s.velocity[2] < 0.0) {
+            if self.lifting_off {
+                // As in Co-Simulation: back at z = 0 before ever clearing
+                // LIFTOFF_CLEARANCE is not a touch-down.
+                s.position[2] = 0.0;
+                if lift(s) > 0.0 {
+                    s.velocity[2] = s.velocity[2].max(0.0);
+                } else {
+                    s.velocity = [0.0; 3];
+                    s.body_rate = [0.0; 3];
+                    self.on_ground = true;
+                    self.lifting_off = false;
+                    log.event(format_args!(
+                        "back on the ground at t = {time:.9} s: thrust fell below the weight within {LIFTOFF_CLEARANCE:e} m of lift-off"
+                    ));
+                }
+            } else {
+                // Touch-down: the state is at the crossing, so the speed is
+                // the full speed there (horizontal included).
+                let speed = physics::norm(s.velocity);
+                let tilt = physics::rotation(s.attitude)[2][2].clamp(-1.0, 1.0).acos();
+                self.touchdown_speed = speed;
+                let crash = speed > self.crash_speed || tilt > self.crash_tilt;
+                s.position[2] = 0.0;
+                s.velocity = [0.0; 3];
+                s.body_rate = [0.0; 3];
+                self.on_ground = true;
+                if crash {
+                    self.crashed = true;
+                    log.event(format_args!(
+                        "CRASH at t = {time:.4} s: touch-down speed {speed:.3} m/s (crash_speed {}), tilt {:.1} deg",
+                        self.crash_speed,
+                        tilt.to_degrees()
+                    ));
+                } else {
+                    let yaw = physics::euler_from_quat(s.attitude)[2];
+                    s.attitude = physics::quat_from_euler([0.0, 0.0, yaw]);
+                    log.event(format_args!("touch-down at t = {time:.4} s, {speed:.3} m/s"));
+                    // Thrust above the weight already: lift off in the next
+                    // iteration.
+                    again = lift(s) > 0.0;
+                }
+            }
+        }
+        let changed = self.state != before;
+        if changed {
+            self.write_states(vars);
+        }
+        Ok(EventUpdate {
+            new_discrete_states_needed: again,
+            terminate_simulation: false,
+            values_of_continuous_states_changed: changed,
+            next_event_time: self.next_time_event(time),
+        })
+    }
+}
+
+/// Model Exchange: a vehicle descending at most this high above the ground
+/// at an event counts as touching down (the integrator locates the
+/// crossing of z = 0 to within its tolerance, from either side).
+pub const GROUND_EVENT_TOLERANCE: f64 = 1e-9;

@@ -289,6 +289,18 @@ pub fn acceleration(p: &Params, s: &State, u: &Input) -> Vec3 {
     derivatives(p, s, u).velocity
 }
 
+/// The derivative of a state `y` whose `body_rate[2]` holds the total yaw
+/// momentum rate `r̃ = r − (J_r/J_z) Σ sᵢ Ωᵢ` instead of r (module docs):
+/// the ODE [`rk4_step`] integrates, and the Model Exchange right-hand side
+/// (finite for every T ≥ 0). `demanded` is [`demanded_thrust`] of `u`.
+pub fn momentum_form_derivatives(p: &Params, y: &State, u: &Input, demanded: &[f64; 4]) -> State {
+    let offset_per_speed = p.rotor_inertia / p.inertia[2];
+    let speed_sum = signed_rotor_speed_sum(p, &y.rotor_thrust);
+    let mut x = *y;
+    x.body_rate[2] += offset_per_speed * speed_sum;
+    derivatives_without_spin_up(p, &x, u, demanded, speed_sum)
+}
+
 /// One classical Runge–Kutta step of length `h`; renormalizes the
 /// quaternion and keeps thrusts within [0, T_max] (motor saturation).
 ///
@@ -299,14 +311,7 @@ pub fn acceleration(p: &Params, s: &State, u: &Input) -> Vec3 {
 pub fn rk4_step(p: &Params, s: &State, u: &Input, h: f64) -> State {
     // The input is held over the sub-step: its demand once.
     let demanded = demanded_thrust(p, u);
-    let offset_per_speed = p.rotor_inertia / p.inertia[2];
-    // State with r̃ in place of r → derivative of that state.
-    let f = |y: &State| {
-        let speed_sum = signed_rotor_speed_sum(p, &y.rotor_thrust);
-        let mut x = *y;
-        x.body_rate[2] += offset_per_speed * speed_sum;
-        derivatives_without_spin_up(p, &x, u, &demanded, speed_sum)
-    };
+    let f = |y: &State| momentum_form_derivatives(p, y, u, &demanded);
     let mut y = *s;
     y.body_rate[2] -= spin_rate_offset(p, &s.rotor_thrust);
     let k1 = f(&y);
