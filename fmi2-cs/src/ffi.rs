@@ -329,7 +329,8 @@ pub fn instantiate<M: Model>(
         };
         log.event(format_args!("fmi2Instantiate: {} {}", M::MODEL_IDENTIFIER, M::GUID));
         let ctx = crate::Context { instance_name: shown, resource_dir };
-        let instance = if model_exchange { Instance::<M>::new_model_exchange(log, ctx) } else { Instance::<M>::new(log, ctx) };
+        let instance =
+            if model_exchange { Instance::<M>::new_model_exchange(log, ctx) } else { Instance::<M>::new(log, ctx) };
         let handle = Box::new(Handle { tag: tag::<M>(), instance, states: Vec::new() });
         Box::into_raw(handle).cast::<c_void>()
     });
@@ -915,39 +916,37 @@ pub fn completed_integrator_step<M: Model>(
     })
 }
 
-/// The shared body of the four functions that fill an array of nx or ni
-/// reals.
-fn fill_reals<M: Model>(
-    c: Fmi2Component,
-    func: Func,
-    out: *mut f64,
-    n: usize,
-    fill: impl FnOnce(&mut Instance<M>, &mut [f64]) -> Fmi2Status,
-) -> Fmi2Status {
-    with_instance::<M>(c, func, |inst| {
-        non_null!(inst, func, out, n);
-        // SAFETY: non-null (or n = 0); the master provides room for n reals
-        // (FMI contract); `fill` refuses an n that is not the model's before
-        // writing.
-        let out = unsafe { slice_mut(out, n) };
-        fill(inst, out)
-    })
+/// The four functions that fill an array of nx or ni reals: null check of
+/// the array (named in the message), then the instance's method, which
+/// refuses an n that is not the model's before writing.
+macro_rules! fill_reals {
+    ($func:expr, $c:ident, $out:ident, $n:ident, $method:ident) => {{
+        let func = $func;
+        with_instance::<M>($c, func, |inst| {
+            non_null!(inst, func, $out, $n);
+            // SAFETY: non-null (or n = 0); the master provides room for n
+            // reals (FMI contract), and nothing is written unless n is the
+            // model's number.
+            let out = unsafe { slice_mut($out, $n) };
+            inst.$method(out)
+        })
+    }};
 }
 
 pub fn get_derivatives<M: Model>(c: Fmi2Component, derivatives: *mut f64, nx: usize) -> Fmi2Status {
-    fill_reals::<M>(c, Func::GetDerivatives, derivatives, nx, |inst, out| inst.get_derivatives(out))
+    fill_reals!(Func::GetDerivatives, c, derivatives, nx, get_derivatives)
 }
 
 pub fn get_event_indicators<M: Model>(c: Fmi2Component, indicators: *mut f64, ni: usize) -> Fmi2Status {
-    fill_reals::<M>(c, Func::GetEventIndicators, indicators, ni, |inst, out| inst.get_event_indicators(out))
+    fill_reals!(Func::GetEventIndicators, c, indicators, ni, get_event_indicators)
 }
 
 pub fn get_continuous_states<M: Model>(c: Fmi2Component, x: *mut f64, nx: usize) -> Fmi2Status {
-    fill_reals::<M>(c, Func::GetContinuousStates, x, nx, |inst, out| inst.get_continuous_states(out))
+    fill_reals!(Func::GetContinuousStates, c, x, nx, get_continuous_states)
 }
 
 pub fn get_nominals_of_continuous_states<M: Model>(c: Fmi2Component, x_nominal: *mut f64, nx: usize) -> Fmi2Status {
-    fill_reals::<M>(c, Func::GetNominalsOfContinuousStates, x_nominal, nx, |inst, out| inst.get_nominals(out))
+    fill_reals!(Func::GetNominalsOfContinuousStates, c, x_nominal, nx, get_nominals)
 }
 
 /// A global allocator that counts allocations per thread, for tests that

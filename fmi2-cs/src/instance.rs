@@ -40,8 +40,8 @@ impl CallState {
             EventMode,
             ContinuousTimeMode,
         ]
-            .into_iter()
-            .find(|s| *s as u16 == bits)
+        .into_iter()
+        .find(|s| *s as u16 == bits)
     }
 }
 
@@ -587,11 +587,7 @@ impl<M: Model> Instance<M> {
         if given == expected {
             return Ok(());
         }
-        self.log.error(format_args!(
-            "{}: {what} is {given}, but {} has {expected}",
-            func.name(),
-            M::MODEL_IDENTIFIER
-        ));
+        self.log.error(format_args!("{}: {what} is {given}, but {} has {expected}", func.name(), M::MODEL_IDENTIFIER));
         Err(Status::Error)
     }
 
@@ -701,7 +697,10 @@ impl<M: Model> Instance<M> {
         if let Some(k) = dx.iter().position(|v| !v.is_finite()) {
             let name = vars.name_of(vars.derivative_vrs()[k]);
             let time = self.core.time;
-            self.log.error(format_args!("fmi2GetDerivatives at t = {time}: {name} = {}; the model state is invalid", dx[k]));
+            self.log.error(format_args!(
+                "fmi2GetDerivatives at t = {time}: {name} = {}; the model state is invalid",
+                dx[k]
+            ));
             self.core.state = CallState::Error;
             return Status::Error;
         }

@@ -162,12 +162,7 @@ impl Variable {
 
     /// The time derivative of the continuous-state row `of` (same `len`),
     /// named `der(...)` element by element.
-    pub const fn derivative(
-        name: &'static str,
-        of: &'static str,
-        len: usize,
-        description: &'static str,
-    ) -> Self {
+    pub const fn derivative(name: &'static str, of: &'static str, len: usize, description: &'static str) -> Self {
         let mut v = Self::state(name, len, description);
         v.derivative_of = Some(of);
         v

@@ -121,8 +121,8 @@ fn call_sequence_is_checked_against_the_function_table() {
 
 #[test]
 fn one_table_names_every_function_once() {
-    let names = fmi2_cs::FMI2_CS_FUNCTIONS;
-    assert_eq!(names.len(), 34, "FMI 2.0 common + Co-Simulation API");
+    let names = fmi2_cs::FMI2_FUNCTIONS;
+    assert_eq!(names.len(), 34 + 10, "FMI 2.0 common + Co-Simulation API + the 10 Model Exchange functions");
     let mut sorted = names.to_vec();
     sorted.sort_unstable();
     sorted.dedup();
@@ -133,6 +133,7 @@ fn one_table_names_every_function_once() {
         assert!(name.starts_with("fmi2"));
     }
     assert!(names.contains(&"fmi2GetTypesPlatform") && names.contains(&"fmi2DeSerializeFMUstate"));
+    assert!(names.contains(&"fmi2GetDerivatives") && names.contains(&"fmi2GetNominalsOfContinuousStates"));
 }
 
 #[test]

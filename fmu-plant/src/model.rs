@@ -138,8 +138,14 @@ fmi2_cs::variables! {
 }
 
 /// Model Exchange: the continuous states (state-vector order).
-const STATES: [&str; 6] =
-    ["state.position", "state.velocity", "state.attitude", "state.body_rate", "state.yaw_momentum_rate", "state.rotor_thrust"];
+const STATES: [&str; 6] = [
+    "state.position",
+    "state.velocity",
+    "state.attitude",
+    "state.body_rate",
+    "state.yaw_momentum_rate",
+    "state.rotor_thrust",
+];
 /// What the derivatives are computed from: every state and the inputs of
 /// the dynamics (not the gyro fault inputs, which act on the reading only).
 const DYNAMICS: &[&str] = &[
