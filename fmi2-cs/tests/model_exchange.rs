@@ -107,7 +107,7 @@ impl ModelExchange for BouncingBall {
             self.bounces += 1;
         } else if self.h <= 0.0 && self.v < 0.0 {
             self.h = 0.0;
-            self.v = -self.e * self.v;
+            self.v *= -self.e;
             self.pending = true;
             log.event(format_args!("bounce at t = {time}"));
             update.values_of_continuous_states_changed = true;
@@ -382,7 +382,6 @@ fn the_model_exchange_state_machine_refuses_misuse() {
         fmi2EnterContinuousTimeMode(c),
         "fmi2EnterContinuousTimeMode: not allowed in state Terminated",
     );
-    drop(check);
     let log = messages.lock().unwrap().clone();
     let mut seen = 0;
     for (what, status, wanted) in &cases {
