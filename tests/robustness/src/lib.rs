@@ -137,6 +137,8 @@ pub struct ModelDescription {
     pub model_identifier: String,
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
+    /// The FMU also declares `<ModelExchange>` (it then accepts fmuType 0).
+    pub model_exchange: bool,
     pub start_time: f64,
     pub stop_time: f64,
     pub step_size: f64,
@@ -195,6 +197,7 @@ impl ModelDescription {
             model_identifier: cs.attribute("modelIdentifier").ok_or("no modelIdentifier")?.to_string(),
             can_get_and_set_fmu_state: flag("canGetAndSetFMUstate"),
             can_serialize_fmu_state: flag("canSerializeFMUstate"),
+            model_exchange: root.children().any(|n| n.has_tag_name("ModelExchange")),
             start_time: exp_attr("startTime", 0.0),
             stop_time: exp_attr("stopTime", 1.0),
             step_size: exp_attr("stepSize", 0.01),

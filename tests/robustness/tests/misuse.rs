@@ -884,6 +884,9 @@ fn matrix(fmu: &Fmu, other: Option<&Fmu>) -> Tally {
         ("NULL callbacks", InstantiateArgs { callbacks: fmi_robustness::CallbackKind::Null, ..base }, vec![]),
         ("no logger", InstantiateArgs { callbacks: fmi_robustness::CallbackKind::NoLogger, ..base }, vec![]),
     ];
+    // An FMU that declares Model Exchange accepts fmuType 0 (its ME interface is tested elsewhere).
+    let refused: Vec<_> =
+        refused.into_iter().filter(|(what, _, _)| !(md.model_exchange && *what == "fmuType 0")).collect();
     for (what, args, needles) in &refused {
         t.case(&format!("fmi2Instantiate with {what}: NULL"), || {
             let (inst, msgs) = fmu.try_instantiate(args);
