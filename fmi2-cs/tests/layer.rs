@@ -121,8 +121,8 @@ fn call_sequence_is_checked_against_the_function_table() {
 
 #[test]
 fn one_table_names_every_function_once() {
-    let names = fmi2_cs::FMI2_CS_FUNCTIONS;
-    assert_eq!(names.len(), 34, "FMI 2.0 common + Co-Simulation API");
+    let names = fmi2_cs::FMI2_FUNCTIONS;
+    assert_eq!(names.len(), 34 + 10, "FMI 2.0 common + Co-Simulation API + the 10 Model Exchange functions");
     let mut sorted = names.to_vec();
     sorted.sort_unstable();
     sorted.dedup();
@@ -133,6 +133,7 @@ fn one_table_names_every_function_once() {
         assert!(name.starts_with("fmi2"));
     }
     assert!(names.contains(&"fmi2GetTypesPlatform") && names.contains(&"fmi2DeSerializeFMUstate"));
+    assert!(names.contains(&"fmi2GetDerivatives") && names.contains(&"fmi2GetNominalsOfContinuousStates"));
 }
 
 #[test]
@@ -427,6 +428,19 @@ fn every_function_in_step_failed_and_fatal() {
         "fmi2GetStringStatus",
     ];
     const IN_FATAL: &[&str] = &["fmi2FreeInstance"];
+    // Model Exchange functions: a Co-Simulation instance refuses them in every state, saying so.
+    const MODEL_EXCHANGE: &[&str] = &[
+        "fmi2SetTime",
+        "fmi2SetContinuousStates",
+        "fmi2EnterEventMode",
+        "fmi2NewDiscreteStates",
+        "fmi2EnterContinuousTimeMode",
+        "fmi2CompletedIntegratorStep",
+        "fmi2GetDerivatives",
+        "fmi2GetEventIndicators",
+        "fmi2GetContinuousStates",
+        "fmi2GetNominalsOfContinuousStates",
+    ];
     // No instance, so no state check.
     const NO_INSTANCE: &[&str] = &["fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"];
     let mut checked = 0;
@@ -444,7 +458,14 @@ fn every_function_in_step_failed_and_fatal() {
                 assert_eq!(answer, Ok(()), "{} in {state:?}", f.name());
             } else {
                 assert_eq!(answer, Err(Fmi2Status::Error), "{} in {state:?}", f.name());
-                let line = format!("{}: not allowed in state {state:?}", f.name());
+                let line = if MODEL_EXCHANGE.contains(&f.name()) {
+                    format!(
+                        "{}: a Model Exchange function, but this instance was instantiated for Co-Simulation",
+                        f.name()
+                    )
+                } else {
+                    format!("{}: not allowed in state {state:?}", f.name())
+                };
                 assert!(last(&h).contains(&line), "{}: {}", f.name(), last(&h));
                 assert_eq!(h.instance.core.state, state, "a refused call leaves the state");
             }

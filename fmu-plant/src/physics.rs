@@ -293,12 +293,12 @@ impl Coefficients {
         ((root[0] + root[2]) - (root[1] + root[3])) * self.speed_per_root_thrust
     }
 
-    fn spin_rate_offset(&self, t: &[f64; 4]) -> f64 {
+    pub fn spin_rate_offset(&self, t: &[f64; 4]) -> f64 {
         self.offset_per_speed * self.signed_rotor_speed_sum(t)
     }
 
     /// [`demanded_thrust`] with the thrust curve of these coefficients.
-    fn demanded_thrust(&self, u: &Input) -> [f64; 4] {
+    pub fn demanded_thrust(&self, u: &Input) -> [f64; 4] {
         std::array::from_fn(|i| {
             let thrust = airframe::thrust_curve(self.max_rotor_thrust, self.thrust_curve_quadratic, u.motor_cmd[i]);
             u.rotor_effectiveness[i].clamp(0.0, 1.0) * thrust
@@ -386,6 +386,22 @@ pub fn acceleration_with(c: &Coefficients, s: &State, u: &Input) -> Vec3 {
     c.acceleration(s, u)
 }
 
+/// The derivative of a state `y` whose `body_rate[2]` holds the total yaw
+/// momentum rate `r̃ = r − (J_r/J_z) Σ sᵢ Ωᵢ` instead of r (module docs):
+/// the ODE [`rk4_step`] integrates, and the Model Exchange right-hand side
+/// (finite for every T ≥ 0). `demanded` is [`demanded_thrust`] of `u`.
+pub fn momentum_form_derivatives(p: &Params, y: &State, u: &Input, demanded: &[f64; 4]) -> State {
+    momentum_form_derivatives_with(&Coefficients::new(p), y, u, demanded)
+}
+
+/// [`momentum_form_derivatives`] with the coefficients derived once.
+#[inline(always)]
+pub fn momentum_form_derivatives_with(c: &Coefficients, y: &State, u: &Input, demanded: &[f64; 4]) -> State {
+    let speed_sum = c.signed_rotor_speed_sum(&y.rotor_thrust);
+    let r = y.body_rate[2] + c.offset_per_speed * speed_sum;
+    derivatives_without_spin_up(c, y, r, u, demanded, speed_sum)
+}
+
 /// One classical Runge–Kutta step of length `h`; renormalizes the
 /// quaternion and keeps thrusts within [0, T_max] (motor saturation).
 ///
@@ -409,11 +425,7 @@ pub fn rk4_step_with(c: &Coefficients, s: &State, u: &Input, h: f64) -> State {
     // The input is held over the sub-step: its demand once.
     let demanded = c.demanded_thrust(u);
     // State with r̃ in place of r → derivative of that state.
-    let f = |y: &State| {
-        let speed_sum = c.signed_rotor_speed_sum(&y.rotor_thrust);
-        let r = y.body_rate[2] + c.offset_per_speed * speed_sum;
-        derivatives_without_spin_up(c, y, r, u, &demanded, speed_sum)
-    };
+    let f = |y: &State| momentum_form_derivatives_with(c, y, u, &demanded);
     // The first stage is at `s` itself: its rotor speeds give the offset,
     // and its yaw rate is r.
     let speed_sum = c.signed_rotor_speed_sum(&s.rotor_thrust);

@@ -915,8 +915,11 @@ impl Runner<'_> {
                 let made = other.is_some();
                 self.note(format!("{op:?} -> {}", if made { "an instance" } else { "NULL" }));
                 drop(other);
+                // fmuType 1 (Co-Simulation) always; 0 (Model Exchange) when the model
+                // description declares <ModelExchange>.
+                let type_ok = *fmu_type == 1 || (*fmu_type == 0 && fmu.md.model_exchange);
                 let valid = *guid_ok
-                    && *fmu_type == 1
+                    && type_ok
                     && !name_null
                     && *callbacks != CallbackKind::Null
                     && *callbacks != CallbackKind::NoLogger;
@@ -1709,10 +1712,30 @@ fn reference_table_is_the_layers() {
         }
     }
     // The four functions without a component-state check: fmi2GetTypesPlatform, fmi2GetVersion,
-    // fmi2Instantiate (no instance yet) and fmi2FreeInstance (every state, Fatal included).
+    // fmi2Instantiate (no instance yet) and fmi2FreeInstance (every state, Fatal included); and
+    // the ten Model Exchange functions, which the Co-Simulation instances fuzzed here refuse in
+    // every state (fmi2-cs/tests/layer.rs and model_exchange.rs test them).
     let rest: Vec<&str> =
         Func::ALL.iter().map(|f| f.name()).filter(|n| !Fun::ALL.iter().any(|f| f.name() == *n)).collect();
-    assert_eq!(rest, ["fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate", "fmi2FreeInstance"]);
+    assert_eq!(
+        rest,
+        [
+            "fmi2GetTypesPlatform",
+            "fmi2GetVersion",
+            "fmi2Instantiate",
+            "fmi2FreeInstance",
+            "fmi2SetTime",
+            "fmi2SetContinuousStates",
+            "fmi2EnterEventMode",
+            "fmi2NewDiscreteStates",
+            "fmi2EnterContinuousTimeMode",
+            "fmi2CompletedIntegratorStep",
+            "fmi2GetDerivatives",
+            "fmi2GetEventIndicators",
+            "fmi2GetContinuousStates",
+            "fmi2GetNominalsOfContinuousStates"
+        ]
+    );
     assert_eq!(Func::FreeInstance.allowed_states() & CallState::Fatal as u16, CallState::Fatal as u16);
     println!("reference table: {compared} function x state pairs agree with the layer's");
 }
