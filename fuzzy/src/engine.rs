@@ -183,8 +183,10 @@ struct OutputPlan {
     grid: Vec<f64>,
     /// `table[t * grid.len() + k]` = mu_t(grid[k]).
     table: Vec<f64>,
-    /// Rules with a nonzero consequent for this output: (rule, consequent).
-    rules: Vec<(usize, i32)>,
+    /// Per term: the grid indices `[first, end)` outside which its samples
+    /// are 0, so a rule with a positive consequent touches only those (an
+    /// implied sample imp(w, 0) is 0 and leaves every aggregation unchanged).
+    support: Vec<(usize, usize)>,
 }
 
 /// A fuzzy system prepared for repeated, allocation-free evaluation.
@@ -194,19 +196,111 @@ pub struct Engine {
     options: Options,
     id: u64,
     in_offset: Vec<usize>,
-    in_mfs: Vec<Mf>,
+    in_mfs: Vec<Fuzzifier>,
     in_range: Vec<[f64; 2]>,
-    /// Per rule: the nonzero antecedents as (index into the mu buffer, negated).
-    ante_start: Vec<usize>,
-    ante: Vec<(usize, bool)>,
+    /// `ante[r * inputs + j]`: where rule r reads its membership of input j
+    /// in the mu buffer, which holds mu at `2 t` and 1 - mu (NOT) at
+    /// `2 t + 1` for input term `t`, then the constants 1 and 0 that a
+    /// don't-care input reads under AND and OR (their identity elements,
+    /// so it drops out exactly, as in MATLAB). One fixed-size row per rule:
+    /// the firing loop has no branch on negation or don't-care.
+    ante: Vec<usize>,
     weight: Vec<f64>,
     conn: Vec<Connective>,
+    /// The connective of every rule, if they all have the same.
+    connective: Option<Connective>,
+    premise_masks: Option<PremiseMasks>,
+    /// `cons[r * outputs + o]`: rule r's consequent index for output o.
+    cons: Vec<i32>,
     outputs: Vec<OutputPlan>,
     cap_entries: usize,
     cap_points: usize,
     cap_segs: usize,
     cap_grid: usize,
     cap_levels: usize,
+}
+
+/// An input membership function as the fuzzification step evaluates it.
+/// `trimf` and `trapmf` with finite break points take a branch-free form
+/// (where an input falls among the terms changes from one evaluation to the
+/// next, so the branches of [`Mf::eval`] would be mispredicted); it computes
+/// the same expressions on the same operands as `Mf::eval`, hence the same
+/// bits, except that a zero membership is always +0 (trapmf.m's ramp gives
+/// -0 just left of a foot at +0; no result depends on the sign of a zero
+/// membership). The `fast_fuzzifier_matches_mf_eval` test checks it.
+#[derive(Debug, Clone, Copy)]
+enum Fuzzifier {
+    /// Rising edge on [a, b], falling edge on [c, d] (a trimf [a b d] has
+    /// c = b); `rise`/`fall` false for a vertical edge (a == b / c == d).
+    Linear {
+        a: f64,
+        b: f64,
+        c: f64,
+        d: f64,
+        rise: bool,
+        fall: bool,
+    },
+    Other(Mf),
+}
+
+impl Fuzzifier {
+    fn new(mf: Mf) -> Fuzzifier {
+        let (a, b, c, d) = match mf {
+            Mf::Trimf([a, b, c]) => (a, b, b, c),
+            Mf::Trapmf([a, b, c, d]) => (a, b, c, d),
+            other => return Fuzzifier::Other(other),
+        };
+        // Finite edges only: then no operation below can give NaN for a
+        // non-NaN x (an overflowing x - a is an infinity over a finite width).
+        if [a, b, c, d, b - a, d - c].iter().all(|v| v.is_finite()) {
+            Fuzzifier::Linear { a, b, c, d, rise: b > a, fall: d > c }
+        } else {
+            Fuzzifier::Other(mf)
+        }
+    }
+
+    #[inline]
+    fn eval(&self, x: f64) -> f64 {
+        match *self {
+            Fuzzifier::Linear { a, b, c, d, rise, fall } if !x.is_nan() => {
+                // MATLAB trimf.m / trapmf.m: (x - a) / (b - a) on the rising
+                // edge, (d - x) / (d - c) on the falling one, 1 between, 0
+                // outside, exactly 1 at a trimf's peak (both ratios are 1 there).
+                let up = if rise {
+                    (x - a) / (b - a)
+                } else if x >= b {
+                    1.0
+                } else {
+                    0.0
+                };
+                let down = if fall {
+                    (d - x) / (d - c)
+                } else if x <= c {
+                    1.0
+                } else {
+                    0.0
+                };
+                let v = if up < down { up } else { down };
+                let v = if v < 1.0 { v } else { 1.0 };
+                if v > 0.0 { v } else { 0.0 }
+            }
+            Fuzzifier::Linear { .. } => 0.0,
+            Fuzzifier::Other(mf) => mf.eval(x),
+        }
+    }
+}
+
+/// For a rule base of at most 64 rules, all AND: which rules can fire at
+/// all. Under min or prod a rule whose premise needs a term with membership
+/// 0 has firing strength exactly 0, so only the others are computed.
+#[derive(Debug, Clone)]
+struct PremiseMasks {
+    /// Per input term: the rules whose antecedent on that input is the term
+    /// (not negated).
+    term: Vec<u64>,
+    /// Per input: the rules that need no positive term of it (don't care
+    /// or NOT).
+    free: Vec<u64>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -231,8 +325,13 @@ pub struct Scratch {
     id: u64,
     mu: Vec<f64>,
     fire: Vec<f64>,
+    /// `fired[..n_fired]`: the rules with a positive firing strength, in
+    /// rule order.
+    fired: Vec<usize>,
+    n_fired: usize,
     agg: Vec<f64>,
     levels: Vec<f64>,
+    keys: Vec<usize>,
     entries: Vec<Entry>,
     points: Vec<f64>,
     lines: Vec<(f64, f64)>,
@@ -276,6 +375,24 @@ fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     v
 }
 
+fn premise_masks(fis: &Fis, in_offset: &[usize], n_terms: usize) -> Option<PremiseMasks> {
+    if fis.inputs.is_empty() || fis.rules.len() > 64 || fis.rules.iter().any(|r| r.connective != Connective::And) {
+        return None;
+    }
+    let mut term = vec![0u64; n_terms];
+    let mut free = vec![0u64; fis.inputs.len()];
+    for (r, rule) in fis.rules.iter().enumerate() {
+        for (j, &k) in rule.antecedents.iter().enumerate() {
+            if k > 0 {
+                term[in_offset[j] + k as usize - 1] |= 1 << r;
+            } else {
+                free[j] |= 1 << r;
+            }
+        }
+    }
+    Some(PremiseMasks { term, free })
+}
+
 impl Engine {
     /// Prepares `fis` for evaluation with `options`.
     pub fn new(fis: Fis, options: Options) -> Result<Engine, EngineError> {
@@ -287,20 +404,20 @@ impl Engine {
         let mut in_mfs = Vec::new();
         for v in &fis.inputs {
             in_offset.push(in_mfs.len());
-            in_mfs.extend(v.terms.iter().map(|t| t.mf));
+            in_mfs.extend(v.terms.iter().map(|t| Fuzzifier::new(t.mf)));
         }
         let in_range = fis.inputs.iter().map(|v| v.range).collect();
-        let mut ante_start = Vec::new();
+        let (one, zero) = (2 * in_mfs.len(), 2 * in_mfs.len() + 1);
         let mut ante = Vec::new();
         for r in &fis.rules {
-            ante_start.push(ante.len());
             for (j, &k) in r.antecedents.iter().enumerate() {
-                if k != 0 {
-                    ante.push((in_offset[j] + k.unsigned_abs() as usize - 1, k < 0));
-                }
+                ante.push(match (k, r.connective) {
+                    (0, Connective::And) => one,
+                    (0, Connective::Or) => zero,
+                    _ => 2 * (in_offset[j] + k.unsigned_abs() as usize - 1) + usize::from(k < 0),
+                });
             }
         }
-        ante_start.push(ante.len());
         let pl_methods = matches!(fis.imp_method, ImpMethod::Min | ImpMethod::Prod)
             && matches!(fis.agg_method, AggMethod::Max | AggMethod::Sum);
         let mut outputs = Vec::new();
@@ -316,16 +433,23 @@ impl Engine {
                 .collect();
             let analytic = options.mode == Mode::Exact && pl_methods && mfs.iter().all(Mf::is_piecewise_linear);
             let [lo, hi] = v.range;
-            let (grid, table) = if analytic {
-                (Vec::new(), Vec::new())
+            let (grid, table, support) = if analytic {
+                (Vec::new(), Vec::new(), Vec::new())
             } else {
                 let n = if options.mode == Mode::Exact { options.fallback_points } else { options.points };
                 let grid = linspace(lo, hi, n);
                 let mut table = Vec::with_capacity(n * mfs.len());
+                let mut support = Vec::with_capacity(mfs.len());
                 for m in &mfs {
+                    let start = table.len();
                     table.extend(grid.iter().map(|&x| m.eval(x)));
+                    let col = &table[start..];
+                    // `!= 0.0` keeps a NaN sample inside, where it would act.
+                    let first = col.iter().position(|&v| v != 0.0).unwrap_or(n);
+                    let end = col.iter().rposition(|&v| v != 0.0).map_or(first, |k| k + 1);
+                    support.push((first, end));
                 }
-                (grid, table)
+                (grid, table, support)
             };
             // Buffer bounds (see evaluate_analytic): entries are merged per
             // (term, negated) for max aggregation, one per rule for sum.
@@ -342,10 +466,16 @@ impl Engine {
             cap_segs = cap_segs.max(s);
             cap_grid = cap_grid.max(grid.len());
             cap_levels = cap_levels.max(2 * mfs.len());
-            outputs.push(OutputPlan { lo, hi, mfs, analytic, grid, table, rules });
+            outputs.push(OutputPlan { lo, hi, mfs, analytic, grid, table, support });
         }
         Ok(Engine {
+            premise_masks: premise_masks(&fis, &in_offset, in_mfs.len()),
+            connective: match fis.rules.first() {
+                Some(r0) if fis.rules.iter().all(|r| r.connective == r0.connective) => Some(r0.connective),
+                _ => None,
+            },
             conn: fis.rules.iter().map(|r| r.connective).collect(),
+            cons: fis.rules.iter().flat_map(|r| r.consequents.iter().copied()).collect(),
             weight: fis.rules.iter().map(|r| r.weight).collect(),
             fis,
             options,
@@ -353,7 +483,6 @@ impl Engine {
             in_offset,
             in_mfs,
             in_range,
-            ante_start,
             ante,
             outputs,
             cap_entries,
@@ -402,10 +531,18 @@ impl Engine {
     pub fn scratch(&self) -> Scratch {
         Scratch {
             id: self.id,
-            mu: vec![0.0; self.in_mfs.len()],
+            mu: {
+                let mut mu = vec![0.0; 2 * self.in_mfs.len() + 2];
+                // The constants don't-care inputs read (see Engine::ante).
+                mu[2 * self.in_mfs.len()] = 1.0;
+                mu
+            },
             fire: vec![0.0; self.fis.rules.len()],
+            fired: vec![0; self.fis.rules.len()],
+            n_fired: 0,
             agg: vec![0.0; self.cap_grid],
             levels: vec![0.0; self.cap_levels],
+            keys: Vec::with_capacity(self.cap_levels),
             entries: Vec::with_capacity(self.cap_entries),
             points: Vec::with_capacity(self.cap_points),
             lines: Vec::with_capacity(self.cap_entries),
@@ -441,138 +578,231 @@ impl Engine {
             status.input_nan |= nan;
             let end = self.in_offset.get(i + 1).copied().unwrap_or(self.in_mfs.len());
             for t in self.in_offset[i]..end {
-                s.mu[t] = self.in_mfs[t].eval(x);
+                let m = self.in_mfs[t].eval(x);
+                s.mu[2 * t] = m;
+                s.mu[2 * t + 1] = 1.0 - m;
             }
         }
         // 2. Firing strengths. The identity element of the connective is the
-        // start value (1 for AND, 0 for OR), so don't-care inputs drop out
-        // exactly as in MATLAB and Octave.
-        for r in 0..self.fire_len() {
-            let ante = &self.ante[self.ante_start[r]..self.ante_start[r + 1]];
-            let mut acc: f64;
-            match self.conn[r] {
-                Connective::And => {
-                    acc = 1.0;
-                    for &(t, neg) in ante {
-                        let m = if neg { 1.0 - s.mu[t] } else { s.mu[t] };
-                        acc = match self.fis.and_method {
-                            AndMethod::Min => acc.min(m),
-                            AndMethod::Prod => acc * m,
-                        };
-                    }
-                }
-                Connective::Or => {
-                    acc = 0.0;
-                    for &(t, neg) in ante {
-                        let m = if neg { 1.0 - s.mu[t] } else { s.mu[t] };
-                        acc = match self.fis.or_method {
-                            OrMethod::Max => acc.max(m),
-                            OrMethod::Probor => acc + m - acc * m,
-                        };
-                    }
-                }
-            }
-            s.fire[r] = self.weight[r] * acc;
+        // start value (1 for AND, 0 for OR) and what a don't-care input
+        // reads, so don't-care inputs drop out exactly as in MATLAB and Octave.
+        // Specialized for the usual input counts so the row length is a
+        // constant the compiler unrolls.
+        match (&self.premise_masks, self.num_inputs()) {
+            (Some(pm), 2) => self.fire_candidates(pm, 2, s),
+            (Some(pm), n) => self.fire_candidates(pm, n, s),
+            (None, 1) => self.fire_rules(1, s),
+            (None, 2) => self.fire_rules(2, s),
+            (None, 3) => self.fire_rules(3, s),
+            (None, n) => self.fire_rules(n, s),
         }
         // 3.-5. Per output.
         for (o, plan) in self.outputs.iter().enumerate() {
-            let value = if plan.analytic { self.output_analytic(plan, s) } else { self.output_sampled(plan, s) };
+            let value = if plan.analytic { self.output_analytic(o, plan, s) } else { self.output_sampled(o, plan, s) };
             let empty = value.is_none();
             s.no_rule_fired[o] = empty;
             status.no_rule_fired |= empty;
-            outputs[o] = value.unwrap_or(0.5 * (plan.lo + plan.hi));
+            // 0.5 lo + 0.5 hi: the same value as 0.5 (lo + hi) (halving is
+            // exact), without overflow for ranges near f64::MAX.
+            outputs[o] = value.unwrap_or(0.5 * plan.lo + 0.5 * plan.hi);
         }
         Ok(status)
     }
 
-    fn fire_len(&self) -> usize {
-        self.weight.len()
+    /// Firing strengths of every rule into `s.fire`, and the list of the
+    /// rules that fired into `s.fired`. The accumulator is never NaN and a
+    /// NaN membership would be ignored by f64::min/max and by these
+    /// comparisons alike: same result, without the NaN bookkeeping.
+    #[inline(always)]
+    fn fire_rules(&self, n_in: usize, s: &mut Scratch) {
+        let min = |a: f64, m: f64| if m < a { m } else { a };
+        let max = |a: f64, m: f64| if m > a { m } else { a };
+        let prod = |a: f64, m: f64| a * m;
+        let probor = |a: f64, m: f64| a + m - a * m;
+        // One loop per operator when every rule has the same connective
+        // (the usual case), the operator chosen per rule otherwise.
+        match (self.connective, self.fis.and_method, self.fis.or_method) {
+            (Some(Connective::And), AndMethod::Min, _) => self.fire_with(n_in, s, |_| (1.0, min)),
+            (Some(Connective::And), AndMethod::Prod, _) => self.fire_with(n_in, s, |_| (1.0, prod)),
+            (Some(Connective::Or), _, OrMethod::Max) => self.fire_with(n_in, s, |_| (0.0, max)),
+            (Some(Connective::Or), _, OrMethod::Probor) => self.fire_with(n_in, s, |_| (0.0, probor)),
+            (None, and, or) => self.fire_with(n_in, s, |conn| -> (f64, fn(f64, f64) -> f64) {
+                match (conn, and, or) {
+                    (Connective::And, AndMethod::Min, _) => (1.0, min),
+                    (Connective::And, AndMethod::Prod, _) => (1.0, prod),
+                    (Connective::Or, _, OrMethod::Max) => (0.0, max),
+                    (Connective::Or, _, OrMethod::Probor) => (0.0, probor),
+                }
+            }),
+        }
     }
 
-    #[inline]
-    fn imp(&self, level: f64, m: f64) -> f64 {
-        match self.fis.imp_method {
-            ImpMethod::Min => level.min(m),
-            ImpMethod::Prod => level * m,
+    /// Firing strengths of an AND rule base (see [`PremiseMasks`]): only
+    /// the rules whose positive antecedents all have a nonzero membership
+    /// are computed, the others keep the 0 they have. `s.fire` is nonzero
+    /// only for the rules in `s.fired`, so those are reset first.
+    #[inline(always)]
+    fn fire_candidates(&self, pm: &PremiseMasks, n_in: usize, s: &mut Scratch) {
+        for &r in &s.fired[..s.n_fired] {
+            s.fire[r] = 0.0;
         }
+        let mut cand = u64::MAX;
+        for i in 0..n_in {
+            let end = self.in_offset.get(i + 1).copied().unwrap_or(self.in_mfs.len());
+            let mut m = pm.free[i];
+            for t in self.in_offset[i]..end {
+                // Branch-free: all ones where the membership is positive.
+                m |= pm.term[t] & 0u64.wrapping_sub(u64::from(s.mu[2 * t] > 0.0));
+            }
+            cand &= m;
+        }
+        let prod = self.fis.and_method == AndMethod::Prod;
+        let mut n_fired = 0;
+        while cand != 0 {
+            let r = cand.trailing_zeros() as usize;
+            cand &= cand - 1;
+            let Some(row) = self.ante.get(r * n_in..(r + 1) * n_in) else { continue };
+            let acc = if prod {
+                row.iter().fold(1.0, |a, &t| a * s.mu[t])
+            } else {
+                row.iter().fold(1.0, |a, &t| if s.mu[t] < a { s.mu[t] } else { a })
+            };
+            let w = self.weight[r] * acc;
+            s.fire[r] = w;
+            s.fired[n_fired] = r;
+            n_fired += usize::from(w > 0.0);
+        }
+        s.n_fired = n_fired;
+    }
+
+    /// The firing loop; `op(connective)` gives the identity element and the
+    /// operator of a rule.
+    #[inline(always)]
+    fn fire_with<F: Fn(f64, f64) -> f64>(&self, n_in: usize, s: &mut Scratch, op: impl Fn(Connective) -> (f64, F)) {
+        let mu = &s.mu;
+        let mut n_fired = 0;
+        for r in 0..self.weight.len() {
+            // A system without inputs: every premise is empty (the identity).
+            let row = self.ante.get(r * n_in..(r + 1) * n_in).unwrap_or(&[]);
+            let conn = self.conn[r];
+            let weight = self.weight[r];
+            let (init, f) = op(conn);
+            let acc = row.iter().fold(init, |a, &t| f(a, mu[t]));
+            let w = weight * acc;
+            s.fire[r] = w;
+            // Branch-free: which rules fire changes from one input to the
+            // next, so a branch here would be mispredicted.
+            s.fired[n_fired] = r;
+            n_fired += usize::from(w > 0.0);
+        }
+        s.n_fired = n_fired;
     }
 
     /// Collects the (term, negated, level) sets of the fired rules. For max
     /// aggregation rules with the same consequent merge exactly:
     /// max(imp(w1, mu), imp(w2, mu)) == imp(max(w1, w2), mu) for min and prod,
     /// because rounding is monotone.
-    fn collect_entries(&self, plan: &OutputPlan, s: &mut Scratch) {
+    /// Only the fired rules are visited (typically 4 of 25 in a 5 x 5
+    /// partition), in rule order.
+    fn collect_entries(&self, o: usize, s: &mut Scratch) {
         s.entries.clear();
+        let n_out = self.outputs.len();
         match self.fis.agg_method {
             AggMethod::Max => {
-                let nl = 2 * plan.mfs.len();
-                s.levels[..nl].fill(0.0);
-                for &(r, c) in &plan.rules {
-                    let w = s.fire[r];
-                    if w > 0.0 {
+                // `levels` is all zero between calls: only the (term,
+                // negated) keys touched here are read and then reset, so no
+                // pass over every term is needed.
+                s.keys.clear();
+                for &r in &s.fired[..s.n_fired] {
+                    let c = self.cons[r * n_out + o];
+                    if c != 0 {
                         let k = 2 * (c.unsigned_abs() as usize - 1) + usize::from(c < 0);
-                        s.levels[k] = s.levels[k].max(w);
+                        if s.levels[k] == 0.0 {
+                            debug_assert!(s.keys.len() < s.keys.capacity());
+                            s.keys.push(k);
+                        }
+                        s.levels[k] = s.levels[k].max(s.fire[r]);
                     }
                 }
-                for k in 0..nl {
-                    if s.levels[k] > 0.0 {
-                        debug_assert!(s.entries.len() < s.entries.capacity());
-                        s.entries.push(Entry { term: k / 2, neg: k % 2 == 1, level: s.levels[k] });
-                    }
+                // Term order, as a pass over all terms would give (a few keys:
+                // insertion sort, no allocation).
+                s.keys.sort_unstable();
+                for &k in &s.keys {
+                    debug_assert!(s.entries.len() < s.entries.capacity());
+                    s.entries.push(Entry { term: k / 2, neg: k % 2 == 1, level: s.levels[k] });
+                    s.levels[k] = 0.0;
                 }
             }
             AggMethod::Sum | AggMethod::Probor => {
                 // Kept per rule, in rule order, as MATLAB accumulates them.
-                for &(r, c) in &plan.rules {
-                    let w = s.fire[r];
-                    if w > 0.0 {
+                for &r in &s.fired[..s.n_fired] {
+                    let c = self.cons[r * n_out + o];
+                    if c != 0 {
                         debug_assert!(s.entries.len() < s.entries.capacity());
-                        s.entries.push(Entry { term: c.unsigned_abs() as usize - 1, neg: c < 0, level: w });
+                        s.entries.push(Entry { term: c.unsigned_abs() as usize - 1, neg: c < 0, level: s.fire[r] });
                     }
                 }
             }
         }
     }
 
-    /// Sampled aggregation into `s.agg[..n]`, then the mode's defuzzifier.
-    fn output_sampled(&self, plan: &OutputPlan, s: &mut Scratch) -> Option<f64> {
-        self.collect_entries(plan, s);
-        if s.entries.is_empty() {
+    /// Sampled aggregation, then the mode's defuzzifier. Only the grid
+    /// indices where some fired set can be nonzero are aggregated and
+    /// defuzzified (plus one zero sample on each side, which the trapezoid
+    /// rule needs): every other sample of the aggregated set is exactly 0 and
+    /// adds nothing to any sum.
+    fn output_sampled(&self, o: usize, plan: &OutputPlan, s: &mut Scratch) -> Option<f64> {
+        self.collect_entries(o, s);
+        let n = plan.grid.len();
+        let span = |e: &Entry| if e.neg { (0, n) } else { plan.support[e.term] };
+        let (mut first, mut end) = (n, 0);
+        for e in &s.entries {
+            let (a, b) = span(e);
+            first = first.min(a);
+            end = end.max(b);
+        }
+        if first >= end {
+            // No rule fired, or only on sets that are 0 on every sample.
             return None;
         }
-        let n = plan.grid.len();
-        let agg = &mut s.agg[..n];
-        agg.fill(0.0);
+        let (lo, hi) = (first.saturating_sub(1), (end + 1).min(n));
+        s.agg[lo..hi].fill(0.0);
         for e in &s.entries {
-            let col = &plan.table[e.term * n..(e.term + 1) * n];
-            let w = e.level;
-            macro_rules! fold {
-                ($f:expr) => {
-                    if e.neg {
-                        for (a, &m) in agg.iter_mut().zip(col) {
-                            *a = $f(*a, self.imp(w, 1.0 - m));
+            let (a, b) = span(e);
+            let col = &plan.table[e.term * n + a..e.term * n + b];
+            let agg = &mut s.agg[a..b];
+            // One monomorphized loop per (aggregation, implication, negated)
+            // so the inner loop has no branch and vectorizes. The samples and
+            // levels are never NaN (levels are > 0), so the comparisons
+            // select what f64::min/max would, without their NaN handling.
+            macro_rules! imp {
+                ($agg:expr) => {
+                    match (self.fis.imp_method, e.neg) {
+                        (ImpMethod::Min, false) => {
+                            fold(agg, col, e.level, $agg, |w: f64, m: f64| if m < w { m } else { w })
                         }
-                    } else {
-                        for (a, &m) in agg.iter_mut().zip(col) {
-                            *a = $f(*a, self.imp(w, m));
+                        (ImpMethod::Min, true) => {
+                            fold(agg, col, e.level, $agg, |w: f64, m: f64| if 1.0 - m < w { 1.0 - m } else { w })
                         }
+                        (ImpMethod::Prod, false) => fold(agg, col, e.level, $agg, |w: f64, m: f64| w * m),
+                        (ImpMethod::Prod, true) => fold(agg, col, e.level, $agg, |w: f64, m: f64| w * (1.0 - m)),
                     }
                 };
             }
             match self.fis.agg_method {
-                AggMethod::Max => fold!(|a: f64, v: f64| a.max(v)),
-                AggMethod::Sum => fold!(|a: f64, v: f64| a + v),
-                AggMethod::Probor => fold!(|a: f64, v: f64| a + v - a * v),
+                AggMethod::Max => imp!(|a: f64, v: f64| if v > a { v } else { a }),
+                AggMethod::Sum => imp!(|a: f64, v: f64| a + v),
+                AggMethod::Probor => imp!(|a: f64, v: f64| a + v - a * v),
             }
         }
-        let x = &plan.grid;
-        let agg = &s.agg[..n];
+        let x = &plan.grid[lo..hi];
+        let agg = &s.agg[lo..hi];
         match self.options.mode {
             Mode::Exact => {
                 // Fallback: exact defuzzification of the piecewise-linear
                 // interpolant of the samples.
                 s.segs.clear();
-                for k in 0..n - 1 {
+                for k in 0..x.len() - 1 {
                     if agg[k] != 0.0 || agg[k + 1] != 0.0 {
                         s.segs.push(Seg { x0: x[k], x1: x[k + 1], f0: agg[k], f1: agg[k + 1] });
                     }
@@ -584,8 +814,8 @@ impl Engine {
     }
 
     /// Analytic path: the aggregated set as exact linear segments.
-    fn output_analytic(&self, plan: &OutputPlan, s: &mut Scratch) -> Option<f64> {
-        self.collect_entries(plan, s);
+    fn output_analytic(&self, o: usize, plan: &OutputPlan, s: &mut Scratch) -> Option<f64> {
+        self.collect_entries(o, s);
         if s.entries.is_empty() {
             return None;
         }
@@ -717,6 +947,13 @@ fn upper_envelope(lines: &[(f64, f64)], p: f64, q: f64, segs: &mut Vec<Seg>) {
     }
 }
 
+/// `v.clamp(lo, hi)` (same bits for lo <= hi and a non-NaN v) that cannot
+/// panic, whatever the operands.
+#[inline]
+fn within(v: f64, lo: f64, hi: f64) -> f64 {
+    v.max(lo).min(hi)
+}
+
 /// Defuzzification of a piecewise-linear set given as segments (exact).
 /// Returns None for an empty set.
 fn defuzz_segments(segs: &[Seg], method: DefuzzMethod) -> Option<f64> {
@@ -732,7 +969,7 @@ fn defuzz_segments(segs: &[Seg], method: DefuzzMethod) -> Option<f64> {
     }
     let (first, last) = (segs[0].x0, segs[segs.len() - 1].x1);
     Some(match method {
-        DefuzzMethod::Centroid => (moment / area).clamp(first, last),
+        DefuzzMethod::Centroid => within(moment / area, first, last),
         DefuzzMethod::Bisector => {
             let half = 0.5 * area;
             let mut acc = 0.0;
@@ -748,7 +985,7 @@ fn defuzz_segments(segs: &[Seg], method: DefuzzMethod) -> Option<f64> {
                     let disc = (g.f0 * g.f0 + 2.0 * sl * target).max(0.0);
                     let den = g.f0 + disc.sqrt();
                     let t = if den > 0.0 { 2.0 * target / den } else { 0.0 };
-                    x = g.x0 + t.clamp(0.0, dx);
+                    x = g.x0 + within(t, 0.0, dx);
                     break;
                 }
                 acc += a;
@@ -794,30 +1031,75 @@ fn defuzz_segments(segs: &[Seg], method: DefuzzMethod) -> Option<f64> {
     })
 }
 
+/// `agg[k] = aggregate(agg[k], implied(w, col[k]))` over the slice.
+#[inline(always)]
+fn fold(agg: &mut [f64], col: &[f64], w: f64, aggregate: impl Fn(f64, f64) -> f64, implied: impl Fn(f64, f64) -> f64) {
+    for (a, &m) in agg.iter_mut().zip(col) {
+        *a = aggregate(*a, implied(w, m));
+    }
+}
+
+/// `(sum(mu), sum(x mu))` with four interleaved partial sums per total, a
+/// fixed order (so the same samples give the same bits) that breaks the
+/// latency chain of one running sum. It differs from a left-to-right sum by
+/// rounding only (a few ulps of the total), as NumPy's pairwise and
+/// MATLAB's blocked sums do.
+#[inline]
+fn weighted_sums(x: &[f64], mu: &[f64]) -> (f64, f64) {
+    let (mut t, mut m) = ([0.0f64; 4], [0.0f64; 4]);
+    // Fixed-size chunks, one sum per loop: lanes j = 0, 1 and 2, 3 become
+    // SIMD additions of consecutive samples.
+    let ((xc, xr), (mc, mr)) = (x.as_chunks::<4>(), mu.as_chunks::<4>());
+    for ms in mc {
+        for j in 0..4 {
+            t[j] += ms[j];
+        }
+    }
+    for (xs, ms) in xc.iter().zip(mc) {
+        for j in 0..4 {
+            m[j] += xs[j] * ms[j];
+        }
+    }
+    for (j, (&xk, &mk)) in xr.iter().zip(mr).enumerate() {
+        t[j] += mk;
+        m[j] += xk * mk;
+    }
+    ((t[0] + t[1]) + (t[2] + t[3]), (m[0] + m[1]) + (m[2] + m[3]))
+}
+
 /// MATLAB (and Octave-convention) defuzzification over samples `x`, `mu`.
 fn defuzz_samples(x: &[f64], mu: &[f64], method: DefuzzMethod, mode: Mode) -> Option<f64> {
+    if method == DefuzzMethod::Centroid {
+        // Clamped to the sampled span: sum(mu x) / sum(mu) of samples
+        // inside it can round just outside (one sample at x = -10 with mu =
+        // 0.3 gives -10.000000000000002), as the exact mode clamps too.
+        let (first, last) = (x[0], x[x.len() - 1]);
+        if mode == Mode::Octave {
+            // Octave defuzz.m: trapz(x, x.*y) / trapz(x, y).
+            let (mut num, mut den) = (0.0, 0.0);
+            for (xw, mw) in x.windows(2).zip(mu.windows(2)) {
+                let dx = xw[1] - xw[0];
+                num += dx * (xw[0] * mw[0] + xw[1] * mw[1]);
+                den += dx * (mw[0] + mw[1]);
+            }
+            if den.is_nan() || den <= 0.0 {
+                return None;
+            }
+            return Some(within(num / den, first, last));
+        }
+        let (total, moment) = weighted_sums(x, mu);
+        if total.is_nan() || total <= 0.0 {
+            return None;
+        }
+        return Some(within(moment / total, first, last));
+    }
     let total: f64 = mu.iter().sum();
     if total.is_nan() || total <= 0.0 {
         return None;
     }
     Some(match method {
-        DefuzzMethod::Centroid if mode == Mode::Octave => {
-            // Octave defuzz.m: trapz(x, x.*y) / trapz(x, y).
-            let (mut num, mut den) = (0.0, 0.0);
-            for k in 0..x.len() - 1 {
-                let dx = x[k + 1] - x[k];
-                num += dx * (x[k] * mu[k] + x[k + 1] * mu[k + 1]);
-                den += dx * (mu[k] + mu[k + 1]);
-            }
-            if den.is_nan() || den <= 0.0 {
-                return None;
-            }
-            num / den
-        }
-        DefuzzMethod::Centroid => {
-            let m: f64 = x.iter().zip(mu).map(|(x, m)| x * m).sum();
-            m / total
-        }
+        // Reached only through the early return above.
+        DefuzzMethod::Centroid => weighted_sums(x, mu).1 / total,
         DefuzzMethod::Bisector => {
             // MATLAB defuzz.m: first k with cumsum(mu)(k) >= total/2.
             let half = total / 2.0;
@@ -1094,6 +1376,76 @@ mod tests {
         f.agg_method = AggMethod::Probor;
         let e = Engine::new(f, Options::with_mode(Mode::Exact)).unwrap();
         assert!(!e.output_is_exact(0));
+    }
+
+    #[test]
+    fn and_rule_bases_skip_only_rules_that_cannot_fire() {
+        // All-AND rules (the PremiseMasks path): NOT, don't care and weights,
+        // at points where terms are 0, so rules are skipped and rules that
+        // fired in the previous evaluation must read 0 again.
+        let mut f = simple(DefuzzMethod::Centroid);
+        f.inputs.push(var("z", [0.0, 1.0], &[("trimf", &[0.0, 0.0, 0.5]), ("trimf", &[0.5, 1.0, 1.0])]));
+        f.rules = vec![
+            rule(&[1, 2], &[1], 1.0, Connective::And),  // (1-x) ^ hi(z)
+            rule(&[2, 1], &[2], 0.5, Connective::And),  // 0.5 x ^ lo(z)
+            rule(&[-1, 0], &[2], 1.0, Connective::And), // x
+            rule(&[0, -2], &[1], 1.0, Connective::And), // 1 - hi(z)
+        ];
+        let lo = |z: f64| if z < 0.5 { 1.0 - 2.0 * z } else { 0.0 };
+        let hi = |z: f64| if z > 0.5 { 2.0 * z - 1.0 } else { 0.0 };
+        for and in [AndMethod::Min, AndMethod::Prod] {
+            f.and_method = and;
+            let e = Engine::new(f.clone(), Options::default()).unwrap();
+            assert!(e.premise_masks.is_some());
+            let mut s = e.scratch();
+            let mut out = [0.0];
+            for (x, z) in [(0.3, 0.9), (1.0, 0.2), (0.0, 0.0), (0.5, 0.5), (0.7, 1.0), (0.3, 0.9), (1.0, 0.0)] {
+                e.evaluate(&[x, z], &mut out, &mut s).unwrap();
+                let op = |a: f64, b: f64| if and == AndMethod::Min { a.min(b) } else { a * b };
+                let want = [op(1.0 - x, hi(z)), 0.5 * op(x, lo(z)), x, 1.0 - hi(z)];
+                for (r, (&got, want)) in s.firing_strengths().iter().zip(want).enumerate() {
+                    assert!((got - want).abs() < 1e-15, "{and} x={x} z={z} rule {}: {got} vs {want}", r + 1);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fast_fuzzifier_matches_mf_eval() {
+        // Bit for bit (up to the sign of a zero), on a dense sweep with every break point, its
+        // neighbours and the infinities, for regular, shoulder, spike,
+        // crossing and huge-but-finite shapes (and the fallbacks).
+        let shapes: [(&str, &[f64]); 12] = [
+            ("trimf", &[0.0, 0.25, 0.5]),
+            ("trimf", &[0.0, 0.0, 0.25]),
+            ("trimf", &[0.75, 1.0, 1.0]),
+            ("trimf", &[2.0, 2.0, 2.0]),
+            ("trimf", &[-1.5, -1.0, -0.5]),
+            ("trimf", &[f64::NEG_INFINITY, 0.0, 1.0]),
+            ("trapmf", &[-3.0, -2.0, -1.0, -0.5]),
+            ("trapmf", &[0.0, 0.0, 2.0, 4.0]),
+            ("trapmf", &[0.0, 2.0, 0.0, 2.0]),
+            ("trapmf", &[1.0, 1.0, 1.0, 1.0]),
+            ("trapmf", &[-1e300, -1e299, 1e299, 1e300]),
+            ("trapmf", &[0.5, 1.0, 2.0, f64::INFINITY]),
+        ];
+        for (kind, p) in shapes {
+            let mf = Mf::new(kind, p).unwrap();
+            let fast = Fuzzifier::new(mf);
+            let mut xs: Vec<f64> = (-400..=400).map(|k| k as f64 * 0.0137).collect();
+            for &q in p.iter().filter(|q| q.is_finite()) {
+                xs.extend([q, q.next_down(), q.next_up(), q + 1e-9, q - 1e-9]);
+            }
+            xs.extend([f64::INFINITY, f64::NEG_INFINITY, f64::NAN, f64::MAX, f64::MIN, 0.0, -0.0]);
+            for x in xs {
+                let (f, m) = (fast.eval(x), mf.eval(x));
+                // Same bits, but a zero may be +0 for -0.
+                assert!(
+                    f.to_bits() == m.to_bits() || f == 0.0 && m == 0.0,
+                    "{kind} {p:?} at x = {x:e}: {f:e} vs {m:e}"
+                );
+            }
+        }
     }
 
     #[test]

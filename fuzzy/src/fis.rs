@@ -179,8 +179,14 @@ impl fmt::Display for ValidationError {
 
 impl std::error::Error for ValidationError {}
 
+/// Largest magnitude of an output `Range` bound. The defuzzifiers integrate
+/// x mu(x) over the range; within ±1e150 those sums cannot overflow (a
+/// range out to ±1.8e308 gave inf / inf = NaN), and no real system is near it.
+pub const MAX_OUTPUT_RANGE: f64 = 1e150;
+
 impl Fis {
-    /// Checks that ranges are finite with lo < hi, that every variable has at
+    /// Checks that ranges are finite with lo < hi (output ranges within
+    /// ±[`MAX_OUTPUT_RANGE`]), that every variable has at
     /// least one term, and that every rule has one entry per input and output
     /// with indices within the term counts and a weight in [0, 1].
     pub fn validate(&self) -> Result<(), ValidationError> {
@@ -193,6 +199,9 @@ impl Fis {
                 let [lo, hi] = v.range;
                 if !(lo.is_finite() && hi.is_finite() && lo < hi) {
                     return err(None, format!("{kind} '{}': Range must be finite with lo < hi", v.name));
+                }
+                if kind == "output" && !(lo.abs() <= MAX_OUTPUT_RANGE && hi.abs() <= MAX_OUTPUT_RANGE) {
+                    return err(None, format!("output '{}': Range must lie within ±{MAX_OUTPUT_RANGE:e}", v.name));
                 }
                 if v.terms.is_empty() {
                     return err(None, format!("{kind} '{}' has no membership function", v.name));

@@ -11,7 +11,9 @@
 //! The writer emits MATLAB's layout with numbers in Rust's shortest
 //! round-trip form, so `read(write(fis)) == fis` bit for bit.
 
-use crate::fis::{AggMethod, AndMethod, Connective, DefuzzMethod, Fis, ImpMethod, OrMethod, Rule, Term, Variable};
+use crate::fis::{
+    AggMethod, AndMethod, Connective, DefuzzMethod, Fis, ImpMethod, MAX_OUTPUT_RANGE, OrMethod, Rule, Term, Variable,
+};
 use crate::mf::Mf;
 use std::fmt::{self, Write as _};
 use std::path::Path;
@@ -229,6 +231,12 @@ fn variable(ctx: &Ctx, sec: &Section, title: &str) -> Result<Variable, FisError>
     if !(r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
         return Err(ctx.invalid(Some(l), format!("[{title}] Range must be finite with lo < hi, got {}", v.trim())));
     }
+    if title.starts_with("Output") && !(r[0].abs() <= MAX_OUTPUT_RANGE && r[1].abs() <= MAX_OUTPUT_RANGE) {
+        return Err(ctx.invalid(
+            Some(l),
+            format!("[{title}] Range must lie within ±{MAX_OUTPUT_RANGE:e} (an engine limit), got {}", v.trim()),
+        ));
+    }
     let (v, nl) = need("NumMFs")?;
     let n = parse_usize(ctx, nl, v, "NumMFs")?;
     let mut terms: Vec<(usize, Term)> = Vec::new();
@@ -262,12 +270,33 @@ impl Fis {
     pub fn from_path(path: impl AsRef<Path>) -> Result<Fis, FisError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| FisError {
+        let bytes = std::fs::read(path).map_err(|e| FisError {
             file: file.clone(),
             line: None,
             kind: FisErrorKind::Io(e.to_string()),
         })?;
-        Fis::from_fis_str(&text, &file)
+        Fis::from_fis_bytes(&bytes, &file)
+    }
+
+    /// Parses the bytes of a `.fis` file, which must be UTF-8 text (ASCII in
+    /// practice); a byte that is not is reported with its line and column.
+    pub fn from_fis_bytes(bytes: &[u8], file: &str) -> Result<Fis, FisError> {
+        match std::str::from_utf8(bytes) {
+            Ok(text) => Fis::from_fis_str(text, file),
+            Err(e) => {
+                let at = e.valid_up_to();
+                let start = bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |k| k + 1);
+                let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+                Err(FisError {
+                    file: file.to_string(),
+                    line: Some(line),
+                    kind: FisErrorKind::Syntax {
+                        expected: "UTF-8 text".into(),
+                        found: format!("byte 0x{:02x} at column {}", bytes[at], at - start + 1),
+                    },
+                })
+            }
+        }
     }
 
     /// Parses the text of a `.fis` file; `file` is the name used in errors.

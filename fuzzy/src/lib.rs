@@ -32,7 +32,8 @@ mod mf;
 
 pub use engine::{Engine, EngineError, EvalError, EvalStatus, Mode, Options, Scratch};
 pub use fis::{
-    AggMethod, AndMethod, Connective, DefuzzMethod, Fis, ImpMethod, OrMethod, Rule, Term, ValidationError, Variable,
+    AggMethod, AndMethod, Connective, DefuzzMethod, Fis, ImpMethod, MAX_OUTPUT_RANGE, OrMethod, Rule, Term,
+    ValidationError, Variable,
 };
 pub use fisfile::{FisError, FisErrorKind};
 pub use mf::{Mf, MfError};

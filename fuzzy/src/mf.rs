@@ -80,6 +80,15 @@ fn arr<const N: usize>(mf: &'static str, p: &[f64]) -> Result<[f64; N], MfError>
     Ok(a)
 }
 
+/// The widths between consecutive finite break points are finite (an
+/// infinite break point is a documented limit; two finite ones 1e308 apart
+/// would make (x - a) / (b - a) an inf / inf = NaN).
+fn finite_gaps(p: &[f64]) -> bool {
+    p.windows(2).all(|w| !(w[0].is_finite() && w[1].is_finite()) || (w[1] - w[0]).is_finite())
+}
+
+const GAPS: &str = "consecutive break points too far apart (their difference overflows)";
+
 fn check(ok: bool, mf: &'static str, reason: &'static str) -> Result<(), MfError> {
     if ok { Ok(()) } else { Err(MfError::InvalidParams { mf, reason }) }
 }
@@ -94,11 +103,13 @@ impl Mf {
             "trimf" => {
                 let v = arr::<3>("trimf", p)?;
                 check(v[0] <= v[1] && v[1] <= v[2], "trimf", "requires a <= b <= c")?;
+                check(finite_gaps(&v), "trimf", GAPS)?;
                 Mf::Trimf(v)
             }
             "trapmf" => {
                 let v = arr::<4>("trapmf", p)?;
                 check(v[0] <= v[1] && v[2] <= v[3], "trapmf", "requires a <= b and c <= d")?;
+                check(finite_gaps(&v), "trapmf", GAPS)?;
                 Mf::Trapmf(v)
             }
             "gaussmf" => {
@@ -123,9 +134,21 @@ impl Mf {
             "sigmf" => Mf::Sigmf(arr::<2>("sigmf", p)?),
             "dsigmf" => Mf::Dsigmf(arr::<4>("dsigmf", p)?),
             "psigmf" => Mf::Psigmf(arr::<4>("psigmf", p)?),
-            "zmf" => Mf::Zmf(arr::<2>("zmf", p)?),
-            "smf" => Mf::Smf(arr::<2>("smf", p)?),
-            "pimf" => Mf::Pimf(arr::<4>("pimf", p)?),
+            "zmf" => {
+                let v = arr::<2>("zmf", p)?;
+                check(finite_gaps(&v), "zmf", GAPS)?;
+                Mf::Zmf(v)
+            }
+            "smf" => {
+                let v = arr::<2>("smf", p)?;
+                check(finite_gaps(&v), "smf", GAPS)?;
+                Mf::Smf(v)
+            }
+            "pimf" => {
+                let v = arr::<4>("pimf", p)?;
+                check(finite_gaps(&v[..2]) && finite_gaps(&v[2..]), "pimf", GAPS)?;
+                Mf::Pimf(v)
+            }
             other => return Err(MfError::UnknownType(other.to_string())),
         })
     }
@@ -237,7 +260,15 @@ fn right_ramp(x: f64, c: f64, d: f64) -> f64 {
 }
 
 fn gauss(x: f64, s: f64, c: f64) -> f64 {
-    (-((x - c) * (x - c)) / (2.0 * s * s)).exp()
+    let e = -((x - c) * (x - c)) / (2.0 * s * s);
+    if e.is_nan() {
+        // 0 / 0 (x == c with 2 s^2 underflowing) or inf / inf (extreme
+        // sigma and distance): the same function in the scaled form, which
+        // has neither.
+        let z = (x - c) / s;
+        return if z.is_nan() { 1.0 } else { (-0.5 * z * z).exp() };
+    }
+    e.exp()
 }
 
 fn sigmoid(x: f64, a: f64, c: f64) -> f64 {
