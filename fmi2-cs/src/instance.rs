@@ -317,7 +317,7 @@ impl<M: Model> Instance<M> {
         let Some((row, _)) = self.core.vars.locate(vr) else {
             return Err(self.unknown_vr(func, vr));
         };
-        let var = self.core.vars.table()[row];
+        let var = &self.core.vars.table()[row];
         let fail = |this: &mut Self, why: std::fmt::Arguments| {
             let name = this.core.vars.name_of(vr);
             this.log.error(format_args!("{}: {name} (value reference {vr}): {why}", func.name()));
@@ -415,7 +415,7 @@ impl<M: Model> Instance<M> {
         let Some((row, _)) = self.core.vars.locate(vr) else {
             return Err(self.unknown_vr(func, vr));
         };
-        let var = self.core.vars.table()[row];
+        let var = &self.core.vars.table()[row];
         let why = if var.ty != VarType::String {
             Some(format!("is a {:?} variable; use the matching fmi2Set function", var.ty))
         } else if matches!(var.causality, Causality::Output | Causality::Local) {
