@@ -47,6 +47,24 @@ pub struct Var {
     pub start: Option<f64>,
 }
 
+/// Every model variable of a parsed model description, in its order, with its type and start.
+pub fn variables(import: &Fmi2Import) -> Vec<Var> {
+    import
+        .model_description()
+        .get_model_variables()
+        .map(|sv| {
+            let (kind, start) = match &sv.elem {
+                ScalarVariableElement::Real(r) => (Kind::Real, r.start),
+                ScalarVariableElement::Integer(i) => (Kind::Integer, i.start.map(f64::from)),
+                ScalarVariableElement::Boolean(b) => (Kind::Boolean, b.start.map(|b| f64::from(u8::from(b)))),
+                ScalarVariableElement::String => (Kind::String, None),
+                ScalarVariableElement::Enumeration => (Kind::Enumeration, None),
+            };
+            Var { name: sv.name.clone(), vr: sv.value_reference, kind, causality: sv.causality.clone(), start }
+        })
+        .collect()
+}
+
 /// One unpacked FMU: the importer (which owns the unpacked folder) and its variables in the
 /// order of the model description.
 pub struct Fmu {
@@ -71,19 +89,7 @@ impl Fmu {
             .as_ref()
             .map(|cs| cs.model_identifier.clone())
             .ok_or_else(|| FmuError(format!("{}: no CoSimulation interface", path.display())))?;
-        let variables: Vec<Var> = md
-            .get_model_variables()
-            .map(|sv| {
-                let (kind, start) = match &sv.elem {
-                    ScalarVariableElement::Real(r) => (Kind::Real, r.start),
-                    ScalarVariableElement::Integer(i) => (Kind::Integer, i.start.map(f64::from)),
-                    ScalarVariableElement::Boolean(b) => (Kind::Boolean, b.start.map(|b| f64::from(u8::from(b)))),
-                    ScalarVariableElement::String => (Kind::String, None),
-                    ScalarVariableElement::Enumeration => (Kind::Enumeration, None),
-                };
-                Var { name: sv.name.clone(), vr: sv.value_reference, kind, causality: sv.causality.clone(), start }
-            })
-            .collect();
+        let variables = variables(&import);
         let by_name = variables.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
         Ok(Self { path: path.to_path_buf(), model_identifier, variables, by_name, import: Rc::new(import) })
     }

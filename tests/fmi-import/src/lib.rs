@@ -17,13 +17,10 @@ use std::{
 };
 
 pub use fmi;
-use fmi::{
-    fmi2::{
-        import::Fmi2Import,
-        instance::{CoSimulation, Common, InstanceCS},
-        schema::{Causality, ScalarVariableElement},
-    },
-    traits::FmiImport,
+use fmi::fmi2::{
+    import::Fmi2Import,
+    instance::{CoSimulation, Common, InstanceCS},
+    schema::Causality,
 };
 
 /// The command that produces the FMUs this crate tests.
@@ -63,42 +60,13 @@ pub fn load(name: &str) -> Fmi2Import {
         .unwrap_or_else(|e| panic!("fmi::import::from_path({}) failed: {e}", path.display()))
 }
 
-/// Scalar type of a model variable, as declared in the model description.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-    String,
-    Enumeration,
-}
-
-/// What the master needs to know about one model variable.
-#[derive(Debug, Clone)]
-pub struct VarInfo {
-    pub vr: u32,
-    pub kind: Kind,
-    pub causality: Causality,
-    pub start: Option<f64>,
-}
+/// A model variable's type, and what the master needs to know about it (value reference, type,
+/// causality, start): the native runner's reading of the model description (`quadsim::fmu`).
+pub use quadsim::fmu::{Kind, Var as VarInfo};
 
 /// Builds `name -> VarInfo` from the parsed `modelDescription.xml`.
 pub fn variables(import: &Fmi2Import) -> HashMap<String, VarInfo> {
-    import
-        .model_description()
-        .get_model_variables()
-        .map(|sv| {
-            let (kind, start) = match &sv.elem {
-                ScalarVariableElement::Real(r) => (Kind::Real, r.start),
-                ScalarVariableElement::Integer(i) => (Kind::Integer, i.start.map(f64::from)),
-                ScalarVariableElement::Boolean(b) => (Kind::Boolean, b.start.map(|b| f64::from(u8::from(b)))),
-                ScalarVariableElement::String => (Kind::String, None),
-                ScalarVariableElement::Enumeration => (Kind::Enumeration, None),
-            };
-            let info = VarInfo { vr: sv.value_reference, kind, causality: sv.causality.clone(), start };
-            (sv.name.clone(), info)
-        })
-        .collect()
+    quadsim::fmu::variables(import).into_iter().map(|v| (v.name.clone(), v)).collect()
 }
 
 /// One co-simulation instance plus its variable table.
