@@ -609,6 +609,7 @@ pub fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
     let func = Func::GetFmuState;
     with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, state);
+        inst.write_derivative_rows();
         let current = &inst.core;
         // In place reuses the old state's buffers.
         let put = |old: Option<&mut Core<M>>| match old {
@@ -632,7 +633,7 @@ pub fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Sta
         match live_state::<M>(states, state) {
             Some(snap) => {
                 inst.core.copy_from(&snap.core);
-                inst.invalidate();
+                inst.restored();
                 Fmi2Status::Ok
             }
             None => bad_state(inst, func),

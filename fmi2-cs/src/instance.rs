@@ -27,7 +27,8 @@ pub enum CallState {
 }
 
 impl CallState {
-    pub fn from_bits(bits: u16) -> Option<Self> {
+    /// Every state, in bit order.
+    pub const ALL: [CallState; 9] = {
         use CallState::*;
         [
             Instantiated,
@@ -40,8 +41,10 @@ impl CallState {
             EventMode,
             ContinuousTimeMode,
         ]
-        .into_iter()
-        .find(|s| *s as u16 == bits)
+    };
+
+    pub fn from_bits(bits: u16) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| *s as u16 == bits)
     }
 }
 
@@ -119,6 +122,79 @@ pub enum Incoming {
     Boolean(bool),
 }
 
+/// What the value-reference loops need of one value reference, flat: one load per value
+/// instead of a row lookup and five fields of the row. A value that passes these checks is
+/// one the full check ([`Instance::check_set`]'s slow path) would store unchanged; anything
+/// else takes the full check, which gives the answer and the log line.
+#[derive(Clone, Copy, Debug)]
+struct Access {
+    /// `min` and `max`, ±∞ where the variable has none.
+    lo: f64,
+    hi: f64,
+    ty: VarType,
+    /// A derivative row's element: written lazily after a step ([`Model::write_derivative_rows`]).
+    derivative: bool,
+    /// The call states in which this variable may be set (by causality, variability and
+    /// the continuous-time-mode rule), as a mask of [`CallState`] bits.
+    set_states: u16,
+}
+
+/// Why a variable of this causality and variability cannot be set in `state`, if it cannot
+/// (FMI 2.0.4 §2.2.7 and §3.2.3, Table 'Variability × causality').
+fn not_settable(causality: Causality, variability: Variability, state: CallState) -> Option<&'static str> {
+    match causality {
+        Causality::Output => return Some("is an output and cannot be set"),
+        Causality::Parameter => {
+            let before_run = matches!(state, CallState::Instantiated | CallState::InitializationMode);
+            if !before_run && variability != Variability::Tunable {
+                return Some("is a fixed parameter; set it before fmi2ExitInitializationMode");
+            }
+        }
+        Causality::Input => {}
+        Causality::Local => return Some("is a local variable (a state or derivative) and cannot be set"),
+    }
+    if state == CallState::ContinuousTimeMode
+        && !(causality == Causality::Input && variability == Variability::Continuous)
+    {
+        return Some("only continuous inputs may be set in continuous-time mode");
+    }
+    None
+}
+
+/// Runs of consecutive value references, `[start, end)`.
+type Runs = Box<[(usize, usize)]>;
+
+/// The [`Access`] row of every value reference, and the runs of consecutive output value
+/// references (the finiteness check after each step reads them as slices).
+fn access_table(vars: &Vars) -> (Box<[Access]>, Runs) {
+    let access = (0..vars.len() as u32)
+        .map(|vr| {
+            let (row, _) = vars.locate(vr).unwrap_or((0, 0));
+            let var = &vars.table()[row];
+            let set_states = CallState::ALL
+                .iter()
+                .filter(|&&s| not_settable(var.causality, var.variability, s).is_none())
+                .fold(0, |mask, &s| mask | s as u16);
+            Access {
+                lo: var.min.unwrap_or(f64::NEG_INFINITY),
+                hi: var.max.unwrap_or(f64::INFINITY),
+                ty: var.ty,
+                derivative: var.derivative_of.is_some(),
+                set_states,
+            }
+        })
+        .collect();
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for &vr in vars.output_vrs() {
+        let vr = vr as usize;
+        match runs.last_mut() {
+            Some((_, end)) if *end == vr => *end += 1,
+            _ => runs.push((vr, vr + 1)),
+        }
+    }
+    (access, runs.into_boxed_slice())
+}
+
 pub struct Instance<M: Model> {
     pub log: Log,
     pub core: Core<M>,
@@ -133,18 +209,29 @@ pub struct Instance<M: Model> {
     stale: bool,
     /// Model Exchange: the event indicators of the last evaluation.
     indicators: Vec<f64>,
+    /// Per value reference: what the set and get loops check (fixed by the table).
+    access: Box<[Access]>,
+    /// Consecutive output value references `[start, end)`.
+    output_runs: Runs,
+    /// Co-Simulation: a step ended since the derivative rows were last written.
+    derivative_rows_pending: bool,
 }
 
 impl<M: Model> Instance<M> {
     pub fn new(log: Log, ctx: Context) -> Self {
+        let core = Core::new(&ctx);
+        let (access, output_runs) = access_table(&core.vars);
         Instance {
             log,
-            core: Core::new(&ctx),
+            core,
             ctx,
             outputs_current: false,
             model_exchange: false,
             stale: true,
             indicators: Vec::new(),
+            access,
+            output_runs,
+            derivative_rows_pending: false,
         }
     }
 
@@ -258,7 +345,25 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Status {
         self.core = Core::new(&self.ctx);
         self.stale = true;
+        self.derivative_rows_pending = false;
         Status::Ok
+    }
+
+    /// Brings the derivative rows up to date after a step (see
+    /// [`Model::write_derivative_rows`]); before a read of one and before a state snapshot.
+    pub fn write_derivative_rows(&mut self) {
+        if self.derivative_rows_pending {
+            self.derivative_rows_pending = false;
+            let core = &mut self.core;
+            core.model.write_derivative_rows(&mut core.vars);
+        }
+    }
+
+    /// A restored snapshot carries up-to-date derivative rows (it was taken after
+    /// [`Instance::write_derivative_rows`]).
+    pub fn restored(&mut self) {
+        self.derivative_rows_pending = false;
+        self.invalidate();
     }
 
     fn unknown_vr(&mut self, func: Func, vr: u32) -> Status {
@@ -280,6 +385,20 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            // The common case in one load and two tests; the loop below it gives the answer
+            // and the log line for everything else.
+            if let Some(a) = self.access.get(vr as usize)
+                && a.ty == ty
+            {
+                if a.derivative && self.derivative_rows_pending {
+                    self.write_derivative_rows();
+                }
+                let x = self.core.vars.raw(vr as usize);
+                if ty != VarType::Real || x.is_finite() {
+                    *slot = convert(x);
+                    continue;
+                }
+            }
             let Some((row, _)) = self.core.vars.locate(vr) else {
                 return self.unknown_vr(func, vr);
             };
@@ -313,7 +432,35 @@ impl<M: Model> Instance<M> {
     /// Checks one incoming value against its variable: type, causality,
     /// variability in the current state, finiteness, range. Returns the
     /// value to store (clamped where the variable says so).
+    #[inline]
     fn check_set(&mut self, func: Func, vr: u32, value: Incoming) -> Result<f64, Status> {
+        match self.accepts_unchanged(vr, value) {
+            Some(x) => Ok(x),
+            None => self.check_set_in_full(func, vr, value),
+        }
+    }
+
+    /// The fast path of [`Instance::check_set`]: `Some(value)` when the value is of the
+    /// variable's type, settable in this state, finite and inside its range — stored as it is.
+    #[inline]
+    fn accepts_unchanged(&self, vr: u32, value: Incoming) -> Option<f64> {
+        let a = self.access.get(vr as usize)?;
+        let x = match (a.ty, value) {
+            (VarType::Real, Incoming::Real(x)) => x,
+            (VarType::Integer, Incoming::Integer(i)) => f64::from(i),
+            (VarType::Boolean, Incoming::Boolean(b)) => f64::from(u8::from(b)),
+            _ => f64::NAN,
+        };
+        // NaN (also the type mismatch above) fails both comparisons; ±∞ passes them only
+        // without a bound, hence is_finite.
+        (a.set_states & self.core.state as u16 != 0 && x >= a.lo && x <= a.hi && x.is_finite()).then_some(x)
+    }
+
+    /// [`Instance::check_set`] for a value its fast path did not accept: the answer (clamped,
+    /// or refused with the reason logged).
+    #[cold]
+    #[inline(never)]
+    fn check_set_in_full(&mut self, func: Func, vr: u32, value: Incoming) -> Result<f64, Status> {
         let Some((row, _)) = self.core.vars.locate(vr) else {
             return Err(self.unknown_vr(func, vr));
         };
@@ -329,23 +476,8 @@ impl<M: Model> Instance<M> {
             (VarType::Boolean, Incoming::Boolean(b)) => f64::from(u8::from(b)),
             (ty, _) => return fail(self, format_args!("is a {ty:?} variable; use the matching fmi2Set function")),
         };
-        match var.causality {
-            Causality::Output => return fail(self, format_args!("is an output and cannot be set")),
-            Causality::Parameter => {
-                let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
-                if !before_run && var.variability != Variability::Tunable {
-                    return fail(self, format_args!("is a fixed parameter; set it before fmi2ExitInitializationMode"));
-                }
-            }
-            Causality::Input => {}
-            Causality::Local => {
-                return fail(self, format_args!("is a local variable (a state or derivative) and cannot be set"));
-            }
-        }
-        if self.core.state == CallState::ContinuousTimeMode
-            && !(var.causality == Causality::Input && var.variability == Variability::Continuous)
-        {
-            return fail(self, format_args!("only continuous inputs may be set in continuous-time mode"));
+        if let Some(why) = not_settable(var.causality, var.variability, self.core.state) {
+            return fail(self, format_args!("{why}"));
         }
         if !x.is_finite() {
             return fail(self, format_args!("value {x} is not finite"));
@@ -377,12 +509,30 @@ impl<M: Model> Instance<M> {
     /// preset, say) everything the call stored or the hook changed is put
     /// back, so a refused call changes nothing.
     pub fn set(&mut self, func: Func, vrs: &[u32], values: impl Fn(usize) -> Incoming) -> Status {
+        let mut unchanged = true;
         for (i, &vr) in vrs.iter().enumerate() {
-            if let Err(s) = self.check_set(func, vr, values(i)) {
-                return s;
+            if self.accepts_unchanged(vr, values(i)).is_none() {
+                unchanged = false;
+                if let Err(s) = self.check_set_in_full(func, vr, values(i)) {
+                    return s;
+                }
             }
         }
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
+        if unchanged && !before_run {
+            // The step path: every value checked and stored as it came, no hook to undo.
+            self.outputs_current = false;
+            self.stale = true;
+            for (i, &vr) in vrs.iter().enumerate() {
+                let x = match values(i) {
+                    Incoming::Real(x) => x,
+                    Incoming::Integer(k) => f64::from(k),
+                    Incoming::Boolean(b) => f64::from(u8::from(b)),
+                };
+                self.core.vars.set_raw(vr as usize, x, true);
+            }
+            return Status::Ok;
+        }
         // on_set runs only before initialization ends, where copying the
         // store to undo is affordable (the step path never gets here).
         let undo = before_run.then(|| (self.core.vars.clone(), self.core.model.clone()));
@@ -520,6 +670,7 @@ impl<M: Model> Instance<M> {
             self.core.state = CallState::Error;
             return Status::Error;
         }
+        self.derivative_rows_pending = true;
         if let Err(s) = self.check_outputs_finite("fmi2DoStep") {
             self.core.state = CallState::Error;
             return s;
@@ -531,6 +682,15 @@ impl<M: Model> Instance<M> {
     /// Nothing non-finite ever reaches an output.
     fn check_outputs_finite(&mut self, func: &str) -> Result<(), Status> {
         let vars = &self.core.vars;
+        // Whole runs without an early exit (vectorized); the search for the culprit only when
+        // one is bad.
+        let all_finite = self
+            .output_runs
+            .iter()
+            .all(|&(a, b)| !vars.values_of(a..b).iter().fold(false, |bad, x| bad | !x.is_finite()));
+        if all_finite {
+            return Ok(());
+        }
         let bad = vars.output_vrs().iter().copied().find(|&vr| !vars.raw(vr as usize).is_finite());
         if let Some(vr) = bad {
             let name = vars.name_of(vr);
@@ -758,5 +918,46 @@ impl<M: Model> Instance<M> {
             *slot = vars.table()[row].nominal.unwrap_or(1.0);
         }
         Status::Ok
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vars::Variable as V;
+
+    static TABLE: [V; 7] = [
+        V::parameter("fixed", 1, &[1.0], "fixed parameter").range(0.0, 2.0),
+        V::parameter("tunable", 2, &[1.0], "tunable parameter").tunable(),
+        V::input("continuous", 1, &[0.0], "continuous input").range(-1.0, 1.0).clamped(),
+        V::input("discrete", 1, &[0.0], "discrete input").discrete(),
+        V::output("y", 3, "output"),
+        V::state("x", 1, "state"),
+        V::derivative("der_x", "x", 1, "derivative"),
+    ];
+
+    /// The settable states of each row, worked by hand from FMI 2.0.4 Table 'Variability ×
+    /// causality' and §3.2.3: the fast path may accept a value only there.
+    #[test]
+    fn the_access_table_allows_what_the_standard_allows() {
+        let vars = Vars::new(&TABLE);
+        let (access, runs) = access_table(&vars);
+        let all = CallState::ALL.iter().fold(0, |m, &s| m | s as u16);
+        // Row per value reference: fixed 0, tunable 1-2, continuous 3, discrete 4, y 5-7, x 8, der_x 9.
+        let rows = [0, 1, 1, 2, 3, 4, 4, 4, 5, 5];
+        let by_row = [
+            INSTANTIATED | INIT,    // fixed parameter: before the run only
+            all & !CONTINUOUS_TIME, // tunable parameter: also during the run, but not in CT mode
+            all,                    // continuous input: always
+            all & !CONTINUOUS_TIME, // discrete input: not in CT mode
+            0,                      // output
+            0,                      // state and derivative (locals)
+        ];
+        for (vr, a) in access.iter().enumerate() {
+            assert_eq!(a.set_states, by_row[rows[vr]], "value reference {vr}");
+        }
+        assert_eq!((access[0].lo, access[0].hi), (0.0, 2.0));
+        assert_eq!((access[1].lo, access[1].hi), (f64::NEG_INFINITY, f64::INFINITY));
+        assert_eq!(&*runs, &[(5, 8)]);
     }
 }

@@ -127,10 +127,17 @@ impl Log {
         self.write(Category::Calls, Fmi2Status::Ok, args);
     }
 
+    /// The enabled test inline (every FMI call passes here with `logCalls` off); the
+    /// formatting out of line.
+    #[inline]
     fn write(&mut self, category: Category, status: Fmi2Status, args: fmt::Arguments) {
-        if !self.is_enabled(category) {
-            return;
+        if self.is_enabled(category) {
+            self.emit(category, status, args);
         }
+    }
+
+    #[inline(never)]
+    fn emit(&mut self, category: Category, status: Fmi2Status, args: fmt::Arguments) {
         self.buf.clear();
         // Writing into a String cannot fail.
         let _ = self.buf.write_fmt(args);

@@ -438,6 +438,11 @@ impl Vars {
         self.values[vr]
     }
 
+    /// The stored values of the value references `range`.
+    pub fn values_of(&self, range: std::ops::Range<usize>) -> &[f64] {
+        &self.values[range]
+    }
+
     pub fn set_raw(&mut self, vr: usize, value: f64, by_master: bool) {
         self.values[vr] = value;
         if by_master {

@@ -546,3 +546,81 @@ fn a_non_finite_output_is_never_read_with_fmi2_ok() {
     assert_eq!(h.instance.get(Func::GetReal, VarType::Real, &[y], &mut out, |v| v), Fmi2Status::Error);
     assert_eq!(out[0], 0.0, "nothing written");
 }
+
+fmi2_cs::variables! {
+    pub enum DecayVar;
+    DecayX => V::state("x", 1, "State"),
+    DecayDerX => V::derivative("der(x)", "x", 1, "Derivative of x"),
+    DecayWrites => V::output("writes", 1, "How often write_derivative_rows ran"),
+}
+
+/// `ẋ = −x`, stepped exactly, with its derivative row written only on demand.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+struct Decay {
+    x: f64,
+    writes: f64,
+}
+
+impl Model for Decay {
+    const MODEL_IDENTIFIER: &'static str = "Decay";
+    const MODEL_NAME: &'static str = "Decay";
+    const GUID: &'static str = "{decay-test}";
+    const DESCRIPTION: &'static str = "x' = -x";
+    const VARIABLES: &'static [V] = DecayVar::TABLE;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+    fn new(_: &Context) -> Self {
+        Decay { x: 1.0, writes: 0.0 }
+    }
+
+    fn initialize(&mut self, vars: &mut Vars, _: &Context, _: f64, _: &mut Log) -> ModelResult {
+        vars.set_scalar(DecayVar::DecayX, self.x);
+        vars.set_scalar(DecayVar::DecayDerX, -self.x);
+        Ok(())
+    }
+
+    fn do_step(&mut self, vars: &mut Vars, _: f64, h: f64, _: &mut Log) -> ModelResult {
+        self.x *= (-h).exp();
+        vars.set_scalar(DecayVar::DecayX, self.x);
+        Ok(())
+    }
+
+    fn write_derivative_rows(&mut self, vars: &mut Vars) {
+        self.writes += 1.0;
+        vars.set_scalar(DecayVar::DecayWrites, self.writes);
+        vars.set_scalar(DecayVar::DecayDerX, -self.x);
+    }
+}
+
+/// Derivative rows after a Co-Simulation step are written on the first read of one (or a
+/// snapshot), once, and hold the derivative at the reached state: `−x(t) = −e^(−t)`.
+#[test]
+fn derivative_rows_are_written_when_read_once_per_step() {
+    let mut h = Harness::<Decay>::new();
+    h.init(0.0);
+    let (x, der, writes) = (h.vr("x"), h.vr("der(x)"), h.vr("writes"));
+    let i = &mut h.instance;
+    let mut out = [0.0; 2];
+    for k in 0..3 {
+        assert_eq!(i.do_step(0.1 * k as f64, 0.1), Fmi2Status::Ok);
+    }
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[x, writes], &mut out, |v| v), Fmi2Status::Ok);
+    assert_eq!(out[1], 0.0, "three steps, no derivative read: nothing written");
+    for _ in 0..2 {
+        assert_eq!(i.get(Func::GetReal, VarType::Real, &[der, writes], &mut out, |v| v), Fmi2Status::Ok);
+        assert!((out[0] + (-0.3_f64).exp()).abs() < 1e-15, "der(x) = {} at t = 0.3", out[0]);
+        assert_eq!(out[1], 1.0, "written once for two reads");
+    }
+    assert_eq!(i.do_step(0.3, 0.1), Fmi2Status::Ok);
+    let mut snapshot = i.core.clone();
+    i.write_derivative_rows();
+    snapshot.copy_from(&i.core);
+    let x_04 = snapshot.vars.raw(x as usize);
+    assert!((x_04 - (-0.4_f64).exp()).abs() < 1e-15);
+    assert_eq!(snapshot.vars.raw(der as usize), -x_04, "a snapshot holds the current derivative");
+    assert_eq!(i.do_step(0.4, 0.1), Fmi2Status::Ok);
+    i.core.copy_from(&snapshot);
+    i.restored();
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[der, writes], &mut out, |v| v), Fmi2Status::Ok);
+    assert_eq!(out, [-x_04, 2.0], "restored rows are current: not rewritten");
+}

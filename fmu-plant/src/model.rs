@@ -665,9 +665,13 @@ impl Model for QuadrotorPlant {
         }
         self.write_outputs(vars, end);
         self.write_states(vars);
+        // The derivative rows follow when a master reads one (write_derivative_rows).
+        Ok(())
+    }
+
+    fn write_derivative_rows(&mut self, vars: &mut Vars) {
         let u = self.last_input;
         self.write_derivatives(vars, &u);
-        Ok(())
     }
 
     const MODEL_EXCHANGE: Option<ModelExchangeInfo> =
