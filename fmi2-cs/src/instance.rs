@@ -384,20 +384,28 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.refresh_model_exchange(func) {
             return s;
         }
-        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            // The common case in one load and two tests; the loop below it gives the answer
-            // and the log line for everything else.
-            if let Some(a) = self.access.get(vr as usize)
-                && a.ty == ty
-            {
-                if a.derivative && self.derivative_rows_pending {
-                    self.write_derivative_rows();
-                }
-                let x = self.core.vars.raw(vr as usize);
-                if ty != VarType::Real || x.is_finite() {
-                    *slot = convert(x);
-                    continue;
-                }
+        // The common case first: a known value reference of the asked type, not a derivative
+        // row waiting to be written, a finite value. The first value that is anything else
+        // ends this loop and the full loop below takes over from it (answer and log line).
+        let n = vrs.len().min(out.len());
+        let pending = self.derivative_rows_pending;
+        let mut done = 0;
+        while done < n {
+            let vr = vrs[done] as usize;
+            let Some(a) = self.access.get(vr) else { break };
+            if a.ty != ty || (a.derivative & pending) {
+                break;
+            }
+            let x = self.core.vars.raw(vr);
+            if ty == VarType::Real && !x.is_finite() {
+                break;
+            }
+            out[done] = convert(x);
+            done += 1;
+        }
+        for (&vr, slot) in vrs[done..n].iter().zip(out[done..n].iter_mut()) {
+            if self.access.get(vr as usize).is_some_and(|a| a.derivative) {
+                self.write_derivative_rows();
             }
             let Some((row, _)) = self.core.vars.locate(vr) else {
                 return self.unknown_vr(func, vr);
