@@ -1074,3 +1074,115 @@ impl Rng {
         (self.next_u64() % n as u64) as usize
     }
 }
+
+/// Every FMI 2.0 Co-Simulation function that takes a component, in the standard's order: the
+/// misuse matrix calls each in every state, the sequence fuzzer's reference table covers them
+/// (all but fmi2FreeInstance, which has no state check).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Function {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeSerializeFmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Function {
+    pub const ALL: [Function; 31] = [
+        Function::SetDebugLogging,
+        Function::FreeInstance,
+        Function::SetupExperiment,
+        Function::EnterInitializationMode,
+        Function::ExitInitializationMode,
+        Function::Terminate,
+        Function::Reset,
+        Function::GetReal,
+        Function::GetInteger,
+        Function::GetBoolean,
+        Function::GetString,
+        Function::SetReal,
+        Function::SetInteger,
+        Function::SetBoolean,
+        Function::SetString,
+        Function::GetFmuState,
+        Function::SetFmuState,
+        Function::FreeFmuState,
+        Function::SerializedFmuStateSize,
+        Function::SerializeFmuState,
+        Function::DeSerializeFmuState,
+        Function::GetDirectionalDerivative,
+        Function::SetRealInputDerivatives,
+        Function::GetRealOutputDerivatives,
+        Function::DoStep,
+        Function::CancelStep,
+        Function::GetStatus,
+        Function::GetRealStatus,
+        Function::GetIntegerStatus,
+        Function::GetBooleanStatus,
+        Function::GetStringStatus,
+    ];
+
+    /// The C symbol.
+    pub fn name(self) -> &'static str {
+        use Function::*;
+        match self {
+            SetDebugLogging => "fmi2SetDebugLogging",
+            FreeInstance => "fmi2FreeInstance",
+            SetupExperiment => "fmi2SetupExperiment",
+            EnterInitializationMode => "fmi2EnterInitializationMode",
+            ExitInitializationMode => "fmi2ExitInitializationMode",
+            Terminate => "fmi2Terminate",
+            Reset => "fmi2Reset",
+            GetReal => "fmi2GetReal",
+            GetInteger => "fmi2GetInteger",
+            GetBoolean => "fmi2GetBoolean",
+            GetString => "fmi2GetString",
+            SetReal => "fmi2SetReal",
+            SetInteger => "fmi2SetInteger",
+            SetBoolean => "fmi2SetBoolean",
+            SetString => "fmi2SetString",
+            GetFmuState => "fmi2GetFMUstate",
+            SetFmuState => "fmi2SetFMUstate",
+            FreeFmuState => "fmi2FreeFMUstate",
+            SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
+            SerializeFmuState => "fmi2SerializeFMUstate",
+            DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            DoStep => "fmi2DoStep",
+            CancelStep => "fmi2CancelStep",
+            GetStatus => "fmi2GetStatus",
+            GetRealStatus => "fmi2GetRealStatus",
+            GetIntegerStatus => "fmi2GetIntegerStatus",
+            GetBooleanStatus => "fmi2GetBooleanStatus",
+            GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+}

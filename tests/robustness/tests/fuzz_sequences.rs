@@ -35,6 +35,9 @@ use fmi_robustness::{
     CallbackKind, Causality, DISCARD, ERROR, FATAL, Fmu, FmuState, Inst, InstantiateArgs, Message, OK, Rng, State,
     Tally, Ty, Var, WARNING, status_name,
 };
+// The FMI functions that take a component (fmi2Instantiate, fmi2GetTypesPlatform and
+// fmi2GetVersion take none; fmi2FreeInstance is the harness's, and allowed everywhere).
+use fmi_robustness::Function as Fun;
 
 #[test]
 fn fuzz_sequences() {
@@ -86,111 +89,12 @@ impl Rs {
     }
 }
 
-/// The FMI functions that take a component (fmi2Instantiate, fmi2GetTypesPlatform and
-/// fmi2GetVersion take none; fmi2FreeInstance is the harness's, and allowed everywhere).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Fun {
-    SetDebugLogging,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFmuState,
-    SetFmuState,
-    FreeFmuState,
-    SerializedFmuStateSize,
-    SerializeFmuState,
-    DeSerializeFmuState,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
+/// The reference table (FMI 2.0.4 §4.2.4), written out here independently of the layer.
+trait ReferenceTable {
+    fn allowed(self, s: Rs) -> bool;
 }
 
-impl Fun {
-    const ALL: [Fun; 30] = [
-        Fun::SetDebugLogging,
-        Fun::SetupExperiment,
-        Fun::EnterInitializationMode,
-        Fun::ExitInitializationMode,
-        Fun::Terminate,
-        Fun::Reset,
-        Fun::GetReal,
-        Fun::GetInteger,
-        Fun::GetBoolean,
-        Fun::GetString,
-        Fun::SetReal,
-        Fun::SetInteger,
-        Fun::SetBoolean,
-        Fun::SetString,
-        Fun::GetFmuState,
-        Fun::SetFmuState,
-        Fun::FreeFmuState,
-        Fun::SerializedFmuStateSize,
-        Fun::SerializeFmuState,
-        Fun::DeSerializeFmuState,
-        Fun::GetDirectionalDerivative,
-        Fun::SetRealInputDerivatives,
-        Fun::GetRealOutputDerivatives,
-        Fun::DoStep,
-        Fun::CancelStep,
-        Fun::GetStatus,
-        Fun::GetRealStatus,
-        Fun::GetIntegerStatus,
-        Fun::GetBooleanStatus,
-        Fun::GetStringStatus,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            Fun::SetDebugLogging => "fmi2SetDebugLogging",
-            Fun::SetupExperiment => "fmi2SetupExperiment",
-            Fun::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Fun::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Fun::Terminate => "fmi2Terminate",
-            Fun::Reset => "fmi2Reset",
-            Fun::GetReal => "fmi2GetReal",
-            Fun::GetInteger => "fmi2GetInteger",
-            Fun::GetBoolean => "fmi2GetBoolean",
-            Fun::GetString => "fmi2GetString",
-            Fun::SetReal => "fmi2SetReal",
-            Fun::SetInteger => "fmi2SetInteger",
-            Fun::SetBoolean => "fmi2SetBoolean",
-            Fun::SetString => "fmi2SetString",
-            Fun::GetFmuState => "fmi2GetFMUstate",
-            Fun::SetFmuState => "fmi2SetFMUstate",
-            Fun::FreeFmuState => "fmi2FreeFMUstate",
-            Fun::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-            Fun::SerializeFmuState => "fmi2SerializeFMUstate",
-            Fun::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
-            Fun::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Fun::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Fun::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Fun::DoStep => "fmi2DoStep",
-            Fun::CancelStep => "fmi2CancelStep",
-            Fun::GetStatus => "fmi2GetStatus",
-            Fun::GetRealStatus => "fmi2GetRealStatus",
-            Fun::GetIntegerStatus => "fmi2GetIntegerStatus",
-            Fun::GetBooleanStatus => "fmi2GetBooleanStatus",
-            Fun::GetStringStatus => "fmi2GetStringStatus",
-        }
-    }
-
+impl ReferenceTable for Fun {
     /// The states the function is allowed in: the FMI 2.0.4 §4.2.4 Co-Simulation table as the
     /// layer documents it (its function table, fmi2-cs/src/lib.rs, and the masks in
     /// instance.rs), written out here independently; `reference_table_is_the_layers` checks
@@ -200,6 +104,8 @@ impl Fun {
         let any_but_fatal = s != Fatal;
         let after_init = matches!(s, InitializationMode | StepComplete | StepFailed | Terminated | Error);
         match self {
+            // No state check: not part of the reference table (state_checked() leaves it out).
+            Fun::FreeInstance => true,
             Fun::SetDebugLogging | Fun::Reset => any_but_fatal,
             Fun::GetFmuState
             | Fun::SetFmuState
@@ -736,7 +642,7 @@ struct Stats {
     non_finite: usize,
     non_finite_example: Option<u64>,
     states_reached: [usize; 7],
-    funs_called: [usize; 30],
+    funs_called: [usize; 31],
 }
 
 /// Runs one sequence on a new instance; `Err` names the call that disagreed with the
@@ -790,6 +696,11 @@ fn instantiate(fmu: &Fmu, logging_on: bool) -> Inst<'_> {
         (Some(inst), _) => inst,
         (None, msgs) => panic!("{}: fmi2Instantiate failed: {msgs:?}", fmu.name()),
     }
+}
+
+/// The functions with a call-state check (all but fmi2FreeInstance).
+fn state_checked() -> impl Iterator<Item = Fun> {
+    Fun::ALL.into_iter().filter(|f| *f != Fun::FreeInstance)
 }
 
 fn fun_index(f: Fun) -> usize {
@@ -1646,8 +1557,12 @@ fn run(fmu: &Fmu, other: Option<&Fmu>) -> Tally {
     let elapsed = began.elapsed().as_secs_f64();
     let reached: Vec<String> =
         Rs::ALL.iter().zip(stats.states_reached).map(|(s, n)| format!("{} {n}", s.name())).collect();
-    let never: Vec<&str> =
-        Fun::ALL.iter().zip(stats.funs_called).filter(|(_, n)| *n == 0).map(|(f, _)| f.name()).collect();
+    let never: Vec<&str> = Fun::ALL
+        .iter()
+        .zip(stats.funs_called)
+        .filter(|(f, n)| *n == 0 && **f != Fun::FreeInstance)
+        .map(|(f, _)| f.name())
+        .collect();
     println!(
         "REPORT fuzz: {} sequences, {} calls (+ {} state probes), {:.0} calls/s; statuses OK {} Warning {} Discard {} Error {} Fatal {} other {}; model refusals {}; crashes 0",
         stats.sequences,
@@ -1695,7 +1610,7 @@ fn reference_table_is_the_layers() {
         Rs::Fatal => CallState::Fatal,
     } as u16;
     let mut compared = 0;
-    for f in Fun::ALL {
+    for f in state_checked() {
         let layer =
             Func::ALL.iter().find(|g| g.name() == f.name()).unwrap_or_else(|| panic!("{} not in the table", f.name()));
         for s in Rs::ALL {
@@ -1716,7 +1631,7 @@ fn reference_table_is_the_layers() {
     // the ten Model Exchange functions, which the Co-Simulation instances fuzzed here refuse in
     // every state (fmi2-cs/tests/layer.rs and model_exchange.rs test them).
     let rest: Vec<&str> =
-        Func::ALL.iter().map(|f| f.name()).filter(|n| !Fun::ALL.iter().any(|f| f.name() == *n)).collect();
+        Func::ALL.iter().map(|f| f.name()).filter(|n| !state_checked().any(|f| f.name() == *n)).collect();
     assert_eq!(
         rest,
         [

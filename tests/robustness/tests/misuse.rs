@@ -17,115 +17,18 @@ fn misuse_matrix() {
     fmi_robustness::per_fmu_in_children("misuse_matrix", "misuse", matrix);
 }
 
-/// Every FMI function that takes a component.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum F {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFmuState,
-    SetFmuState,
-    FreeFmuState,
-    SerializedFmuStateSize,
-    SerializeFmuState,
-    DeSerializeFmuState,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
+use F::*;
+use fmi_robustness::Function as F;
+
+const ALL: [F; 31] = F::ALL;
+
+/// The misuse matrix's reading of the state machine.
+trait Table {
+    fn allowed(self) -> &'static [State];
+    fn after(self, s: State) -> State;
 }
 
-use F::*;
-
-const ALL: [F; 31] = [
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFmuState,
-    SetFmuState,
-    FreeFmuState,
-    SerializedFmuStateSize,
-    SerializeFmuState,
-    DeSerializeFmuState,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-];
-
-impl F {
-    fn name(self) -> &'static str {
-        match self {
-            SetDebugLogging => "fmi2SetDebugLogging",
-            FreeInstance => "fmi2FreeInstance",
-            SetupExperiment => "fmi2SetupExperiment",
-            EnterInitializationMode => "fmi2EnterInitializationMode",
-            ExitInitializationMode => "fmi2ExitInitializationMode",
-            Terminate => "fmi2Terminate",
-            Reset => "fmi2Reset",
-            GetReal => "fmi2GetReal",
-            GetInteger => "fmi2GetInteger",
-            GetBoolean => "fmi2GetBoolean",
-            GetString => "fmi2GetString",
-            SetReal => "fmi2SetReal",
-            SetInteger => "fmi2SetInteger",
-            SetBoolean => "fmi2SetBoolean",
-            SetString => "fmi2SetString",
-            GetFmuState => "fmi2GetFMUstate",
-            SetFmuState => "fmi2SetFMUstate",
-            FreeFmuState => "fmi2FreeFMUstate",
-            SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-            SerializeFmuState => "fmi2SerializeFMUstate",
-            DeSerializeFmuState => "fmi2DeSerializeFMUstate",
-            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            DoStep => "fmi2DoStep",
-            CancelStep => "fmi2CancelStep",
-            GetStatus => "fmi2GetStatus",
-            GetRealStatus => "fmi2GetRealStatus",
-            GetIntegerStatus => "fmi2GetIntegerStatus",
-            GetBooleanStatus => "fmi2GetBooleanStatus",
-            GetStringStatus => "fmi2GetStringStatus",
-        }
-    }
-
+impl Table for F {
     /// The states the function may be called in: FMI 2.0.4 §4.2.4 (the Co-Simulation state
     /// machine table), restricted to the states tested here, with the one documented extension
     /// of this project's layer: fmi2GetString also in Instantiated (fmi2-cs/src/lib.rs: a String
