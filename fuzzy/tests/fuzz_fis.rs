@@ -26,30 +26,10 @@ use std::path::{Path, PathBuf};
 // The project's one counting allocator (its `unsafe` lives in
 // fmi2-cs/src/ffi.rs), to bound the allocations of one read.
 use fmi2_cs::ffi::CountingAllocator;
+use fmi2_cs::testing::Rng;
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
-
-/// xorshift64*: a fixed, dependency-free sequence.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn pick<'a, T>(&mut self, v: &'a [T]) -> &'a T {
-        &v[self.below(v.len())]
-    }
-}
 
 /// Every `.fis` the controllers ship and this crate's test systems.
 fn seeds() -> Vec<(String, Vec<u8>)> {
@@ -246,7 +226,7 @@ fn number_spans(s: &str) -> Vec<(usize, usize)> {
 /// A file of random lines built from .fis-like tokens (or raw bytes).
 fn random_file(rng: &mut Rng) -> Vec<u8> {
     if rng.below(4) == 0 {
-        return (0..rng.below(400)).map(|_| rng.next() as u8).collect();
+        return (0..rng.below(400)).map(|_| rng.next_u64() as u8).collect();
     }
     let tokens = [
         "[System]",

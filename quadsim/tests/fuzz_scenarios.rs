@@ -8,22 +8,8 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 
+use fmi2_cs::testing::Rng;
 use quadsim::Scenario;
-
-/// xorshift64*: deterministic and dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
 
 const TOKENS: &[&str] = &[
     "1e400",
@@ -70,7 +56,7 @@ fn mutate(rng: &mut Rng, text: &[u8]) -> Vec<u8> {
             }
             2 if !t.is_empty() => {
                 let i = rng.below(t.len());
-                t[i] = (rng.next() & 0xff) as u8;
+                t[i] = (rng.next_u64() & 0xff) as u8;
             }
             3 => {
                 // Replace the number or word that starts at `at` with a token.
