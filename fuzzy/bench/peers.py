@@ -117,6 +117,18 @@ def read_csv(path: Path) -> list[list[float]]:
 # ---------------------------------------------------------------- workers (run in the peers' interpreters)
 
 
+def answer_and_time(run, rows: list, out: str) -> None:
+    """Writes `run`'s answers for `rows` to `out` (the first, untimed pass), then times a second
+    pass and prints ns per evaluation for the driver to read."""
+    ys = [run(x) for x in rows]
+    t0 = time.perf_counter()
+    for x in rows:
+        run(x)
+    ns = (time.perf_counter() - t0) / len(rows) * 1e9
+    write_csv(Path(out), ys)
+    print(f"ns_per_eval {ns:.1f}")
+
+
 def worker_skfuzzy(fis_path: str, points: str, out: str) -> None:
     import numpy as np
     import skfuzzy as fz
@@ -157,13 +169,7 @@ def worker_skfuzzy(fis_path: str, points: str, out: str) -> None:
         except (ValueError, AssertionError):
             return [float("nan")] * len(fis["outputs"])
 
-    ys = [run(x) for x in rows]
-    t0 = time.perf_counter()
-    for x in rows:
-        run(x)
-    ns = (time.perf_counter() - t0) / len(rows) * 1e9
-    write_csv(Path(out), ys)
-    print(f"ns_per_eval {ns:.1f}")
+    answer_and_time(run, rows, out)
 
 
 def worker_pyfuzzylite(fll: str, points: str, out: str) -> None:
@@ -178,13 +184,7 @@ def worker_pyfuzzylite(fll: str, points: str, out: str) -> None:
         engine.process()
         return [float(v.value) for v in engine.output_variables]
 
-    ys = [run(x) for x in rows]
-    t0 = time.perf_counter()
-    for x in rows:
-        run(x)
-    ns = (time.perf_counter() - t0) / len(rows) * 1e9
-    write_csv(Path(out), ys)
-    print(f"ns_per_eval {ns:.1f}")
+    answer_and_time(run, rows, out)
 
 
 # ---------------------------------------------------------------- driver
