@@ -8,7 +8,7 @@
 //!
 //! At each communication point t_k:
 //!   1. read the plant outputs the controller takes (same names);
-//!   2. set them and the reference r(t_k) on the controller;
+//!   2. set them and the reference r(t_k) on the controller (one fmi2SetReal);
 //!   3. read the controller's `motor_cmd`;
 //!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant;
 //!   5. record;
@@ -119,10 +119,12 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options) -> Res
         names.iter().map(|n| fmu.var(n).map(|v| v.vr)).collect()
     };
     let p2c_from = vrs(plant, &p2c)?;
-    let p2c_to = vrs(controller, &p2c)?;
+    // The controller's inputs in one fmi2SetReal, as the Python master sets them: the plant's
+    // outputs, then the references.
+    let mut c_set_vrs = vrs(controller, &p2c)?;
     let c2p_from = vrs(controller, &c2p)?;
     let c2p_to = vrs(plant, &c2p)?;
-    let ref_vrs = vrs(controller, &ref_names)?;
+    c_set_vrs.extend(vrs(controller, &ref_names)?);
 
     // --- the fault schedule: sticky events over the union of their inputs ------------------
     let events = s.fault_events();
@@ -232,7 +234,8 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options) -> Res
 
         // --- the loop: no allocation from here on ----------------------------------------------
         let mut u = vec![0.0; c2p_from.len()];
-        let mut r_values = vec![0.0; ref_vrs.len()];
+        let ny = p2c_from.len();
+        let mut c_set_values = vec![0.0; c_set_vrs.len()];
         let mut rec_p = vec![0.0; rec_plant_real.len()];
         let mut rec_b = vec![0_i32; rec_plant_bool.len()];
         let mut rec_c = vec![0.0; rec_ctrl.len()];
@@ -240,13 +243,12 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options) -> Res
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
-            p.get_reals(&p2c_from, &mut y)?;
+            p.get_reals(&p2c_from, &mut c_set_values[..ny])?;
             let r = s.reference_at(t);
             for (k, slot) in ref_slots.iter().enumerate() {
-                r_values[k] = r[*slot];
+                c_set_values[ny + k] = r[*slot];
             }
-            c.set_reals(&p2c_to, &y)?;
-            c.set_reals(&ref_vrs, &r_values)?;
+            c.set_reals(&c_set_vrs, &c_set_values)?;
             c.get_reals(&c2p_from, &mut u)?;
             faults.advance(t);
             p.set_reals(&c2p_to, &u)?;
