@@ -609,7 +609,7 @@ pub fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
     let func = Func::GetFmuState;
     with_handle::<M>(c, func, |inst, states| {
         non_null!(inst, func, state);
-        inst.write_derivative_rows();
+        inst.write_state_and_derivative_rows();
         let current = &inst.core;
         // In place reuses the old state's buffers.
         let put = |old: Option<&mut Core<M>>| match old {

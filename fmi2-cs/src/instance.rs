@@ -132,8 +132,9 @@ struct Access {
     lo: f64,
     hi: f64,
     ty: VarType,
-    /// A derivative row's element: written lazily after a step ([`Model::write_derivative_rows`]).
-    derivative: bool,
+    /// An element of a continuous-state or derivative row: written lazily after a step
+    /// ([`Model::write_state_and_derivative_rows`]).
+    lazy: bool,
     /// The call states in which this variable may be set (by causality, variability and
     /// the continuous-time-mode rule), as a mask of [`CallState`] bits.
     set_states: u16,
@@ -167,6 +168,7 @@ type Runs = Box<[(usize, usize)]>;
 /// The [`Access`] row of every value reference, and the runs of consecutive output value
 /// references (the finiteness check after each step reads them as slices).
 fn access_table(vars: &Vars) -> (Box<[Access]>, Runs) {
+    let lazy: std::collections::HashSet<u32> = vars.state_vrs().iter().chain(vars.derivative_vrs()).copied().collect();
     let access = (0..vars.len() as u32)
         .map(|vr| {
             let (row, _) = vars.locate(vr).unwrap_or((0, 0));
@@ -179,7 +181,7 @@ fn access_table(vars: &Vars) -> (Box<[Access]>, Runs) {
                 lo: var.min.unwrap_or(f64::NEG_INFINITY),
                 hi: var.max.unwrap_or(f64::INFINITY),
                 ty: var.ty,
-                derivative: var.derivative_of.is_some(),
+                lazy: lazy.contains(&vr),
                 set_states,
             }
         })
@@ -213,8 +215,8 @@ pub struct Instance<M: Model> {
     access: Box<[Access]>,
     /// Consecutive output value references `[start, end)`.
     output_runs: Runs,
-    /// Co-Simulation: a step ended since the derivative rows were last written.
-    derivative_rows_pending: bool,
+    /// Co-Simulation: a step ended since the state and derivative rows were last written.
+    local_rows_pending: bool,
 }
 
 impl<M: Model> Instance<M> {
@@ -231,7 +233,7 @@ impl<M: Model> Instance<M> {
             indicators: Vec::new(),
             access,
             output_runs,
-            derivative_rows_pending: false,
+            local_rows_pending: false,
         }
     }
 
@@ -345,24 +347,24 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Status {
         self.core = Core::new(&self.ctx);
         self.stale = true;
-        self.derivative_rows_pending = false;
+        self.local_rows_pending = false;
         Status::Ok
     }
 
-    /// Brings the derivative rows up to date after a step (see
-    /// [`Model::write_derivative_rows`]); before a read of one and before a state snapshot.
-    pub fn write_derivative_rows(&mut self) {
-        if self.derivative_rows_pending {
-            self.derivative_rows_pending = false;
+    /// Brings the state and derivative rows up to date after a step (see
+    /// [`Model::write_state_and_derivative_rows`]); before a read of one and before a state snapshot.
+    pub fn write_state_and_derivative_rows(&mut self) {
+        if self.local_rows_pending {
+            self.local_rows_pending = false;
             let core = &mut self.core;
-            core.model.write_derivative_rows(&mut core.vars);
+            core.model.write_state_and_derivative_rows(&mut core.vars);
         }
     }
 
-    /// A restored snapshot carries up-to-date derivative rows (it was taken after
-    /// [`Instance::write_derivative_rows`]).
+    /// A restored snapshot carries up-to-date state and derivative rows (it was taken after
+    /// [`Instance::write_state_and_derivative_rows`]).
     pub fn restored(&mut self) {
-        self.derivative_rows_pending = false;
+        self.local_rows_pending = false;
         self.invalidate();
     }
 
@@ -384,16 +386,16 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.refresh_model_exchange(func) {
             return s;
         }
-        // The common case first: a known value reference of the asked type, not a derivative
-        // row waiting to be written, a finite value. The first value that is anything else
+        // The common case first: a known value reference of the asked type, not a state or
+        // derivative row waiting to be written, a finite value. The first value that is anything else
         // ends this loop and the full loop below takes over from it (answer and log line).
         let n = vrs.len().min(out.len());
-        let pending = self.derivative_rows_pending;
+        let pending = self.local_rows_pending;
         let mut done = 0;
         while done < n {
             let vr = vrs[done] as usize;
             let Some(a) = self.access.get(vr) else { break };
-            if a.ty != ty || (a.derivative & pending) {
+            if a.ty != ty || (a.lazy & pending) {
                 break;
             }
             let x = self.core.vars.raw(vr);
@@ -404,8 +406,8 @@ impl<M: Model> Instance<M> {
             done += 1;
         }
         for (&vr, slot) in vrs[done..n].iter().zip(out[done..n].iter_mut()) {
-            if self.access.get(vr as usize).is_some_and(|a| a.derivative) {
-                self.write_derivative_rows();
+            if self.access.get(vr as usize).is_some_and(|a| a.lazy) {
+                self.write_state_and_derivative_rows();
             }
             let Some((row, _)) = self.core.vars.locate(vr) else {
                 return self.unknown_vr(func, vr);
@@ -678,7 +680,7 @@ impl<M: Model> Instance<M> {
             self.core.state = CallState::Error;
             return Status::Error;
         }
-        self.derivative_rows_pending = true;
+        self.local_rows_pending = true;
         if let Err(s) = self.check_outputs_finite("fmi2DoStep") {
             self.core.state = CallState::Error;
             return s;

@@ -168,12 +168,13 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
         None
     }
 
-    /// Co-Simulation: writes the derivative rows (locals, [`Variable::derivative`]) for the
-    /// state [`Model::do_step`] reached. The layer calls it on the first read of a derivative
-    /// row after a step (`fmi2GetReal`, or a state snapshot), not in every step: few masters
-    /// read them, and evaluating the right-hand side once more is a good part of a step. A
-    /// model that writes them in `do_step`, or has none, keeps the default.
-    fn write_derivative_rows(&mut self, _vars: &mut Vars) {}
+    /// Co-Simulation: writes the continuous-state and derivative rows (locals, for Model
+    /// Exchange: [`Variable::state`], [`Variable::derivative`]) for the state [`Model::do_step`]
+    /// reached. The layer calls it on the first read of one of those rows after a step
+    /// (`fmi2GetReal`, or a state snapshot), not in every step: few Co-Simulation masters read
+    /// them, and the derivative costs one more evaluation of the right-hand side. A model that
+    /// writes them in `do_step`, or has none, keeps the default.
+    fn write_state_and_derivative_rows(&mut self, _vars: &mut Vars) {}
 }
 
 /// Declares a model's variable table and the plain enum that names its

@@ -157,7 +157,7 @@ impl<M: Model> Harness<M> {
         let status = self.instance.do_step(t, h);
         assert_eq!(status, Fmi2Status::Ok, "doStep({t}, {h}): {}", self.last_log());
         // `get` reads the store directly, as a master reading every variable would see it.
-        self.instance.write_derivative_rows();
+        self.instance.write_state_and_derivative_rows();
         self
     }
 

@@ -551,7 +551,7 @@ fmi2_cs::variables! {
     pub enum DecayVar;
     DecayX => V::state("x", 1, "State"),
     DecayDerX => V::derivative("der(x)", "x", 1, "Derivative of x"),
-    DecayWrites => V::output("writes", 1, "How often write_derivative_rows ran"),
+    DecayWrites => V::output("writes", 1, "How often write_state_and_derivative_rows ran"),
 }
 
 /// `ẋ = −x`, stepped exactly, with its derivative row written only on demand.
@@ -579,41 +579,43 @@ impl Model for Decay {
         Ok(())
     }
 
-    fn do_step(&mut self, vars: &mut Vars, _: f64, h: f64, _: &mut Log) -> ModelResult {
+    fn do_step(&mut self, _: &mut Vars, _: f64, h: f64, _: &mut Log) -> ModelResult {
         self.x *= (-h).exp();
-        vars.set_scalar(DecayVar::DecayX, self.x);
         Ok(())
     }
 
-    fn write_derivative_rows(&mut self, vars: &mut Vars) {
+    fn write_state_and_derivative_rows(&mut self, vars: &mut Vars) {
         self.writes += 1.0;
         vars.set_scalar(DecayVar::DecayWrites, self.writes);
+        vars.set_scalar(DecayVar::DecayX, self.x);
         vars.set_scalar(DecayVar::DecayDerX, -self.x);
     }
 }
 
-/// Derivative rows after a Co-Simulation step are written on the first read of one (or a
-/// snapshot), once, and hold the derivative at the reached state: `−x(t) = −e^(−t)`.
+/// State and derivative rows after a Co-Simulation step are written on the first read of one
+/// (or a snapshot), once, and hold the reached state and its derivative: `x(t) = e^(−t)`,
+/// `−x(t)`.
 #[test]
-fn derivative_rows_are_written_when_read_once_per_step() {
+fn state_and_derivative_rows_are_written_when_read_once_per_step() {
     let mut h = Harness::<Decay>::new();
     h.init(0.0);
     let (x, der, writes) = (h.vr("x"), h.vr("der(x)"), h.vr("writes"));
     let i = &mut h.instance;
-    let mut out = [0.0; 2];
+    let mut out = [0.0; 3];
     for k in 0..3 {
         assert_eq!(i.do_step(0.1 * k as f64, 0.1), Fmi2Status::Ok);
     }
-    assert_eq!(i.get(Func::GetReal, VarType::Real, &[x, writes], &mut out, |v| v), Fmi2Status::Ok);
-    assert_eq!(out[1], 0.0, "three steps, no derivative read: nothing written");
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[writes], &mut out[..1], |v| v), Fmi2Status::Ok);
+    assert_eq!(out[0], 0.0, "three steps, no state or derivative read: nothing written");
     for _ in 0..2 {
-        assert_eq!(i.get(Func::GetReal, VarType::Real, &[der, writes], &mut out, |v| v), Fmi2Status::Ok);
-        assert!((out[0] + (-0.3_f64).exp()).abs() < 1e-15, "der(x) = {} at t = 0.3", out[0]);
-        assert_eq!(out[1], 1.0, "written once for two reads");
+        assert_eq!(i.get(Func::GetReal, VarType::Real, &[der, x, writes], &mut out, |v| v), Fmi2Status::Ok);
+        assert!((out[1] - (-0.3_f64).exp()).abs() < 1e-15, "x = {} at t = 0.3", out[1]);
+        assert_eq!(out[0], -out[1], "der(x) = -x");
+        assert_eq!(out[2], 1.0, "written once for two reads");
     }
     assert_eq!(i.do_step(0.3, 0.1), Fmi2Status::Ok);
     let mut snapshot = i.core.clone();
-    i.write_derivative_rows();
+    i.write_state_and_derivative_rows();
     snapshot.copy_from(&i.core);
     let x_04 = snapshot.vars.raw(x as usize);
     assert!((x_04 - (-0.4_f64).exp()).abs() < 1e-15);
@@ -621,6 +623,6 @@ fn derivative_rows_are_written_when_read_once_per_step() {
     assert_eq!(i.do_step(0.4, 0.1), Fmi2Status::Ok);
     i.core.copy_from(&snapshot);
     i.restored();
-    assert_eq!(i.get(Func::GetReal, VarType::Real, &[der, writes], &mut out, |v| v), Fmi2Status::Ok);
-    assert_eq!(out, [-x_04, 2.0], "restored rows are current: not rewritten");
+    assert_eq!(i.get(Func::GetReal, VarType::Real, &[der, writes], &mut out[..2], |v| v), Fmi2Status::Ok);
+    assert_eq!(out[..2], [-x_04, 2.0], "restored rows are current: not rewritten");
 }

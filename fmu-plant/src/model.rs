@@ -664,12 +664,13 @@ impl Model for QuadrotorPlant {
             ));
         }
         self.write_outputs(vars, end);
-        self.write_states(vars);
-        // The derivative rows follow when a master reads one (write_derivative_rows).
+        // The state and derivative rows follow when a master reads one
+        // (write_state_and_derivative_rows).
         Ok(())
     }
 
-    fn write_derivative_rows(&mut self, vars: &mut Vars) {
+    fn write_state_and_derivative_rows(&mut self, vars: &mut Vars) {
+        self.write_states(vars);
         let u = self.last_input;
         self.write_derivatives(vars, &u);
     }

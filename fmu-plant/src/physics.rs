@@ -157,8 +157,16 @@ impl State {
     pub fn is_finite(&self) -> bool {
         // x · 0 is ±0 for finite x and NaN for ±∞ and NaN: one sum and one
         // comparison instead of a branch per component.
-        let all = self.position.iter().chain(&self.velocity).chain(&self.attitude).chain(&self.body_rate);
-        all.chain(&self.rotor_thrust).map(|x| x * 0.0).sum::<f64>() == 0.0
+        // Per array (fixed lengths: unrolled), not through a chain of iterators (a loop).
+        fn zeros(v: &[f64]) -> f64 {
+            v.iter().fold(0.0, |sum, x| sum + x * 0.0)
+        }
+        zeros(&self.position)
+            + zeros(&self.velocity)
+            + zeros(&self.attitude)
+            + zeros(&self.body_rate)
+            + zeros(&self.rotor_thrust)
+            == 0.0
     }
 }
 

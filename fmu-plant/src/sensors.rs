@@ -54,11 +54,17 @@ impl Rng {
     }
 
     /// `v + σ ⊙ n` with n standard normal; draws nothing when σ = 0, so a
-    /// noise-free run is exactly the truth.
+    /// noise-free run is exactly the truth (and, inlined, costs a comparison).
+    #[inline(always)]
     pub fn perturb(&mut self, v: Vec3, std: f64) -> Vec3 {
         if std == 0.0 {
             return v;
         }
+        self.perturb_drawn(v, std)
+    }
+
+    #[inline(never)]
+    fn perturb_drawn(&mut self, v: Vec3, std: f64) -> Vec3 {
         [v[0] + std * self.gaussian(), v[1] + std * self.gaussian(), v[2] + std * self.gaussian()]
     }
 }
