@@ -46,7 +46,9 @@ def main() -> int:
             else:
                 from dask.distributed import LocalCluster
 
-                with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                # As `campaign.py --local-cluster`: thread workers (each task waits on a quadsim
+                # process).
+                with LocalCluster(n_workers=workers, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
                     t0 = time.perf_counter()
                     campaign.run_campaign(cases, out, scheduler=cluster.scheduler_address, **opts)

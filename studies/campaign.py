@@ -233,7 +233,10 @@ def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: s
             if scheduler:
                 client, engine = Client(scheduler), f"dask {scheduler}"
             else:
-                cluster = LocalCluster(n_workers=local_cluster, threads_per_worker=1, processes=True,
+                # Thread workers: a task only starts a quadsim process and waits for it, so worker
+                # processes (and their nannies) would only compete with the runs for the CPUs
+                # (measured with benches/campaign.py: 2 workers 1.58x -> 1.79x the speed of 1).
+                cluster = LocalCluster(n_workers=local_cluster, threads_per_worker=1, processes=False,
                                        dashboard_address=None)
                 client, engine = Client(cluster), f"dask LocalCluster({local_cluster})"
             try:
