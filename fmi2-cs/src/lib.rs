@@ -172,8 +172,9 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// Exchange: [`Variable::state`], [`Variable::derivative`]) for the state [`Model::do_step`]
     /// reached. The layer calls it on the first read of one of those rows after a step
     /// (`fmi2GetReal`, or a state snapshot), not in every step: few Co-Simulation masters read
-    /// them, and the derivative costs one more evaluation of the right-hand side. A model that
-    /// writes them in `do_step`, or has none, keeps the default.
+    /// them, and the derivative costs one more evaluation of the right-hand side. It must write
+    /// nothing else (values read before it in the same `fmi2GetReal` are not read again). A model
+    /// that writes them in `do_step`, or has none, keeps the default.
     fn write_state_and_derivative_rows(&mut self, _vars: &mut Vars) {}
 }
 
