@@ -23,7 +23,6 @@ import json
 import subprocess
 import sys
 import tempfile
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -51,12 +50,7 @@ def libcosim() -> tuple[np.ndarray, np.ndarray]:
 
 
 def python_master(folder: Path) -> tuple[np.ndarray, np.ndarray]:
-    with zipfile.ZipFile(SSP) as z:
-        names = [n for n in z.namelist() if n.startswith("resources/") and n.endswith(".fmu")]
-        z.extractall(folder, members=names)
-    plant_file = next(n for n in names if n.endswith(cosim.PLANT_FILE))
-    plant = cosim.Model(folder / plant_file)
-    controller = cosim.Model(folder / next(n for n in names if n != plant_file))
+    plant, controller = cosim.ssp_models(SSP, folder)
     try:
         r = cosim.run_closed_loop(STOP, STEP, plant=plant, controller=controller,
                                   plant_inputs=[(FAULT_TIME, {FAULT_INPUT: FAULT_VALUE})], record=["position"])

@@ -51,6 +51,7 @@ import math
 import os
 import re
 import shutil
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
@@ -360,6 +361,18 @@ class Instance:
 # --------------------------------------------------------------------------
 # Helpers
 # --------------------------------------------------------------------------
+
+def ssp_models(ssp: Path, folder: Path) -> tuple["Model", "Model"]:
+    """The plant and controller FMUs packed in an SSP of this project (the very binaries an SSP
+    engine runs), unpacked into ``folder``. The caller cleans both up."""
+    with zipfile.ZipFile(ssp) as z:
+        names = [n for n in z.namelist() if n.startswith("resources/") and n.endswith(".fmu")]
+        z.extractall(folder, members=names)
+    plant = [n for n in names if n.endswith(PLANT_FILE)]
+    assert len(plant) == 1 and len(names) == 2, names
+    controller = [n for n in names if n not in plant][0]
+    return Model(folder / plant[0]), Model(folder / controller)
+
 
 def hover_command(plant: Model, parameters: Mapping[str, object] | None = None) -> float:
     """Normalized hover command m g / (4 T_max) from the plant's (overridden) start values."""

@@ -192,17 +192,6 @@ def _checked(proc: subprocess.CompletedProcess, what: str) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def _ssp_models(ssp: Path, folder: Path) -> tuple[cosim.Model, cosim.Model]:
-    """The plant and controller FMUs packed in the SSP (the very binaries libcosim ran)."""
-    with zipfile.ZipFile(ssp) as z:
-        names = [n for n in z.namelist() if n.startswith("resources/") and n.endswith(".fmu")]
-        z.extractall(folder, members=names)
-    plant = [n for n in names if n.endswith(cosim.PLANT_FILE)]
-    assert len(plant) == 1 and len(names) == 2, names
-    controller = [n for n in names if n not in plant][0]
-    return cosim.Model(folder / plant[0]), cosim.Model(folder / controller)
-
-
 def _positions(r: dict) -> np.ndarray:
     return np.column_stack([r["x"], r["y"], r["z"]])
 
@@ -213,7 +202,7 @@ def test_libcosim_rotor_loss_scenario_matches_our_master(ssp_file, tmp_path):
     step = annotated_step(ssp)
     lc = _checked(_run_faulted(ssp), f"{ssp_file} with the rotor-loss scenario")
     healthy = libcosim_run(ssp_file)  # the unfaulted 10 s run of the tests above
-    plant, controller = _ssp_models(ssp, tmp_path)
+    plant, controller = cosim.ssp_models(ssp, tmp_path)
     try:
         ours = cosim.run_closed_loop(FAULT_STOP, step, plant=plant, controller=controller,
                                      plant_inputs=[(FAULT_TIME, {FAULT_INPUT: FAULT_VALUE})], record=["position"])
@@ -249,7 +238,7 @@ def test_our_scheme_on_libcosims_time_grid_reproduces_libcosim_bit_for_bit(ssp_f
     ssp = ssp_path(ssp_file)
     step_ns = round(annotated_step(ssp) * NANOS)
     lc = _checked(_run_faulted(ssp), f"{ssp_file} with the rotor-loss scenario")
-    plant, controller = _ssp_models(ssp, tmp_path)
+    plant, controller = cosim.ssp_models(ssp, tmp_path)
     p = c = None
     try:
         p, c = plant.instantiate("plant"), controller.instantiate("controller")
