@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFuzzyPID" guid="{2c91f132-e07e-7473-3a71-297376dfa3f0}" description="Fuzzy gain-scheduled PID quadrotor controller (paper 000): the shared cascaded PID with its altitude, roll and pitch Kp, Ki, Kd increased by Mamdani rule bases (MATLAB .fis files, Table 2) from the error and its rate. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFuzzyPID" guid="{8d05f832-d93c-4450-dd69-316721684f69}" description="Fuzzy gain-scheduled PID quadrotor controller (paper 000): the shared cascaded PID with its altitude, roll and pitch Kp, Ki, Kd increased by Mamdani rule bases (MATLAB .fis files, Table 2) from the error and its rate. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFuzzyPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -324,159 +324,163 @@
       <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="yaw_kp" valueReference="74" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
+    <ScalarVariable name="tilt_kd" valueReference="74" description="Roll/pitch angle D gain on the measured body rate (rate reference per rad/s; paper 000 Table 1: 0, both presets); e.g. 0.15 flies the fuzzy PID&apos;s hover Kd" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="rate_kp" valueReference="75" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
+    <ScalarVariable name="yaw_kp" valueReference="75" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="yaw_rate_kp" valueReference="76" description="Yaw rate loop gain" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
+    <ScalarVariable name="rate_kp" valueReference="76" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="max_tilt" valueReference="77" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
+    <ScalarVariable name="yaw_rate_kp" valueReference="77" description="Yaw rate loop gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="max_tilt_rate" valueReference="78" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
+    <ScalarVariable name="max_tilt" valueReference="78" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="max_yaw_rate" valueReference="79" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
+    <ScalarVariable name="max_tilt_rate" valueReference="79" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="max_vertical_accel" valueReference="80" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
+    <ScalarVariable name="max_yaw_rate" valueReference="80" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="integral_limit" valueReference="81" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1000.0" start="0.5"/>
+    <ScalarVariable name="max_vertical_accel" valueReference="81" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="reference_feedforward" valueReference="82" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="integral_limit" valueReference="82" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="reference_bandwidth" valueReference="83" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.1" max="1000.0" start="20.0"/>
+    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="rule_base_altitude" valueReference="84" description="The altitude loop&apos;s rule base, a MATLAB .fis file (Mamdani, inputs e and de, outputs dKp, dKi, dKd). Empty = the shipped resources/fuzzy_pid_altitude.fis (paper 000 Table 2); a relative path is read from the FMU&apos;s resources folder, an absolute one as it is. A missing or malformed file fails fmi2ExitInitializationMode with the file and line" causality="parameter" variability="fixed">
-      <String start=""/>
+    <ScalarVariable name="reference_bandwidth" valueReference="84" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.1" max="1000.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="rule_base_roll" valueReference="85" description="The roll loop&apos;s rule base (.fis); empty = resources/fuzzy_pid_roll.fis. See rule_base_altitude" causality="parameter" variability="fixed">
+    <ScalarVariable name="rule_base_altitude" valueReference="85" description="The altitude loop&apos;s rule base, a MATLAB .fis file (Mamdani, inputs e and de, outputs dKp, dKi, dKd). Empty = the shipped resources/fuzzy_pid_altitude.fis (paper 000 Table 2); a relative path is read from the FMU&apos;s resources folder, an absolute one as it is. A missing or malformed file fails fmi2ExitInitializationMode with the file and line" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="rule_base_pitch" valueReference="86" description="The pitch loop&apos;s rule base (.fis); empty = resources/fuzzy_pid_pitch.fis. See rule_base_altitude" causality="parameter" variability="fixed">
+    <ScalarVariable name="rule_base_roll" valueReference="86" description="The roll loop&apos;s rule base (.fis); empty = resources/fuzzy_pid_roll.fis. See rule_base_altitude" causality="parameter" variability="fixed">
       <String start=""/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="defuzzification_mode" valueReference="87" description="1 = exact (analytic centroid of piecewise-linear sets), 2 = MATLAB evalfis (output range sampled at defuzzification_points, sum(mu x)/sum(mu): a rule base tuned in MATLAB gives MATLAB&apos;s numbers), 3 = Octave fuzzy-logic-toolkit (trapz centroid on the same samples)" causality="parameter" variability="fixed">
-      <Integer min="1" max="3" start="2"/>
+    <ScalarVariable name="rule_base_pitch" valueReference="87" description="The pitch loop&apos;s rule base (.fis); empty = resources/fuzzy_pid_pitch.fis. See rule_base_altitude" causality="parameter" variability="fixed">
+      <String start=""/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="defuzzification_points" valueReference="88" description="Output samples in modes 2 and 3 (MATLAB&apos;s default 101)" causality="parameter" variability="fixed">
-      <Integer min="2" max="100001" start="101"/>
+    <ScalarVariable name="defuzzification_mode" valueReference="88" description="1 = exact (analytic centroid of piecewise-linear sets), 2 = MATLAB evalfis (output range sampled at defuzzification_points, sum(mu x)/sum(mu): a rule base tuned in MATLAB gives MATLAB&apos;s numbers), 3 = Octave fuzzy-logic-toolkit (trapz centroid on the same samples)" causality="parameter" variability="fixed">
+      <Integer min="1" max="3" start="2"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="altitude_error_scale" valueReference="89" description="Altitude error magnitude at the top (B) of the e universe" causality="parameter" variability="fixed">
-      <Real unit="m" min="1e-6" max="1000.0" start="1.0"/>
+    <ScalarVariable name="defuzzification_points" valueReference="89" description="Output samples in modes 2 and 3 (MATLAB&apos;s default 101)" causality="parameter" variability="fixed">
+      <Integer min="2" max="100001" start="101"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="altitude_rate_scale" valueReference="90" description="Vertical speed magnitude at the top of the de universe (de = -measured vertical velocity)" causality="parameter" variability="fixed">
-      <Real unit="m/s" min="1e-6" max="1000.0" start="2.0"/>
+    <ScalarVariable name="altitude_error_scale" valueReference="90" description="Altitude error magnitude at the top (B) of the e universe" causality="parameter" variability="fixed">
+      <Real unit="m" min="1e-6" max="1000.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="roll_error_scale" valueReference="91" description="Roll error magnitude at the top of the e universe (error against the position loop&apos;s roll reference)" causality="parameter" variability="fixed">
-      <Real unit="rad" min="1e-6" max="10.0" start="0.2"/>
+    <ScalarVariable name="altitude_rate_scale" valueReference="91" description="Vertical speed magnitude at the top of the de universe (de = -measured vertical velocity)" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="1e-6" max="1000.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="roll_rate_scale" valueReference="92" description="Roll rate magnitude at the top of the de universe (de = -measured roll rate p)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="1e-6" max="1000.0" start="2.0"/>
-    </ScalarVariable>
-    <!-- index 94 -->
-    <ScalarVariable name="pitch_error_scale" valueReference="93" description="Pitch error magnitude at the top of the e universe" causality="parameter" variability="fixed">
+    <ScalarVariable name="roll_error_scale" valueReference="92" description="Roll error magnitude at the top of the e universe (error against the position loop&apos;s roll reference)" causality="parameter" variability="fixed">
       <Real unit="rad" min="1e-6" max="10.0" start="0.2"/>
     </ScalarVariable>
-    <!-- index 95 -->
-    <ScalarVariable name="pitch_rate_scale" valueReference="94" description="Pitch rate magnitude at the top of the de universe (de = -measured pitch rate q)" causality="parameter" variability="fixed">
+    <!-- index 94 -->
+    <ScalarVariable name="roll_rate_scale" valueReference="93" description="Roll rate magnitude at the top of the de universe (de = -measured roll rate p)" causality="parameter" variability="fixed">
       <Real unit="rad/s" min="1e-6" max="1000.0" start="2.0"/>
     </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="pitch_error_scale" valueReference="94" description="Pitch error magnitude at the top of the e universe" causality="parameter" variability="fixed">
+      <Real unit="rad" min="1e-6" max="10.0" start="0.2"/>
+    </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="altitude_kp_increment" valueReference="95" description="Largest altitude Kp increment (output dKp = B)" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" max="10000.0" start="3.0"/>
+    <ScalarVariable name="pitch_rate_scale" valueReference="95" description="Pitch rate magnitude at the top of the de universe (de = -measured pitch rate q)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="1e-6" max="1000.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="altitude_ki_increment" valueReference="96" description="Largest altitude Ki increment" causality="parameter" variability="fixed">
-      <Real unit="1/s3" min="0.0" max="10000.0" start="2.0"/>
+    <ScalarVariable name="altitude_kp_increment" valueReference="96" description="Largest altitude Kp increment (output dKp = B)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="10000.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="altitude_kd_increment" valueReference="97" description="Largest altitude Kd increment" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="2.0"/>
+    <ScalarVariable name="altitude_ki_increment" valueReference="97" description="Largest altitude Ki increment" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" max="10000.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="roll_kp_increment" valueReference="98" description="Largest roll Kp increment (angle loop, rate reference per rad)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="5.0"/>
+    <ScalarVariable name="altitude_kd_increment" valueReference="98" description="Largest altitude Kd increment" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="roll_ki_increment" valueReference="99" description="Largest roll Ki increment" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
-    </ScalarVariable>
-    <!-- index 101 -->
-    <ScalarVariable name="roll_kd_increment" valueReference="100" description="Largest roll Kd increment (multiplies the measured roll rate; Table 1&apos;s base Kd is 0)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="10000.0" start="0.2"/>
-    </ScalarVariable>
-    <!-- index 102 -->
-    <ScalarVariable name="pitch_kp_increment" valueReference="101" description="Largest pitch Kp increment" causality="parameter" variability="fixed">
+    <ScalarVariable name="roll_kp_increment" valueReference="99" description="Largest roll Kp increment (angle loop, rate reference per rad)" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.0" max="10000.0" start="5.0"/>
     </ScalarVariable>
-    <!-- index 103 -->
-    <ScalarVariable name="pitch_ki_increment" valueReference="102" description="Largest pitch Ki increment" causality="parameter" variability="fixed">
+    <!-- index 101 -->
+    <ScalarVariable name="roll_ki_increment" valueReference="100" description="Largest roll Ki increment" causality="parameter" variability="fixed">
       <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
     </ScalarVariable>
-    <!-- index 104 -->
-    <ScalarVariable name="pitch_kd_increment" valueReference="103" description="Largest pitch Kd increment" causality="parameter" variability="fixed">
+    <!-- index 102 -->
+    <ScalarVariable name="roll_kd_increment" valueReference="101" description="Largest roll Kd increment (multiplies the measured roll rate; Table 1&apos;s base Kd is 0)" causality="parameter" variability="fixed">
       <Real min="0.0" max="10000.0" start="0.2"/>
     </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="pitch_kp_increment" valueReference="102" description="Largest pitch Kp increment" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="pitch_ki_increment" valueReference="103" description="Largest pitch Ki increment" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
+    </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="kp_altitude" valueReference="104" description="Scheduled altitude Kp (base + increment)" causality="output" variability="discrete">
-      <Real unit="1/s2"/>
+    <ScalarVariable name="pitch_kd_increment" valueReference="104" description="Largest pitch Kd increment" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10000.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="ki_altitude" valueReference="105" description="Scheduled altitude Ki" causality="output" variability="discrete">
-      <Real unit="1/s3"/>
+    <ScalarVariable name="kp_altitude" valueReference="105" description="Scheduled altitude Kp (base + increment)" causality="output" variability="discrete">
+      <Real unit="1/s2"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="kd_altitude" valueReference="106" description="Scheduled altitude Kd" causality="output" variability="discrete">
-      <Real unit="1/s"/>
+    <ScalarVariable name="ki_altitude" valueReference="106" description="Scheduled altitude Ki" causality="output" variability="discrete">
+      <Real unit="1/s3"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="kp_roll" valueReference="107" description="Scheduled roll Kp" causality="output" variability="discrete">
+    <ScalarVariable name="kd_altitude" valueReference="107" description="Scheduled altitude Kd" causality="output" variability="discrete">
       <Real unit="1/s"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="ki_roll" valueReference="108" description="Scheduled roll Ki" causality="output" variability="discrete">
-      <Real unit="1/s2"/>
-    </ScalarVariable>
-    <!-- index 110 -->
-    <ScalarVariable name="kd_roll" valueReference="109" description="Scheduled roll Kd (rate reference per measured roll rate)" causality="output" variability="discrete">
-      <Real unit="1"/>
-    </ScalarVariable>
-    <!-- index 111 -->
-    <ScalarVariable name="kp_pitch" valueReference="110" description="Scheduled pitch Kp" causality="output" variability="discrete">
+    <ScalarVariable name="kp_roll" valueReference="108" description="Scheduled roll Kp" causality="output" variability="discrete">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <!-- index 112 -->
-    <ScalarVariable name="ki_pitch" valueReference="111" description="Scheduled pitch Ki" causality="output" variability="discrete">
+    <!-- index 110 -->
+    <ScalarVariable name="ki_roll" valueReference="109" description="Scheduled roll Ki" causality="output" variability="discrete">
       <Real unit="1/s2"/>
     </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="kd_roll" valueReference="110" description="Scheduled roll Kd (rate reference per measured roll rate)" causality="output" variability="discrete">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="kp_pitch" valueReference="111" description="Scheduled pitch Kp" causality="output" variability="discrete">
+      <Real unit="1/s"/>
+    </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="kd_pitch" valueReference="112" description="Scheduled pitch Kd (rate reference per measured pitch rate)" causality="output" variability="discrete">
+    <ScalarVariable name="ki_pitch" valueReference="112" description="Scheduled pitch Ki" causality="output" variability="discrete">
+      <Real unit="1/s2"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="kd_pitch" valueReference="113" description="Scheduled pitch Kd (rate reference per measured pitch rate)" causality="output" variability="discrete">
       <Real unit="1"/>
     </ScalarVariable>
   </ModelVariables>
@@ -507,7 +511,6 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="105" dependencies=""/>
       <Unknown index="106" dependencies=""/>
       <Unknown index="107" dependencies=""/>
       <Unknown index="108" dependencies=""/>
@@ -516,6 +519,7 @@
       <Unknown index="111" dependencies=""/>
       <Unknown index="112" dependencies=""/>
       <Unknown index="113" dependencies=""/>
+      <Unknown index="114" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -543,7 +547,6 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
-      <Unknown index="105"/>
       <Unknown index="106"/>
       <Unknown index="107"/>
       <Unknown index="108"/>
@@ -552,6 +555,7 @@
       <Unknown index="111"/>
       <Unknown index="112"/>
       <Unknown index="113"/>
+      <Unknown index="114"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadKalmanPID" guid="{7f81cded-e1dd-7ea4-870f-7236cb5dff65}" description="Kalman-filter baseline for gyro faults (paper 001): a multiplicative EKF on the attitude quaternion estimates attitude and gyro bias from gyro, attitude_measured (and optionally the accelerometer); the project&apos;s cascaded PID runs on the estimated attitude and bias-corrected rates. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadKalmanPID" guid="{b1a4bd33-f73b-08cf-15f6-6b4d19502904}" description="Kalman-filter baseline for gyro faults (paper 001): a multiplicative EKF on the attitude quaternion estimates attitude and gyro bias from gyro, attitude_measured (and optionally the accelerometer); the project&apos;s cascaded PID runs on the estimated attitude and bias-corrected rates. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadKalmanPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -323,115 +323,119 @@
       <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="yaw_kp" valueReference="74" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
+    <ScalarVariable name="tilt_kd" valueReference="74" description="Roll/pitch angle D gain on the measured body rate (rate reference per rad/s; paper 000 Table 1: 0, both presets); e.g. 0.15 flies the fuzzy PID&apos;s hover Kd" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="rate_kp" valueReference="75" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
+    <ScalarVariable name="yaw_kp" valueReference="75" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="yaw_rate_kp" valueReference="76" description="Yaw rate loop gain" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
+    <ScalarVariable name="rate_kp" valueReference="76" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="max_tilt" valueReference="77" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
+    <ScalarVariable name="yaw_rate_kp" valueReference="77" description="Yaw rate loop gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="max_tilt_rate" valueReference="78" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
+    <ScalarVariable name="max_tilt" valueReference="78" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="max_yaw_rate" valueReference="79" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
+    <ScalarVariable name="max_tilt_rate" valueReference="79" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="max_vertical_accel" valueReference="80" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
+    <ScalarVariable name="max_yaw_rate" valueReference="80" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="integral_limit" valueReference="81" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1000.0" start="0.5"/>
+    <ScalarVariable name="max_vertical_accel" valueReference="81" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="reference_feedforward" valueReference="82" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="integral_limit" valueReference="82" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="reference_bandwidth" valueReference="83" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.1" max="1000.0" start="20.0"/>
+    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="kf_rate_noise" valueReference="84" description="Filter: assumed gyro white noise per sample (the attitude error variance grows by (kf_rate_noise*dt)^2 per update)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="1e-6" max="10.0" start="0.01"/>
+    <ScalarVariable name="reference_bandwidth" valueReference="84" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.1" max="1000.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="kf_bias_walk" valueReference="85" description="Filter: gyro bias random walk; the bias variance grows by kf_bias_walk^2*dt per update (rad^2/s^2 over dt in s), so the bias may move by about kf_bias_walk*sqrt(t) rad/s in t seconds. Larger tracks drift faster, noisier" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="1e-6" max="10.0" start="0.05"/>
+    <ScalarVariable name="kf_rate_noise" valueReference="85" description="Filter: assumed gyro white noise per sample (the attitude error variance grows by (kf_rate_noise*dt)^2 per update)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="1e-6" max="10.0" start="0.01"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="kf_attitude_std" valueReference="86" description="Filter: standard deviation assumed for attitude_measured" causality="parameter" variability="fixed">
-      <Real unit="rad" min="1e-5" max="1.0" start="0.01"/>
+    <ScalarVariable name="kf_bias_walk" valueReference="86" description="Filter: gyro bias random walk; the bias variance grows by kf_bias_walk^2*dt per update (rad^2/s^2 over dt in s), so the bias may move by about kf_bias_walk*sqrt(t) rad/s in t seconds. Larger tracks drift faster, noisier" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="1e-6" max="10.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="kf_accelerometer_std" valueReference="87" description="Filter: standard deviation assumed for the accelerometer&apos;s gravity direction; 0 (default) = accelerometer not used. Used only while |accelerometer| is within 20 % of gravity" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" max="100.0" start="0.0"/>
+    <ScalarVariable name="kf_attitude_std" valueReference="87" description="Filter: standard deviation assumed for attitude_measured" causality="parameter" variability="fixed">
+      <Real unit="rad" min="1e-5" max="1.0" start="0.01"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="kf_initial_attitude_std" valueReference="88" description="Filter: initial attitude standard deviation (the filter starts at attitude_measured)" causality="parameter" variability="fixed">
-      <Real unit="rad" min="1e-5" max="3.2" start="0.1"/>
+    <ScalarVariable name="kf_accelerometer_std" valueReference="88" description="Filter: standard deviation assumed for the accelerometer&apos;s gravity direction; 0 (default) = accelerometer not used. Used only while |accelerometer| is within 20 % of gravity" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="100.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="kf_initial_bias_std" valueReference="89" description="Filter: initial gyro bias standard deviation (the estimate starts at 0)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="1e-5" max="10.0" start="1.0"/>
+    <ScalarVariable name="kf_initial_attitude_std" valueReference="89" description="Filter: initial attitude standard deviation (the filter starts at attitude_measured)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="1e-5" max="3.2" start="0.1"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="gyro_bias_estimate[1]" valueReference="90" description="Estimated gyro bias (p, q, r axes)" causality="output" variability="discrete">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="kf_initial_bias_std" valueReference="90" description="Filter: initial gyro bias standard deviation (the estimate starts at 0)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="1e-5" max="10.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="gyro_bias_estimate[2]" valueReference="91" description="Estimated gyro bias (p, q, r axes)" causality="output" variability="discrete">
+    <ScalarVariable name="gyro_bias_estimate[1]" valueReference="91" description="Estimated gyro bias (p, q, r axes)" causality="output" variability="discrete">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="gyro_bias_estimate[3]" valueReference="92" description="Estimated gyro bias (p, q, r axes)" causality="output" variability="discrete">
+    <ScalarVariable name="gyro_bias_estimate[2]" valueReference="92" description="Estimated gyro bias (p, q, r axes)" causality="output" variability="discrete">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="gyro_bias_std[1]" valueReference="93" description="1-sigma of the gyro bias estimate (filter covariance)" causality="output" variability="discrete">
+    <ScalarVariable name="gyro_bias_estimate[3]" valueReference="93" description="Estimated gyro bias (p, q, r axes)" causality="output" variability="discrete">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="gyro_bias_std[2]" valueReference="94" description="1-sigma of the gyro bias estimate (filter covariance)" causality="output" variability="discrete">
+    <ScalarVariable name="gyro_bias_std[1]" valueReference="94" description="1-sigma of the gyro bias estimate (filter covariance)" causality="output" variability="discrete">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="gyro_bias_std[3]" valueReference="95" description="1-sigma of the gyro bias estimate (filter covariance)" causality="output" variability="discrete">
+    <ScalarVariable name="gyro_bias_std[2]" valueReference="95" description="1-sigma of the gyro bias estimate (filter covariance)" causality="output" variability="discrete">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="attitude_estimate[1]" valueReference="96" description="Estimated roll, pitch, yaw (ZYX; positive pitch nose down), fed to the PID" causality="output" variability="discrete">
-      <Real unit="rad"/>
+    <ScalarVariable name="gyro_bias_std[3]" valueReference="96" description="1-sigma of the gyro bias estimate (filter covariance)" causality="output" variability="discrete">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="attitude_estimate[2]" valueReference="97" description="Estimated roll, pitch, yaw (ZYX; positive pitch nose down), fed to the PID" causality="output" variability="discrete">
+    <ScalarVariable name="attitude_estimate[1]" valueReference="97" description="Estimated roll, pitch, yaw (ZYX; positive pitch nose down), fed to the PID" causality="output" variability="discrete">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="attitude_estimate[3]" valueReference="98" description="Estimated roll, pitch, yaw (ZYX; positive pitch nose down), fed to the PID" causality="output" variability="discrete">
+    <ScalarVariable name="attitude_estimate[2]" valueReference="98" description="Estimated roll, pitch, yaw (ZYX; positive pitch nose down), fed to the PID" causality="output" variability="discrete">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="rate_estimate[1]" valueReference="99" description="Bias-corrected body rates gyro - gyro_bias_estimate, fed to the PID&apos;s rate loops" causality="output" variability="discrete">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="attitude_estimate[3]" valueReference="99" description="Estimated roll, pitch, yaw (ZYX; positive pitch nose down), fed to the PID" causality="output" variability="discrete">
+      <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="rate_estimate[2]" valueReference="100" description="Bias-corrected body rates gyro - gyro_bias_estimate, fed to the PID&apos;s rate loops" causality="output" variability="discrete">
+    <ScalarVariable name="rate_estimate[1]" valueReference="100" description="Bias-corrected body rates gyro - gyro_bias_estimate, fed to the PID&apos;s rate loops" causality="output" variability="discrete">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="rate_estimate[3]" valueReference="101" description="Bias-corrected body rates gyro - gyro_bias_estimate, fed to the PID&apos;s rate loops" causality="output" variability="discrete">
+    <ScalarVariable name="rate_estimate[2]" valueReference="101" description="Bias-corrected body rates gyro - gyro_bias_estimate, fed to the PID&apos;s rate loops" causality="output" variability="discrete">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="rate_estimate[3]" valueReference="102" description="Bias-corrected body rates gyro - gyro_bias_estimate, fed to the PID&apos;s rate loops" causality="output" variability="discrete">
       <Real unit="rad/s"/>
     </ScalarVariable>
   </ModelVariables>
@@ -462,7 +466,6 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="91" dependencies=""/>
       <Unknown index="92" dependencies=""/>
       <Unknown index="93" dependencies=""/>
       <Unknown index="94" dependencies=""/>
@@ -474,6 +477,7 @@
       <Unknown index="100" dependencies=""/>
       <Unknown index="101" dependencies=""/>
       <Unknown index="102" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -501,7 +505,6 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
-      <Unknown index="91"/>
       <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
@@ -513,6 +516,7 @@
       <Unknown index="100"/>
       <Unknown index="101"/>
       <Unknown index="102"/>
+      <Unknown index="103"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadPID" guid="{73ffdb94-9598-a0bd-b462-bb7a3258ec7a}" description="Cascaded PID quadrotor controller (position -&gt; attitude -&gt; body rate -&gt; mixer) with two gain presets (tuned, the default; paper 000 Table 1), an inner rate loop, anti-windup and output saturation. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadPID" guid="{c760ffab-12a7-7602-7148-90b0b28dba13}" description="Cascaded PID quadrotor controller (position -&gt; attitude -&gt; body rate -&gt; mixer) with two gain presets (tuned, the default; paper 000 Table 1), an inner rate loop, anti-windup and output saturation. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -323,43 +323,47 @@
       <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="yaw_kp" valueReference="74" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
+    <ScalarVariable name="tilt_kd" valueReference="74" description="Roll/pitch angle D gain on the measured body rate (rate reference per rad/s; paper 000 Table 1: 0, both presets); e.g. 0.15 flies the fuzzy PID&apos;s hover Kd" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="rate_kp" valueReference="75" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
+    <ScalarVariable name="yaw_kp" valueReference="75" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="yaw_rate_kp" valueReference="76" description="Yaw rate loop gain" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
+    <ScalarVariable name="rate_kp" valueReference="76" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="max_tilt" valueReference="77" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
+    <ScalarVariable name="yaw_rate_kp" valueReference="77" description="Yaw rate loop gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="max_tilt_rate" valueReference="78" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
+    <ScalarVariable name="max_tilt" valueReference="78" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="max_yaw_rate" valueReference="79" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
+    <ScalarVariable name="max_tilt_rate" valueReference="79" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="max_vertical_accel" valueReference="80" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
+    <ScalarVariable name="max_yaw_rate" valueReference="80" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="integral_limit" valueReference="81" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1000.0" start="0.5"/>
+    <ScalarVariable name="max_vertical_accel" valueReference="81" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="reference_feedforward" valueReference="82" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="integral_limit" valueReference="82" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="reference_bandwidth" valueReference="83" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
+    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="reference_bandwidth" valueReference="84" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.1" max="1000.0" start="20.0"/>
     </ScalarVariable>
   </ModelVariables>

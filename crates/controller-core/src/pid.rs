@@ -54,6 +54,11 @@ pub struct Gains {
     /// Roll and pitch angle loop (outputs a rate reference).
     pub tilt_kp: f64,
     pub tilt_ki: f64,
+    /// Roll/pitch Kd: multiplies the measured body rate in the angle loop's
+    /// rate reference (paper 000 Table 1: 0 in both presets). Nonzero only
+    /// to fly QuadPID at another controller's gains, e.g. the fuzzy PID's
+    /// hover gains (its scheduled `kd_roll`, `kd_pitch`).
+    pub tilt_kd: f64,
     pub yaw_kp: f64,
     /// Inner rate loops (roll/pitch, yaw): angular-acceleration command per
     /// rate error.
@@ -83,6 +88,7 @@ impl Gains {
         z_i_velocity_weight: 0.0,
         tilt_kp: 10.0,
         tilt_ki: 0.05,
+        tilt_kd: 0.0,
         yaw_kp: 3.0,
         rate_kp: 25.0,
         yaw_rate_kp: 8.0,
@@ -120,6 +126,7 @@ impl Gains {
         z_i_velocity_weight: 0.72,
         tilt_kp: 10.0,
         tilt_ki: 4.0,
+        tilt_kd: 0.0,
         yaw_kp: 3.0,
         rate_kp: 25.0,
         yaw_rate_kp: 8.0,
@@ -279,7 +286,7 @@ pub struct Schedule {
 impl Gains {
     /// The fixed gains as a [`Schedule`].
     pub fn base_schedule(&self) -> Schedule {
-        let tilt = LoopGains { kp: self.tilt_kp, ki: self.tilt_ki, kd: 0.0 };
+        let tilt = LoopGains { kp: self.tilt_kp, ki: self.tilt_ki, kd: self.tilt_kd };
         Schedule { altitude: LoopGains { kp: self.z_kp, ki: self.z_ki, kd: self.z_kd }, roll: tilt, pitch: tilt }
     }
 }

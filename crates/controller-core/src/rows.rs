@@ -120,6 +120,13 @@ pub const TILT_KI: V =
     V::parameter("tilt_ki", 1, &[G.tilt_ki], "Roll/pitch angle I gain (gain_preset 2, paper 000 Table 1: 0.05)")
         .unit("1/s2")
         .range(0.0, GAIN_MAX);
+pub const TILT_KD: V = V::parameter(
+    "tilt_kd",
+    1,
+    &[G.tilt_kd],
+    "Roll/pitch angle D gain on the measured body rate (rate reference per rad/s; paper 000 Table 1: 0, both presets); e.g. 0.15 flies the fuzzy PID's hover Kd",
+)
+.range(0.0, GAIN_MAX);
 pub const YAW_KP: V = V::parameter("yaw_kp", 1, &[G.yaw_kp], "Yaw angle P gain (rate reference per radian)")
     .unit("1/s")
     .range(0.0, GAIN_MAX);
