@@ -69,6 +69,8 @@ pub struct Detector {
     /// Isolated rotor (0-based) once declared, and when.
     pub detected: Option<usize>,
     pub detection_time: f64,
+    /// The smallest thrust (N) an isolation decision divides by: half the hover thrust.
+    judge_floor: f64,
 }
 
 impl Detector {
@@ -93,6 +95,7 @@ impl Detector {
             below_for: 0.0,
             detected: None,
             detection_time: -1.0,
+            judge_floor: 0.5 * hover,
         }
     }
 
@@ -222,7 +225,13 @@ impl Detector {
             Some((i, lost, _)) => {
                 let h = (1.0 - lost / thrust[i]).clamp(0.0, 1.0);
                 self.health[i] = h;
-                if h < self.cfg.threshold {
+                // The decision divides by at least half the hover thrust: a rotor the law has
+                // commanded almost to 0 (a saturated manoeuvre) makes a small thrust whose ratio
+                // to a transient residual of a few tenths of a newton says nothing (measured: a
+                // 9 m start with a 0.5 rad/s gyro bias at 10 ms steps read 0.43 for a healthy
+                // rotor at 1 N). A lost rotor still reads below the threshold from 1 N on.
+                let judged = 1.0 - lost / thrust[i].max(self.judge_floor);
+                if judged < self.cfg.threshold {
                     if self.candidate == Some(i) {
                         self.below_for += elapsed;
                     } else {
