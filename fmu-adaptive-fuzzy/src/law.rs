@@ -34,6 +34,7 @@
 //! `attitude_measured`, `gyro`. Not the accelerometer.
 
 use airframe::{Params, Vec3, wrap_angle};
+use controller_core::gyro_fdi::{body_rates, euler_rates_of};
 use controller_core::{Diagnostics, Feedforward, Gains, Measurement, Mixer, PositionLoop, Reference};
 use serde::{Deserialize, Serialize};
 
@@ -177,17 +178,10 @@ impl AdaptiveFuzzy {
         let eta_e = [eta[0] - eta_d[0], eta[1] - eta_d[1], wrap_angle(eta[2] - eta_d[2])];
         let xi1 = fuzzy::basis(eta_e, c.width1);
         let w1xi = fuzzy::output(&self.w1, &xi1);
-        let (sphi, cphi) = eta[0].sin_cos();
-        let (sth, cth_raw) = eta[1].sin_cos();
-        // E is singular at pitch ±90°: |cos θ| kept ≥ 0.1.
-        let cth = if cth_raw.abs() < 0.1 { 0.1_f64.copysign(cth_raw) } else { cth_raw };
-        let tth = sth / cth;
-        // η̇ = E Ω and Ω = E⁻¹ η̇ (the standard ZYX kinematics).
-        let e_mul = |w: Vec3| {
-            [w[0] + sphi * tth * w[1] + cphi * tth * w[2], cphi * w[1] - sphi * w[2], (sphi * w[1] + cphi * w[2]) / cth]
-        };
-        let e_inv_mul =
-            |v: Vec3| [v[0] - sth * v[2], cphi * v[1] + sphi * cth * v[2], -sphi * v[1] + cphi * cth * v[2]];
+        // η̇ = E Ω and Ω = E⁻¹ η̇ (ZYX, paper 001's E), the FDI's own functions: E keeps |cos θ| ≥ 0.1
+        // (singular at pitch ±90°); E⁻¹ has no singularity.
+        let e_mul = |w: Vec3| euler_rates_of(eta, w);
+        let e_inv_mul = |v: Vec3| body_rates(eta, v);
         let inner1: Vec3 = std::array::from_fn(|k| -c.d1[k] * eta_e[k] + w1xi[k] + self.eta_d_dot[k]);
         let omega_a = e_inv_mul(inner1);
         if init {
