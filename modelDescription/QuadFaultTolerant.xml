@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{c38d111b-e3ed-8f68-3643-5d644caa7c71}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements) it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{f8005cc7-61f0-f694-5994-5dcb6c7338f5}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements) it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFaultTolerant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -324,239 +324,243 @@
       <Real unit="1/s2" min="0.0" max="10000.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="yaw_kp" valueReference="74" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
+    <ScalarVariable name="tilt_kd" valueReference="74" description="Roll/pitch angle D gain on the measured body rate (rate reference per rad/s; paper 000 Table 1: 0, both presets); e.g. 0.15 flies the fuzzy PID&apos;s hover Kd" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="rate_kp" valueReference="75" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
+    <ScalarVariable name="yaw_kp" valueReference="75" description="Yaw angle P gain (rate reference per radian)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="yaw_rate_kp" valueReference="76" description="Yaw rate loop gain" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
+    <ScalarVariable name="rate_kp" valueReference="76" description="Roll/pitch inner rate loop gain (angular acceleration per rad/s of rate error); added because Table 1&apos;s Kd = 0 leaves the rigid body undamped" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="25.0"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="max_tilt" valueReference="77" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
+    <ScalarVariable name="yaw_rate_kp" valueReference="77" description="Yaw rate loop gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="10000.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="max_tilt_rate" valueReference="78" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
+    <ScalarVariable name="max_tilt" valueReference="78" description="Limit on the roll and pitch references" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.4" start="0.5"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="max_yaw_rate" valueReference="79" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
+    <ScalarVariable name="max_tilt_rate" valueReference="79" description="Limit on the roll/pitch rate references" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="4.0"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="max_vertical_accel" valueReference="80" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
+    <ScalarVariable name="max_yaw_rate" valueReference="80" description="Limit on the yaw rate reference" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="integral_limit" valueReference="81" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1000.0" start="0.5"/>
+    <ScalarVariable name="max_vertical_accel" valueReference="81" description="Limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="1000.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="reference_feedforward" valueReference="82" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="integral_limit" valueReference="82" description="Anti-windup clamp on every integrator state (m s for position loops, rad s for angle loops)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="reference_bandwidth" valueReference="83" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.1" max="1000.0" start="20.0"/>
+    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="rotor_health[1]" valueReference="84" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
-      <Real min="0.0" max="1.0" start="1.0"/>
+    <ScalarVariable name="reference_bandwidth" valueReference="84" description="Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.1" max="1000.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="rotor_health[2]" valueReference="85" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
+    <ScalarVariable name="rotor_health[1]" valueReference="85" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
       <Real min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="rotor_health[3]" valueReference="86" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
+    <ScalarVariable name="rotor_health[2]" valueReference="86" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
       <Real min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="rotor_health[4]" valueReference="87" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
+    <ScalarVariable name="rotor_health[3]" valueReference="87" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
       <Real min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="fault_information" valueReference="88" description="1 = told: use the rotor_health input; 0 = not told (the default): detect and isolate a lost rotor from the measurements (rotor_health_estimate)" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="rotor_health[4]" valueReference="88" description="Effectiveness of each rotor as the plant applies it (connect to the plant&apos;s rotor_health: ground truth); used only with fault_information = 1" causality="input" variability="continuous">
+      <Real min="0.0" max="1.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="loss_threshold" valueReference="89" description="Told: a rotor whose rotor_health is below this is treated as lost: commanded to 0, the three-rotor law takes over (latched). Above it the cascaded PID flies on, its command to that rotor divided by the effectiveness. Not told, the three-rotor law takes over when the detector declares a fault (detection_threshold)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.35"/>
+    <ScalarVariable name="fault_information" valueReference="89" description="1 = told: use the rotor_health input; 0 = not told (the default): detect and isolate a lost rotor from the measurements (rotor_health_estimate)" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="four_rotor_margin" valueReference="90" description="Not told: after a rotor is declared faulty, the vehicle stays on four rotors (the cascaded PID, that rotor&apos;s command divided by its effectiveness estimate) while the estimate e keeps four-rotor hover feasible, e*max_rotor_thrust &gt;= (1 + four_rotor_margin) * the hover thrust per rotor (yaw still balanced); below that the three-rotor law takes over (latched). 50 % of the default 9.5 N rotor is 4.75 N against 4.36 N of hover thrust. Larger: three-rotor flight sooner" causality="parameter" variability="fixed">
-      <Real min="0.0" max="10.0" start="0.05"/>
+    <ScalarVariable name="loss_threshold" valueReference="90" description="Told: a rotor whose rotor_health is below this is treated as lost: commanded to 0, the three-rotor law takes over (latched). Above it the cascaded PID flies on, its command to that rotor divided by the effectiveness. Not told, the three-rotor law takes over when the detector declares a fault (detection_threshold)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.35"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="reflex_threshold" valueReference="91" description="Not told, before a fault is declared: when the detector&apos;s effectiveness estimate of a rotor is below this, its opposite rotor is capped at the thrust the failing one still makes (limits the pitch/roll rate built up while the detection is confirmed); 0 = off" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.8"/>
+    <ScalarVariable name="four_rotor_margin" valueReference="91" description="Not told: after a rotor is declared faulty, the vehicle stays on four rotors (the cascaded PID, that rotor&apos;s command divided by its effectiveness estimate) while the estimate e keeps four-rotor hover feasible, e*max_rotor_thrust &gt;= (1 + four_rotor_margin) * the hover thrust per rotor (yaw still balanced); below that the three-rotor law takes over (latched). 50 % of the default 9.5 N rotor is 4.75 N against 4.36 N of hover thrust. Larger: three-rotor flight sooner" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="reflex_gain" valueReference="92" description="Not told, the reflex: the opposite rotor is capped at (1 - reflex_gain*(1 - e)) times its thrust, e the failing rotor&apos;s effectiveness estimate (1 = the thrust the failing rotor still makes; larger anticipates the rest of a loss still in the rotor lag)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="100.0" start="5.0"/>
+    <ScalarVariable name="reflex_threshold" valueReference="92" description="Not told, before a fault is declared: when the detector&apos;s effectiveness estimate of a rotor is below this, its opposite rotor is capped at the thrust the failing one still makes (limits the pitch/roll rate built up while the detection is confirmed); 0 = off" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.8"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="inner_loop" valueReference="93" description="Rotational inner loop, healthy flight and three-rotor law alike: 1 = model inversion (the default) (the torque from the full rigid-body model: inertia, Coriolis, rotor gyroscopic momentum, damping), 2 = incremental NDI (the torque increment that turns the measured angular acceleration into the desired one; needs only the inertia as control effectiveness; Smeur, Chu &amp; de Croon 2016, Sun, de Visser et al. 2021)" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="reflex_gain" valueReference="93" description="Not told, the reflex: the opposite rotor is capped at (1 - reflex_gain*(1 - e)) times its thrust, e the failing rotor&apos;s effectiveness estimate (1 = the thrust the failing rotor still makes; larger anticipates the rest of a loss still in the rotor lag)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="indi_filter_frequency" valueReference="94" description="INDI: natural frequency of the second-order filter on the gyro (its derivative is the measured angular acceleration) and, synchronized, on the rotor-model torque" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="1.0" max="1000.0" start="50.0"/>
+    <ScalarVariable name="inner_loop" valueReference="94" description="Rotational inner loop, healthy flight and three-rotor law alike: 1 = model inversion (the default) (the torque from the full rigid-body model: inertia, Coriolis, rotor gyroscopic momentum, damping), 2 = incremental NDI (the torque increment that turns the measured angular acceleration into the desired one; needs only the inertia as control effectiveness; Smeur, Chu &amp; de Croon 2016, Sun, de Visser et al. 2021)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="indi_filter_damping" valueReference="95" description="INDI: damping ratio of that filter" causality="parameter" variability="fixed">
-      <Real min="0.1" max="2.0" start="0.55"/>
+    <ScalarVariable name="indi_filter_frequency" valueReference="95" description="INDI: natural frequency of the second-order filter on the gyro (its derivative is the measured angular acceleration) and, synchronized, on the rotor-model torque" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="1.0" max="1000.0" start="50.0"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="ft_attitude_frequency" valueReference="96" description="Three-rotor law: natural frequency of the reduced-attitude (thrust-direction) loop" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.1" max="100.0" start="7.0"/>
+    <ScalarVariable name="indi_filter_damping" valueReference="96" description="INDI: damping ratio of that filter" causality="parameter" variability="fixed">
+      <Real min="0.1" max="2.0" start="0.55"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="ft_attitude_damping" valueReference="97" description="Three-rotor law: damping ratio of the reduced-attitude loop" causality="parameter" variability="fixed">
-      <Real min="0.05" max="5.0" start="0.5"/>
+    <ScalarVariable name="ft_attitude_frequency" valueReference="97" description="Three-rotor law: natural frequency of the reduced-attitude (thrust-direction) loop" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.1" max="100.0" start="7.0"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="ft_position_kp" valueReference="98" description="Three-rotor law: horizontal position P gain (acceleration per metre)" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" max="100.0" start="2.0"/>
+    <ScalarVariable name="ft_attitude_damping" valueReference="98" description="Three-rotor law: damping ratio of the reduced-attitude loop" causality="parameter" variability="fixed">
+      <Real min="0.05" max="5.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="ft_position_ki" valueReference="99" description="Three-rotor law: horizontal position I gain" causality="parameter" variability="fixed">
-      <Real unit="1/s3" min="0.0" max="100.0" start="0.3"/>
+    <ScalarVariable name="ft_position_kp" valueReference="99" description="Three-rotor law: horizontal position P gain (acceleration per metre)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="ft_position_kd" valueReference="100" description="Three-rotor law: horizontal velocity gain" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="100.0" start="2.5"/>
+    <ScalarVariable name="ft_position_ki" valueReference="100" description="Three-rotor law: horizontal position I gain" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" max="100.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="ft_altitude_kp" valueReference="101" description="Three-rotor law: altitude P gain" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" max="100.0" start="6.0"/>
+    <ScalarVariable name="ft_position_kd" valueReference="101" description="Three-rotor law: horizontal velocity gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="100.0" start="2.5"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="ft_altitude_ki" valueReference="102" description="Three-rotor law: altitude I gain" causality="parameter" variability="fixed">
-      <Real unit="1/s3" min="0.0" max="100.0" start="3.0"/>
+    <ScalarVariable name="ft_altitude_kp" valueReference="102" description="Three-rotor law: altitude P gain" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="100.0" start="6.0"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="ft_altitude_kd" valueReference="103" description="Three-rotor law: vertical velocity gain (also the descent-rate gain while landing)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="100.0" start="5.0"/>
+    <ScalarVariable name="ft_altitude_ki" valueReference="103" description="Three-rotor law: altitude I gain" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" max="100.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="ft_max_tilt" valueReference="104" description="Three-rotor law: largest tilt of the desired thrust direction" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="1.2" start="0.35"/>
+    <ScalarVariable name="ft_altitude_kd" valueReference="104" description="Three-rotor law: vertical velocity gain (also the descent-rate gain while landing)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="ft_max_vertical_accel" valueReference="105" description="Three-rotor law: limit on the vertical acceleration command" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    <ScalarVariable name="ft_max_tilt" valueReference="105" description="Three-rotor law: largest tilt of the desired thrust direction" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.2" start="0.35"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="ft_integral_limit" valueReference="106" description="Three-rotor law: clamp on the position and altitude integrators (m s)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="100.0" start="2.0"/>
+    <ScalarVariable name="ft_max_vertical_accel" valueReference="106" description="Three-rotor law: limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="opposite_rotor_thrust" valueReference="107" description="Three-rotor law: thrust of the rotor opposite the lost one at the relaxed-hover equilibrium it steers to (its torque acts one way only; the bias makes it usable both ways). Used fully above 10 rad/s of spin, faded in from 5 rad/s" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" max="100.0" start="1.0"/>
+    <ScalarVariable name="ft_integral_limit" valueReference="107" description="Three-rotor law: clamp on the position and altitude integrators (m s)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="prediction_time" valueReference="108" description="Three-rotor law: the attitude is predicted this far ahead along the measured rate (sampling, input hold and rotor lag delay the torque while the body spins)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" max="0.1" start="0.0"/>
+    <ScalarVariable name="opposite_rotor_thrust" valueReference="108" description="Three-rotor law: thrust of the rotor opposite the lost one at the relaxed-hover equilibrium it steers to (its torque acts one way only; the bias makes it usable both ways). Used fully above 10 rad/s of spin, faded in from 5 rad/s" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="lag_compensation" valueReference="109" description="Three-rotor law: fraction of the dead-beat inverse of the rotor lag added to the thrust commands (0 off, 1 dead-beat)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="prediction_time" valueReference="109" description="Three-rotor law: the attitude is predicted this far ahead along the measured rate (sampling, input hold and rotor lag delay the torque while the body spins)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- index 111 -->
-    <ScalarVariable name="landing_speed" valueReference="110" description="Three-rotor law: with position_ref[3] &lt;= 0 the vehicle descends at this rate down to 1 m, slowing to 30 % of it at 0.3 m, and cuts the motors below 0.02 m (touch-down)" causality="parameter" variability="fixed">
-      <Real unit="m/s" min="0.05" max="3.0" start="0.5"/>
+    <ScalarVariable name="lag_compensation" valueReference="110" description="Three-rotor law: fraction of the dead-beat inverse of the rotor lag added to the thrust commands (0 off, 1 dead-beat)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="position_fade_rate" valueReference="111" description="Three-rotor law: level first, then position. Below this spin rate the horizontal position loop&apos;s output is scaled by (|r|/position_fade_rate)^2 (while the spin builds up the thrust direction is barely controllable); 0 = full gain always" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="10.0"/>
+    <ScalarVariable name="landing_speed" valueReference="111" description="Three-rotor law: with position_ref[3] &lt;= 0 the vehicle descends at this rate down to 1 m, slowing to 30 % of it at 0.3 m, and cuts the motors below 0.02 m (touch-down)" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.05" max="3.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="rotor_time_constant" valueReference="112" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
+    <ScalarVariable name="position_fade_rate" valueReference="112" description="Three-rotor law: level first, then position. Below this spin rate the horizontal position loop&apos;s output is scaled by (|r|/position_fade_rate)^2 (while the spin builds up the thrust direction is barely controllable); 0 = full gain always" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="rotational_damping[1]" valueReference="113" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
+    <ScalarVariable name="rotor_time_constant" valueReference="113" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="rotational_damping[2]" valueReference="114" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotational_damping[1]" valueReference="114" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="rotational_damping[3]" valueReference="115" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
+    <ScalarVariable name="rotational_damping[2]" valueReference="115" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="rotor_inertia" valueReference="116" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
+    <ScalarVariable name="rotational_damping[3]" valueReference="116" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="max_rotor_speed" valueReference="117" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
+    <ScalarVariable name="rotor_inertia" valueReference="117" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="detection_threshold" valueReference="118" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.6"/>
+    <ScalarVariable name="max_rotor_speed" valueReference="118" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="detection_persistence" valueReference="119" description="Not told: ... for this long" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" max="1.0" start="0.005"/>
+    <ScalarVariable name="detection_threshold" valueReference="119" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="detection_filter" valueReference="120" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
+    <ScalarVariable name="detection_persistence" valueReference="120" description="Not told: ... for this long" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="detection_min_thrust" valueReference="121" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
+    <ScalarVariable name="detection_filter" valueReference="121" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="rotor_health_estimate[1]" valueReference="122" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
-      <Real/>
+    <ScalarVariable name="detection_min_thrust" valueReference="122" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="rotor_health_estimate[2]" valueReference="123" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[1]" valueReference="123" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="rotor_health_estimate[3]" valueReference="124" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[2]" valueReference="124" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="rotor_health_estimate[4]" valueReference="125" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[3]" valueReference="125" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="detected_rotor" valueReference="126" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
-      <Integer/>
+    <ScalarVariable name="rotor_health_estimate[4]" valueReference="126" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+      <Real/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="detection_time" valueReference="127" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
-      <Real unit="s"/>
-    </ScalarVariable>
-    <!-- index 129 -->
-    <ScalarVariable name="lost_rotor" valueReference="128" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+    <ScalarVariable name="detected_rotor" valueReference="127" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="detection_time" valueReference="128" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
+      <Real unit="s"/>
+    </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="residual[1]" valueReference="129" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
-      <Real unit="N"/>
+    <ScalarVariable name="lost_rotor" valueReference="129" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+      <Integer/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="residual[2]" valueReference="130" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[1]" valueReference="130" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="residual[3]" valueReference="131" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[2]" valueReference="131" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="thrust_direction_error" valueReference="132" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[3]" valueReference="132" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="thrust_direction_error" valueReference="133" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
       <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
@@ -587,7 +591,6 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="123" dependencies=""/>
       <Unknown index="124" dependencies=""/>
       <Unknown index="125" dependencies=""/>
       <Unknown index="126" dependencies=""/>
@@ -598,6 +601,7 @@
       <Unknown index="131" dependencies=""/>
       <Unknown index="132" dependencies=""/>
       <Unknown index="133" dependencies=""/>
+      <Unknown index="134" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -625,7 +629,6 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
-      <Unknown index="123"/>
       <Unknown index="124"/>
       <Unknown index="125"/>
       <Unknown index="126"/>
@@ -636,6 +639,7 @@
       <Unknown index="131"/>
       <Unknown index="132"/>
       <Unknown index="133"/>
+      <Unknown index="134"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -148,7 +148,7 @@ pub const DEFAULT_FT: FtGains = FtGains {
 pub const DECISION_WINDOW: f64 = 0.06;
 
 pub const DEFAULT_DETECTOR: DetectorConfig =
-    DetectorConfig { threshold: 0.6, persistence: 0.005, filter: 0.005, min_thrust: 0.5 };
+    DetectorConfig { threshold: 0.6, persistence: 0.015, filter: 0.005, min_thrust: 0.5 };
 
 /// The FMI model.
 pub type QuadFaultTolerant = Sampled<FtLaw>;
@@ -182,7 +182,7 @@ pub struct FtLaw {
 
 impl ControlLaw for FtLaw {
     const MODEL_IDENTIFIER: &'static str = "QuadFaultTolerant";
-    const GUID: &'static str = "{c38d111b-e3ed-8f68-3643-5d644caa7c71}";
+    const GUID: &'static str = "{f8005cc7-61f0-f694-5994-5dcb6c7338f5}";
     const DESCRIPTION: &'static str = "Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements) it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller & D'Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project's common controller interface.";
     const VARIABLES: &'static [fmi2_cs::Variable] = FtVar::TABLE;
 
@@ -263,7 +263,8 @@ impl ControlLaw for FtLaw {
 
     fn update(&mut self, m: &Measurement, r: &Reference, dt: f64, vars: &mut Vars) -> Diagnostics {
         use FtVar as F;
-        let Some(parts) = &mut self.parts else { return Diagnostics::default() };
+        // Taken out for the update (a move, no allocation), so the steps below can borrow both.
+        let Some(mut parts) = self.parts.take() else { return Diagnostics::default() };
         let time = self.clock;
         self.clock += dt;
         let accel = vars.array::<3>(F::Accelerometer);
@@ -273,15 +274,47 @@ impl ControlLaw for FtLaw {
         if let Some(indi) = &mut parts.indi {
             indi.observe(m.gyro, parts.ftc.rotor_torque(), dt);
         }
-
         // --- detection (runs in both modes; decides only when not told)
         if dt > 0.0 {
             // The reading itself: the detector differentiates between fresh readings of the
             // master (a corrected rate would change at every sample).
             parts.detector.update(m.gyro_reading, accel[2], dt, time);
         }
+        let flight = self.judge(&parts, told_health, time);
+        if self.lost.is_none() {
+            self.declare_loss(&mut parts, &flight.health);
+        }
+        let d = match self.lost {
+            None => self.four_rotors(&mut parts, m, r, dt, &flight),
+            Some(lost) => self.three_rotors(&mut parts, lost, m, r, dt),
+        };
+
+        let det = &parts.detector;
+        vars.set(F::RotorHealthEstimate, &det.health);
+        vars.set_scalar(F::DetectedRotor, det.detected.map_or(0.0, |i| (i + 1) as f64));
+        vars.set_scalar(F::DetectionTime, det.detection_time);
+        vars.set_scalar(F::LostRotor, self.lost.map_or(0.0, |i| (i + 1) as f64));
+        vars.set(F::ResidualTorque, &det.residual());
+        vars.set_scalar(F::ThrustDirectionError, self.last_ft.direction_error);
+        self.parts = Some(parts);
+        d
+    }
+}
+
+/// What one update flies on, from the detector (not told) or `rotor_health` (told).
+struct Flight {
+    /// The effectiveness each rotor's command is compensated for.
+    health: [f64; 4],
+    /// Not told: a declared rotor still inside its DECISION_WINDOW (the reflex stays on).
+    deciding: bool,
+    /// Not told: a rotor seen weakened, never declared, for DECISION_WINDOW already.
+    reflex_over: bool,
+}
+
+impl FtLaw {
+    fn judge(&mut self, parts: &Parts, told_health: [f64; 4], time: f64) -> Flight {
         // Not told, a declared rotor is judged for DECISION_WINDOW (its estimate settles with the
-        // rotor lag) before it is flown on four rotors; meanwhile the reflex below stays on.
+        // rotor lag) before it is flown on four rotors; meanwhile the reflex stays on.
         let deciding =
             !self.told && parts.detector.detected.is_some() && time - parts.detector.detection_time < DECISION_WINDOW;
         // A rotor the estimate sees weakened but never declared (a loss between
@@ -303,117 +336,115 @@ impl ControlLaw for FtLaw {
         } else {
             [1.0; 4]
         };
-        if self.lost.is_none() {
-            if self.told {
-                let worst = (0..4).min_by(|&a, &b| health[a].total_cmp(&health[b])).unwrap_or(0);
-                if health[worst] < self.loss_threshold {
-                    self.lost = Some(worst);
-                }
-            } else if let Some(i) = parts.detector.detected {
-                // Not told: once a rotor is declared, its effectiveness estimate keeps being
-                // refined while it is driven (its command divided by the estimate, below). The
-                // three-rotor law takes over as soon as the estimate leaves four-rotor hover
-                // infeasible — a complete loss within a few milliseconds of the declaration —
-                // while a partial loss the other rotors can still balance (yaw included) is
-                // flown on four rotors, without the spin.
-                if parts.detector.health[i] < self.four_rotor_limit {
-                    self.lost = Some(i);
-                }
+        Flight { health, deciding, reflex_over }
+    }
+
+    /// Latches the lost rotor once four-rotor flight is no longer feasible, and engages the
+    /// three-rotor law.
+    fn declare_loss(&mut self, parts: &mut Parts, health: &[f64; 4]) {
+        if self.told {
+            let worst = (0..4).min_by(|&a, &b| health[a].total_cmp(&health[b])).unwrap_or(0);
+            if health[worst] < self.loss_threshold {
+                self.lost = Some(worst);
             }
-            if self.lost.is_some() {
-                parts.ftc.engage(parts.ftc.thrust_estimate);
+        } else if let Some(i) = parts.detector.detected {
+            // Not told: once a rotor is declared, its effectiveness estimate keeps being
+            // refined while it is driven (its command divided by the estimate, below). The
+            // three-rotor law takes over as soon as the estimate leaves four-rotor hover
+            // infeasible — a complete loss within a few milliseconds of the declaration —
+            // while a partial loss the other rotors can still balance (yaw included) is
+            // flown on four rotors, without the spin.
+            if parts.detector.health[i] < self.four_rotor_limit {
+                self.lost = Some(i);
             }
         }
+        if self.lost.is_some() {
+            parts.ftc.engage(parts.ftc.thrust_estimate);
+        }
+    }
 
+    /// Four rotors: the cascaded PID (with INDI's increment, `inner_loop = 2`), a weakened
+    /// rotor's command compensated, and (not told, before a decision) the reflex.
+    fn four_rotors(&mut self, parts: &mut Parts, m: &Measurement, r: &Reference, dt: f64, f: &Flight) -> Diagnostics {
         let p = parts.pid.mixer.airframe.clone();
-        let d = match self.lost {
-            None => {
-                let mut d = parts.pid.update(m, r, dt);
-                if let Some(indi) = &parts.indi {
-                    // The PID's rate loops ask for J ν; INDI makes ν with the increment.
-                    let j = p.inertia;
-                    let nu: [f64; 3] = std::array::from_fn(|k| d.torque[k] / j[k]);
-                    d.torque = indi.torque(nu, j);
-                    let (cmd, saturated) = parts.pid.mixer.mix(d.thrust, d.torque);
-                    d.motor_cmd = cmd;
-                    d.saturated = saturated;
-                }
-                // A partly effective rotor (above loss_threshold): ask it for
-                // the thrust the PID wants from a healthy one.
-                let mut thrust = [0.0; 4];
+        let mut d = parts.pid.update(m, r, dt);
+        if let Some(indi) = &parts.indi {
+            // The PID's rate loops ask for J ν; INDI makes ν with the increment.
+            let j = p.inertia;
+            let nu: [f64; 3] = std::array::from_fn(|k| d.torque[k] / j[k]);
+            d.torque = indi.torque(nu, j);
+            let (cmd, saturated) = parts.pid.mixer.mix(d.thrust, d.torque);
+            d.motor_cmd = cmd;
+            d.saturated = saturated;
+        }
+        // A partly effective rotor (above loss_threshold): ask it for
+        // the thrust the PID wants from a healthy one.
+        let mut thrust = [0.0; 4];
+        for i in 0..4 {
+            let h = f.health[i].max(self.loss_threshold).max(1e-3);
+            let wanted = p.thrust_curve(d.motor_cmd[i]);
+            if h < 1.0 {
+                d.motor_cmd[i] = p.command_for_thrust(wanted / h);
+            }
+            thrust[i] = p.thrust_curve(d.motor_cmd[i]);
+        }
+        // Not told, before a fault is declared: a rotor the residual
+        // already sees losing thrust gets its opposite rotor capped at
+        // the thrust it still makes, so the pitch/roll rate the loss
+        // builds up while the detector confirms stays small (the
+        // opposite rotor's torque is one-sided after a loss).
+        if !self.told && ((parts.detector.detected.is_none() && !f.reflex_over) || f.deciding) {
+            let est = parts.detector.health;
+            if est.iter().any(|&h| h < self.reflex_threshold) {
+                // ... and the yaw loop, which would speed up the
+                // failing rotor's opposite (same spin), is dropped.
+                let (cmd, saturated) = parts.pid.mixer.mix(d.thrust, [d.torque[0], d.torque[1], 0.0]);
+                d.motor_cmd = cmd;
+                d.saturated = saturated;
                 for i in 0..4 {
-                    let h = health[i].max(self.loss_threshold).max(1e-3);
-                    let wanted = p.thrust_curve(d.motor_cmd[i]);
-                    if h < 1.0 {
-                        d.motor_cmd[i] = p.command_for_thrust(wanted / h);
-                    }
-                    thrust[i] = p.thrust_curve(d.motor_cmd[i]);
-                }
-                // Not told, before a fault is declared: a rotor the residual
-                // already sees losing thrust gets its opposite rotor capped at
-                // the thrust it still makes, so the pitch/roll rate the loss
-                // builds up while the detector confirms stays small (the
-                // opposite rotor's torque is one-sided after a loss).
-                if !self.told && ((parts.detector.detected.is_none() && !reflex_over) || deciding) {
-                    let est = parts.detector.health;
-                    if est.iter().any(|&h| h < self.reflex_threshold) {
-                        // ... and the yaw loop, which would speed up the
-                        // failing rotor's opposite (same spin), is dropped.
-                        let (cmd, saturated) = parts.pid.mixer.mix(d.thrust, [d.torque[0], d.torque[1], 0.0]);
-                        d.motor_cmd = cmd;
-                        d.saturated = saturated;
-                        for i in 0..4 {
-                            thrust[i] = p.thrust_curve(cmd[i]);
-                        }
-                    }
-                    for i in 0..4 {
-                        if est[i] < self.reflex_threshold {
-                            let o = (i + 2) % 4;
-                            let cap = (1.0 - self.reflex_gain * (1.0 - est[i])).max(0.0) * thrust[i];
-                            if thrust[o] > cap {
-                                thrust[o] = cap;
-                                d.motor_cmd[o] = p.command_for_thrust(cap);
-                            }
-                        }
-                    }
-                }
-                // The rotor model the detector compares with: healthy rotors.
-                parts.ftc.advance_rotor_model(&thrust, &[1.0; 4], dt);
-                if dt > 0.0 {
-                    parts.detector.command(&thrust, dt);
-                }
-                self.last_ft = FtOutput::default();
-                d
-            }
-            Some(lost) => {
-                let out = parts.ftc.update(lost, m, r.position, dt, parts.indi.as_ref());
-                let mut model_health = [1.0; 4];
-                model_health[lost] = 0.0;
-                parts.ftc.advance_rotor_model(&out.thrust_cmd, &model_health, dt);
-                if dt > 0.0 {
-                    parts.detector.command(&out.thrust_cmd, dt);
-                }
-                let motor_cmd =
-                    std::array::from_fn(|i| if i == lost { 0.0 } else { p.command_for_thrust(out.thrust_cmd[i]) });
-                self.last_ft = out.clone();
-                Diagnostics {
-                    motor_cmd,
-                    thrust: out.total_thrust,
-                    torque: out.torque,
-                    attitude_ref: out.tilt_ref,
-                    rate_ref: [0.0; 3],
-                    saturated: out.saturated,
+                    thrust[i] = p.thrust_curve(cmd[i]);
                 }
             }
-        };
+            for i in 0..4 {
+                if est[i] < self.reflex_threshold {
+                    let o = (i + 2) % 4;
+                    let cap = (1.0 - self.reflex_gain * (1.0 - est[i])).max(0.0) * thrust[i];
+                    if thrust[o] > cap {
+                        thrust[o] = cap;
+                        d.motor_cmd[o] = p.command_for_thrust(cap);
+                    }
+                }
+            }
+        }
+        // The rotor model the detector compares with: healthy rotors.
+        parts.ftc.advance_rotor_model(&thrust, &[1.0; 4], dt);
+        if dt > 0.0 {
+            parts.detector.command(&thrust, dt);
+        }
+        self.last_ft = FtOutput::default();
+        d
+    }
 
-        let det = &parts.detector;
-        vars.set(F::RotorHealthEstimate, &det.health);
-        vars.set_scalar(F::DetectedRotor, det.detected.map_or(0.0, |i| (i + 1) as f64));
-        vars.set_scalar(F::DetectionTime, det.detection_time);
-        vars.set_scalar(F::LostRotor, self.lost.map_or(0.0, |i| (i + 1) as f64));
-        vars.set(F::ResidualTorque, &det.residual());
-        vars.set_scalar(F::ThrustDirectionError, self.last_ft.direction_error);
+    /// Three rotors: the reduced-attitude law flies without `lost`.
+    fn three_rotors(&mut self, parts: &mut Parts, lost: usize, m: &Measurement, r: &Reference, dt: f64) -> Diagnostics {
+        let p = &parts.pid.mixer.airframe;
+        let out = parts.ftc.update(lost, m, r.position, dt, parts.indi.as_ref());
+        let mut model_health = [1.0; 4];
+        model_health[lost] = 0.0;
+        parts.ftc.advance_rotor_model(&out.thrust_cmd, &model_health, dt);
+        if dt > 0.0 {
+            parts.detector.command(&out.thrust_cmd, dt);
+        }
+        let motor_cmd = std::array::from_fn(|i| if i == lost { 0.0 } else { p.command_for_thrust(out.thrust_cmd[i]) });
+        let d = Diagnostics {
+            motor_cmd,
+            thrust: out.total_thrust,
+            torque: out.torque,
+            attitude_ref: out.tilt_ref,
+            rate_ref: [0.0; 3],
+            saturated: out.saturated,
+        };
+        self.last_ft = out;
         d
     }
 }
