@@ -2,7 +2,8 @@
 the full nonlinear plant, through fmpy (quadfmu.master).
 
 Also the project's other controller FMUs (those dist/fmus.json lists: QuadFuzzyPID, QuadMamdani,
-QuadKalmanPID, QuadAdaptiveFuzzy, ...) found next to them, with their defaults.
+QuadKalmanPID, QuadAdaptiveFuzzy, ...) found next to them, with their defaults, and paper 000's
+fixed-gain control (QuadPID at every gain QuadFuzzyPID schedules in hover, quadfmu.controls).
 
 Grid: rotor 1-4 x fault time {2, 5, 12} s x effectiveness {0.5, 0.25, 0} x
 {hover, 2 m/s forward flight}, at 10 m, 0.005 s communication step, the run
@@ -35,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from quadfmu import controls
 from quadfmu import master as cosim
 from quadfmu import registry
 
@@ -108,6 +110,14 @@ def main():
     for f in (registry.entry(c)["file"] for c in registry.controllers()):
         if (cosim.fmu_dir() / f).is_file() and all(c[1] != f for c in CONTROLLERS):
             CONTROLLERS.append((f.removesuffix(".fmu"), f, {}))
+    # Paper 000's fixed-gain control: QuadPID at every gain QuadFuzzyPID schedules in hover
+    # (altitude and roll/pitch Kp, Ki, Kd), so its row against QuadFuzzyPID's isolates the scheduling.
+    if (cosim.fmu_dir() / "QuadFuzzyPID.fmu").is_file():
+        fuzzy = cosim.Model(cosim.fmu_path("QuadFuzzyPID.fmu"))
+        hover_gains, _ = controls.fuzzy_pid_hover_gains(plant, fuzzy, 1, step=H, hover=ALTITUDE)
+        fuzzy.cleanup()
+        at = next(k for k, c in enumerate(CONTROLLERS) if c[1] == "QuadFuzzyPID.fmu") + 1
+        CONTROLLERS.insert(at, ("QuadPID at QuadFuzzyPID's hover gains", "QuadPID.fmu", hover_gains))
     models = {f: cosim.Model(cosim.fmu_path(f)) for _, f, _ in CONTROLLERS}
     times = [5.0] if args.quick else [2.0, 5.0, 12.0]
     rows = []
