@@ -1,7 +1,11 @@
 """Paper 002's scenarios for QuadMamdani, QuadPID and QuadFuzzyPID side by side.
 
     cargo run --release -p packaging          # builds dist/*.fmu (or QUAD_FMU_DIR=...)
-    .venv/bin/python studies/mamdani_scenarios.py [--no-rotor-loss]
+    .venv/bin/python studies/mamdani_scenarios.py [--no-plots] [--docs DIR]
+
+Writes the tables, with the paper's claims and a verdict, into docs/studies/paper002.md (or
+DIR/paper002.md); tests/python/test_studies_docs.py checks that the committed file is what this
+writes now.
 
 Full nonlinear plant, paper 002 airframe, 5 ms communication steps, every
 controller with its defaults:
@@ -22,8 +26,8 @@ step size, until the end of the run), overshoot (% of the step), peak
 000's rotor-loss case (rotor 1 at 0.5 and 0.0 from 12 s, hover at 10 m, 1 ms
 steps, 30 s) for the three controllers in one table.
 
-Prints markdown tables and writes into studies/out/: mamdani_scenarios.csv,
-mamdani_s<k>[_wind].png, mamdani_rotor_loss.png.
+Also writes into studies/out/: mamdani_scenarios.csv, mamdani_s<k>[_wind].png,
+mamdani_rotor_loss.png (unless --no-plots).
 """
 
 from __future__ import annotations
@@ -181,14 +185,65 @@ def loss_metrics(r) -> dict:
             "crashed_at_s": float(t[-1]) if crashed else None}
 
 
+def verdict(rows, losses) -> list[str]:
+    """Paper 002's claims beside what QuadMamdani measured, with a verdict each."""
+    def m(key, axis, ctrl="QuadMamdani"):
+        return next(mm for k, _, ax, lab, mm in rows if k == key and ax == axis and lab == ctrl)
+    s1, s1w = m("S1", "z"), m("S1 + wind/noise", "z")
+    s2 = m("S2", "x")
+    s3 = [m("S3", a) for a in ("x", "y", "yaw")]
+    s4 = [m("S4", a) for a in ("x leg 1", "y leg 2", "x leg 3", "y leg 4")]
+    wind_x = m("S2 + wind/noise", "x")
+    tilt_wind = max(s1w["peak_roll_deg"], s1w["peak_pitch_deg"])
+    half = losses.get((0.5, "QuadMamdani"))
+    out = ["", "## Verdict", "", "| paper 002's claim | QuadMamdani here | verdict |", "| --- | --- | --- |"]
+    out.append(f"| scenario 1: 10 m reached within 6 s | 2 % settling {fmt(s1['settle_s'])} s, rise "
+               f"{fmt(s1['rise_s'])} s, overshoot {fmt(s1['overshoot_pct'])} % | "
+               + ("holds" if s1["settle_s"] <= 6.0 else "does not hold") + " |")
+    out.append(f"| scenario 1: roll and pitch within 2-3 deg | calm climb: {fmt(s1['peak_roll_deg'])} / "
+               f"{fmt(s1['peak_pitch_deg'])} deg (symmetric: no tilt to measure); with wind, gusts and noise: "
+               f"{fmt(tilt_wind)} deg | " + ("holds" if tilt_wind <= 3.0 else
+                                             f"nearly: {fmt(tilt_wind - 3.0)} deg above 3 deg in gusts and sensor "
+                                             "noise (the paper does not state its disturbance)") + " |")
+    out.append(f"| scenario 2: x to +5 m (figure only) | settles in {fmt(s2['settle_s'])} s, overshoot "
+               f"{fmt(s2['overshoot_pct'])} %, pitch at most {fmt(s2['peak_pitch_deg'])} deg | cannot be compared: "
+               "the paper gives no number |")
+    out.append(f"| scenario 3: NED X -5, Y +5, yaw 30 deg (figure only) | x / y / yaw settle in "
+               f"{' / '.join(fmt(a['settle_s']) for a in s3)} s; steady error {fmt(s3[0]['steady_error'], 3)} m, "
+               f"{fmt(s3[1]['steady_error'], 3)} m, {fmt(np.degrees(s3[2]['steady_error']), 3)} deg | cannot be "
+               "compared: the paper gives no number; flown as the paper states it |")
+    out.append(f"| scenario 4: the 5 m square (proposed, not flown) | legs settle in "
+               f"{' / '.join(fmt(a['settle_s']) for a in s4)} s | not in the paper: ours |")
+    out.append(f"| (ours) a pure fuzzy PD holds position against wind | x steady error with 3 m/s wind "
+               f"{fmt(wind_x['steady_error'], 3)} m | " + ("does not hold: no integral action"
+                                                          if wind_x["steady_error"] > 0.1 else "holds") + " |")
+    if half is not None:
+        out.append(f"| (ours) rotor 1 at 50 % | altitude dip {fmt(half['peak_dz_m'], 3)} m, horizontal drift "
+                   f"{fmt(half['final_xy_m'], 1)} m after 18 s | "
+                   + ("does not hold position: no integral action" if half["final_xy_m"] > 1.0 else "holds") + " |")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--no-rotor-loss", action="store_true", help="skip the rotor-loss table (1 ms steps, slower)")
+    ap.add_argument("--no-plots", action="store_true", help="tables only")
+    ap.add_argument("--docs", type=Path, default=ROOT / "docs" / "studies",
+                    help="folder of the generated table paper002.md (default docs/studies)")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     names = ["QuadrotorPlant.fmu"] + [f for _, f in CONTROLLERS]
     models = {n: cosim.Model(cosim.fmu_path(n)) for n in names}
-    rows = []
+    rows, losses = [], {}
+    lines = ["<!-- generated by studies/mamdani_scenarios.py: do not edit -->",
+             "# Paper 002: six Mamdani controllers against PID", "",
+             f"Full nonlinear plant, paper 002 airframe, {H * 1000:g} ms communication steps (fmpy master), every "
+             "controller with its defaults. Paper 002's frame is NED; here z is up, y = -y_NED, yaw = -yaw_NED. "
+             "Regenerate with `.venv/bin/python studies/mamdani_scenarios.py`.", ""]
+
+    def say(text=""):
+        print(text)
+        lines.append(text)
     try:
         for wind in (False, True):
             for key, desc, start, ref, stop, axes in SCENARIOS:
@@ -201,17 +256,22 @@ def main():
                                      axis_metrics(r, axis, target, initial, t0, t1)))
                     print(f"  ran {key} {'wind ' if wind else ''}{label}", file=sys.stderr)
                 tag = f"mamdani_{key.lower()}{'_wind' if wind else ''}.png"
-                plot(runs, f"{key}: {desc}{' (3 m/s wind + gusts, sensor noise)' if wind else ''}", OUT / tag,
-                     square=key == "S4")
+                if not args.no_plots:
+                    plot(runs, f"{key}: {desc}{' (3 m/s wind + gusts, sensor noise)' if wind else ''}", OUT / tag,
+                         square=key == "S4")
         cols = ["rise_s", "settle_s", "overshoot_pct", "peak_roll_deg", "peak_pitch_deg", "steady_error", "crashed"]
-        print("\n## Paper 002 scenarios (5 ms steps; steady error in m, or rad for yaw)\n")
-        print("| scenario | axis | controller | rise (s) | 2 % settle (s) | overshoot (%) | peak roll (deg) | "
-              "peak pitch (deg) | steady error | crashed | paper 002 |")
-        print("|" + " --- |" * 11)
+        say("## Scenarios (steady error in m, or rad for yaw)")
+        say()
+        say("Wind: a steady 3 m/s along +x plus gusts (sums of sines, up to about ±1.8 m/s on x, ±1 m/s on y) "
+            "and every sensor noise of the plant at 0.01 SI.")
+        say()
+        say("| scenario | axis | controller | rise (s) | 2 % settle (s) | overshoot (%) | peak roll (deg) | "
+            "peak pitch (deg) | steady error | crashed | paper 002 |")
+        say("|" + " --- |" * 11)
         for key, desc, ax_label, label, m in rows:
             paper = PAPER.get(key.split()[0], "") if not key.endswith("noise") else "not flown (wind not modelled)"
             cells = [fmt(m[c], 3 if c == "steady_error" else 2) for c in cols]
-            print(f"| {key} {desc} | {ax_label} | {label} | " + " | ".join(cells) + f" | {paper} |")
+            say(f"| {key} {desc} | {ax_label} | {label} | " + " | ".join(cells) + f" | {paper} |")
         with open(OUT / "mamdani_scenarios.csv", "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["scenario", "description", "axis", "controller"] + cols)
@@ -219,25 +279,34 @@ def main():
                 w.writerow([key, desc, ax_label, label] + [m[c] for c in cols])
 
         if not args.no_rotor_loss:
-            print("\n## Rotor 1 fault at t = 12 s, hover at 10 m (paper 000's case; 1 ms steps, 30 s)\n")
-            print("| effectiveness | controller | peak abs(dz) (m) | back within 5 cm (s) | abs(dz) at 30 s (m) | "
-                  "abs(xy) at 30 s (m) | peak tilt (deg) | crashed at (s) |")
-            print("|" + " --- |" * 8)
+            say()
+            say("## Rotor 1 fault at t = 12 s, hover at 10 m (paper 000's case; 1 ms steps, 30 s)")
+            say()
+            say("| effectiveness | controller | peak abs(dz) (m) | back within 5 cm (s) | abs(dz) at 30 s (m) | "
+                "abs(xy) at 30 s (m) | peak tilt (deg) | crashed at (s) |")
+            say("|" + " --- |" * 8)
             keep = []
             for eff in (0.5, 0.0):
                 for label, file in CONTROLLERS:
                     r = rotor_loss(models, file, eff)
                     m = loss_metrics(r)
+                    losses[eff, label] = m
                     if eff == 0.5:
                         keep.append((label, r))
-                    print(f"| {eff} | {label} | {fmt(m['peak_dz_m'], 3)} | {fmt(m['back_within_5cm_s'])} | "
-                          f"{fmt(m['final_dz_m'], 3)} | {fmt(m['final_xy_m'], 3)} | {fmt(m['peak_tilt_deg'])} | "
-                          f"{fmt(m['crashed_at_s']) if m['crashed_at_s'] is not None else '-'} |")
-            plot(keep, "rotor 1 at effectiveness 0.5 from t = 12 s", OUT / "mamdani_rotor_loss.png")
+                    say(f"| {eff} | {label} | {fmt(m['peak_dz_m'], 3)} | {fmt(m['back_within_5cm_s'])} | "
+                        f"{fmt(m['final_dz_m'], 3)} | {fmt(m['final_xy_m'], 3)} | {fmt(m['peak_tilt_deg'])} | "
+                        f"{fmt(m['crashed_at_s']) if m['crashed_at_s'] is not None else '-'} |")
+            if not args.no_plots:
+                plot(keep, "rotor 1 at effectiveness 0.5 from t = 12 s", OUT / "mamdani_rotor_loss.png")
     finally:
         for m in models.values():
             m.cleanup()
-    print(f"\nwrote {OUT}/mamdani_*.png and mamdani_scenarios.csv")
+    lines += verdict(rows, losses)
+    if not args.no_rotor_loss:
+        args.docs.mkdir(parents=True, exist_ok=True)
+        (args.docs / "paper002.md").write_text("\n".join(lines) + "\n")
+        print(f"wrote {args.docs / 'paper002.md'}")
+    print(f"wrote {OUT}/mamdani_scenarios.csv" + ("" if args.no_plots else " and mamdani_*.png"))
 
 
 if __name__ == "__main__":
