@@ -3,7 +3,7 @@
 fault scenarios through the native runner (quadsim), one comparison table, a flight report
 per scenario (interactive time plots and a 3-D replay, quadfmu.report) and one summary figure.
 
-    python demo/demo.py [--out dist/demo] [--fmu-dir DIR] [--quadsim PATH] [--jobs N]
+    python demo/demo.py [--out dist/demo] [--fmu-dir DIR] [--quadsim PATH] [--jobs N] [--table-only]
 
 Scenarios (files under demo/scenarios/ and scenarios/):
   rotor 1 at 50 %   hover at 10 m, rotor 1 keeps half its effectiveness from 5 s (paper 000)
@@ -103,6 +103,14 @@ def cell(j: dict) -> str:
     return f"{mark} {j['altitude_lost']:.2f}/{err}"
 
 
+def markdown_table(table: dict, controllers: list[str]) -> str:
+    """The table as the README shows it (tests/python/test_readme.py checks that it does)."""
+    lines = ["| controller | " + " | ".join(sc.title for sc in SCENARIOS) + " |",
+             "| --- |" + " --- |" * len(SCENARIOS)]
+    lines += [f"| {c} | " + " | ".join(cell(table[(sc.key, c)]) for sc in SCENARIOS) + " |" for c in controllers]
+    return "\n".join(lines) + "\n"
+
+
 def summary_figure(table: dict, controllers: list[str], out: Path):
     import matplotlib
     matplotlib.use("Agg")
@@ -138,6 +146,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--fmu-dir", type=Path, default=None, help="folder of the FMUs and fmus.json (default dist/)")
     ap.add_argument("--quadsim", default=None, help="native runner binary (default target/release/quadsim)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel runs")
+    ap.add_argument("--table-only", action="store_true",
+                    help="write table.md and table.json only (no flight reports, no figure): the README's check")
     args = ap.parse_args(argv)
     if args.fmu_dir is not None:
         os.environ["QUAD_FMU_DIR"] = str(args.fmu_dir.resolve())
@@ -177,6 +187,11 @@ def main(argv: list[str] | None = None) -> int:
     for c in controllers:
         print(f"| {c:<{width}} | " + " | ".join(f"{cell(table[(sc.key, c)]):<17}" for sc in SCENARIOS) + " |")
 
+    (out / "table.json").write_text(json.dumps({f"{k[0]}/{k[1]}": v for k, v in table.items()}, indent=1))
+    (out / "table.md").write_text(markdown_table(table, controllers))
+    if args.table_only:
+        print(f"table: {out / 'table.md'}")
+        return 0
     for sc in SCENARIOS:
         desc = json.loads(sc.file.read_text()).get("description", "")
         events = [(sc.fault_time, sc.event)] if sc.fault_time is not None else []
@@ -184,7 +199,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"flight report: {path.relative_to(REPO) if path.is_relative_to(REPO) else path}")
     figure = out / "summary.png"
     summary_figure(table, controllers, figure)
-    (out / "table.json").write_text(json.dumps({f"{k[0]}/{k[1]}": v for k, v in table.items()}, indent=1))
     print(f"summary figure: {figure.relative_to(REPO) if figure.is_relative_to(REPO) else figure}")
     print(f"total {time.perf_counter() - start:.1f} s")
     return 0
