@@ -271,12 +271,10 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options) -> Res
             }
             progress.update(t);
 
-            let remaining = t_end - t;
-            if remaining <= 1e-9 * t_end.abs().max(1.0) {
+            let Some(h) = crate::scenario::next_step(t, t_end, s.step) else {
                 progress.update(t_end);
                 return Ok((String::new(), steps));
-            }
-            let h = s.step.min(remaining);
+            };
             for (slave, label) in [(&mut c, &controller.model_identifier), (&mut p, &plant.model_identifier)] {
                 if slave.do_step(t, h)? == StepOutcome::Discarded {
                     progress.finish();

@@ -27,6 +27,18 @@ usage:
       scenario inline (its \"controller\" names the FMU); prints one JSON line per case:
       {\"id\", \"controller\", \"steps\", \"wall_s\", \"stop_reason\", \"metrics\"} or {\"id\", \"error\"}.
       Each FMU is unpacked once for the whole batch.
+  quadsim expand SCENARIO.json [--check] [--duration S] [--dir DIR] [--origin NAME]
+      Checks a scenario (--check: only that) and prints what a master needs, as one JSON object: the scenario,
+      \"time\" (the communication points), \"reference\" ([x, y, z, yaw] at each), \"plant_start_values\"
+      ([name, value] in the order to set them), \"events\" ([time, [[input, value], ...]]) and
+      \"variants\" (each study variant's label, controller, plant_start_values and
+      controller_parameters). The Python package (quadfmu.scenario) asks this instead of
+      expanding the file itself.
+  quadsim metrics SCENARIO.json --csv RUN.csv [--duration S] [--dir DIR] [--origin NAME]
+      Prints the metrics (as `run` writes them) of a run recorded in RUN.csv: a `time` column
+      and at least position[1..3], position_ref[1..3], attitude[1..3], yaw_ref and crashed (0/1).
+SCENARIO.json may be `-`: the scenario on standard input, named NAME in errors, a table
+reference's CSV relative to DIR (default: the working directory).
 FMU arguments are paths, or file names in $QUAD_FMU_DIR (default: dist/).";
 
 fn main() -> ExitCode {
@@ -35,6 +47,8 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("run") => run(&args[1..]),
         Some("batch") => batch(&args[1..]),
+        Some("expand") => expand(&args[1..]),
+        Some("metrics") => metrics(&args[1..]),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             return ExitCode::SUCCESS;
@@ -116,6 +130,118 @@ fn run(args: &[String]) -> Result<(), String> {
     std::fs::write(&mpath, serde_json::to_string_pretty(&doc).expect("plain data"))
         .map_err(|e| format!("{}: {e}", mpath.display()))?;
     Ok(())
+}
+
+/// The longest grid `expand` writes (points): 10^7, a day at 10 ms steps.
+const MAX_EXPANDED_POINTS: f64 = 1e7;
+
+/// The scenario of `expand` and `metrics`: a file, or `-` for standard input.
+fn read_scenario(f: &Flags) -> Result<Scenario, String> {
+    let [file] = f.positional.as_slice() else {
+        return Err(format!("expects one scenario file (or -)\n{USAGE}"));
+    };
+    let mut s = if file == "-" {
+        let mut text = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut text).map_err(|e| format!("stdin: {e}"))?;
+        let origin = f.values.get("--origin").map_or("-", String::as_str);
+        let dir = f.values.get("--dir").map(PathBuf::from).unwrap_or_default();
+        Scenario::from_slice(&text, origin, &dir).map_err(|e| e.to_string())?
+    } else {
+        Scenario::load(Path::new(file)).map_err(|e| e.to_string())?
+    };
+    if let Some(d) = f.values.get("--duration") {
+        s.duration = d.parse().map_err(|_| format!("--duration {d}: not a number"))?;
+    }
+    Ok(s)
+}
+
+fn expand(args: &[String]) -> Result<(), String> {
+    let f = parse_flags(args, &["--duration", "--dir", "--origin"], &["--check"])?;
+    let s = read_scenario(&f)?;
+    if f.switches.iter().any(|x| x == "--check") {
+        return Ok(());
+    }
+    // The grid is as long as the run; refuse one no master could fly rather than exhaust memory.
+    let points = s.duration / s.step;
+    if points > MAX_EXPANDED_POINTS {
+        return Err(format!(
+            "{}: duration {} s at step {} s is {points:.3e} communication points, more than the {MAX_EXPANDED_POINTS:e} \
+             `expand` writes out",
+            f.positional[0], s.duration, s.step
+        ));
+    }
+    let time = s.time_grid();
+    let reference: Vec<[f64; 4]> = time.iter().map(|&t| s.reference_at(t)).collect();
+    let pairs = |v: Vec<(String, quadsim::scenario::StartValue)>| -> Vec<serde_json::Value> {
+        v.into_iter().map(|(n, x)| json!([n, x])).collect()
+    };
+    let variants: Vec<serde_json::Value> = s
+        .compare
+        .iter()
+        .map(|v| {
+            let w = s.with_variant(v);
+            json!({"label": v.label, "controller": v.controller, "plant_start_values": pairs(w.plant_start_values()),
+                   "controller_parameters": w.controller_parameters})
+        })
+        .collect();
+    let doc = json!({
+        "scenario": s,
+        "time": time,
+        "reference": reference,
+        "plant_start_values": pairs(s.plant_start_values()),
+        "events": s.fault_events().into_iter().map(|(t, v)| json!([t, v])).collect::<Vec<_>>(),
+        "variants": variants,
+    });
+    writeln!(std::io::stdout().lock(), "{doc}").map_err(|e| format!("stdout: {e}"))
+}
+
+fn metrics(args: &[String]) -> Result<(), String> {
+    let f = parse_flags(args, &["--csv", "--duration", "--dir", "--origin"], &[])?;
+    let s = read_scenario(&f)?;
+    let csv = f.values.get("--csv").ok_or_else(|| format!("metrics needs --csv RUN.csv\n{USAGE}"))?;
+    let record = read_record(Path::new(csv))?;
+    let m = serde_json::to_string(&Metrics::of(&s, &record)).expect("plain data");
+    writeln!(std::io::stdout().lock(), "{m}").map_err(|e| format!("stdout: {e}"))
+}
+
+/// A run from its CSV (`time`, then one column per signal), as [`quadsim::write_csv`] writes it.
+fn read_record(path: &Path) -> Result<quadsim::Record, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().ok_or_else(|| format!("{}: empty", path.display()))?.split(',').collect();
+    if header.first() != Some(&"time") {
+        return Err(format!("{}: the first column must be `time`", path.display()));
+    }
+    let mut time = Vec::new();
+    let mut columns = vec![Vec::new(); header.len() - 1];
+    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != header.len() {
+            return Err(format!(
+                "{}: line {}: {} cells, the header has {}",
+                path.display(),
+                i + 2,
+                cells.len(),
+                header.len()
+            ));
+        }
+        let number = |c: &str| {
+            c.trim().parse::<f64>().map_err(|_| format!("{}: line {}: `{c}` is not a number", path.display(), i + 2))
+        };
+        time.push(number(cells[0])?);
+        for (col, c) in columns.iter_mut().zip(&cells[1..]) {
+            col.push(number(c)?);
+        }
+    }
+    Ok(quadsim::Record {
+        controller: String::new(),
+        names: header[1..].iter().map(|n| n.to_string()).collect(),
+        time,
+        columns,
+        stop_reason: String::new(),
+        wall_s: 0.0,
+        steps: 0,
+    })
 }
 
 fn summary(s: &Scenario, r: &quadsim::Record, m: Option<&Metrics>) -> serde_json::Value {

@@ -1,11 +1,13 @@
 //! Scenario files (`scenarios/*.json`, schema `scenarios/schema.json`) read with serde_json.
 //!
-//! The same file format the Python runner (`studies/scenario.py`) reads with the JSON Schema; a
-//! bad file is refused with an error that names the file and the field (`faults[1].index: ...`),
-//! or the line and column for text that is not JSON. Everything the closed loop needs from a
-//! scenario is computed here exactly as the Python runner computes it (the reference's
-//! arithmetic, the sticky fault events with their 1e-9 s tolerance, the plant start values), so
-//! both runners drive the FMUs with the same bits.
+//! The one definition of what a scenario file means. A bad file is refused with an error that
+//! names the file and the field (`faults[1].index: ...`), or the line and column for text that is
+//! not JSON. Everything a master needs from a scenario is computed here: the reference at each
+//! communication point, the sticky fault events with their 1e-9 s tolerance, the plant start
+//! values. The Python package asks for them (`quadsim expand`, `quadfmu.scenario`) instead of
+//! computing them, so both runners drive the FMUs with the same bits. The schema
+//! (`scenarios/schema.json`) documents the format; a test checks that it refuses what this
+//! reader refuses.
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -97,7 +99,7 @@ pub struct Noise {
 }
 
 impl Noise {
-    /// `(name, std)` in the order the Python runner sets them (the file's order there; the
+    /// `(name, std)` in the order a master sets them (the file's order there; the
     /// plant does not depend on the order).
     fn entries(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
         [
@@ -361,7 +363,7 @@ impl Scenario {
         s
     }
 
-    /// The plant's start values, in the Python runner's order: airframe, initial position,
+    /// The plant's start values, in the order a master sets them: airframe, initial position,
     /// noise seed, noise standard deviations, then `plant_parameters` (which win).
     pub fn plant_start_values(&self) -> Vec<(String, StartValue)> {
         let mut out: Vec<(String, StartValue)> = vec![("airframe".into(), self.airframe.into())];
@@ -399,7 +401,20 @@ impl Scenario {
         events
     }
 
-    /// `[x, y, z, yaw]` of the reference at `t`, with the Python runner's arithmetic.
+    /// The communication points a master steps through, `0, h, 2h, ...` accumulated as the
+    /// closed loop does (the last step shortened to end on `duration`): [`next_step`] for each.
+    pub fn time_grid(&self) -> Vec<f64> {
+        let mut t = 0.0;
+        let mut out = vec![t];
+        while let Some(h) = next_step(t, self.duration, self.step) {
+            t += h;
+            out.push(t);
+        }
+        out
+    }
+
+    /// `[x, y, z, yaw]` of the reference at `t` (for a square, with Python's floor division:
+    /// the definition the first results were made with, kept so they reproduce).
     pub fn reference_at(&self, t: f64) -> [f64; 4] {
         match &self.reference {
             Reference::Hold { position, yaw } => {
@@ -440,6 +455,13 @@ impl Scenario {
             }
         }
     }
+}
+
+/// The step from `t` toward `t_end` (`None` once there, within 1e-9 relative): `step`, or what
+/// is left. The one rule of the time grid, for [`Scenario::time_grid`] and the closed loop.
+pub fn next_step(t: f64, t_end: f64, step: f64) -> Option<f64> {
+    let remaining = t_end - t;
+    if remaining <= 1e-9 * t_end.abs().max(1.0) { None } else { Some(step.min(remaining)) }
 }
 
 /// Python's `float.__floordiv__` (CPython `float_floor_div`): not `floor(a / b)`, which differs
@@ -509,6 +531,22 @@ mod tests {
     }
 
     const MINIMAL: &str = r#"{"name": "n", "duration": 1, "step": 0.01, "reference": {"kind": "hold"}}"#;
+
+    #[test]
+    fn the_time_grid_ends_on_the_duration_with_a_shortened_last_step() {
+        // 0.1 + 0.1 = 0.2; 0.3 - 0.2 = 0.09999999999999998 is the last step, ending on 0.3 exactly.
+        let s = Scenario { duration: 0.3, step: 0.1, ..parse(MINIMAL).unwrap() };
+        assert_eq!(s.time_grid(), vec![0.0, 0.1, 0.2, 0.3]);
+        // 0.25 s at 0.1: two full steps and one of 0.05.
+        let s = Scenario { duration: 0.25, step: 0.1, ..parse(MINIMAL).unwrap() };
+        let g = s.time_grid();
+        assert_eq!(g.len(), 4);
+        assert_eq!(*g.last().unwrap(), 0.25);
+        // 1 s at 1 ms: 1001 points, the accumulated sum stopping within 1e-9 of 1.
+        let g = parse(MINIMAL).map(|s| Scenario { step: 0.001, ..s }).unwrap().time_grid();
+        assert_eq!(g.len(), 1001);
+        assert!((g[1000] - 1.0).abs() < 1e-9, "{}", g[1000]);
+    }
 
     #[test]
     fn python_floor_division_matches_cpython_on_its_awkward_cases() {

@@ -72,15 +72,12 @@ def test_native_runner_is_bit_identical_to_the_python_master(fmus, tmp_path, nam
         a = np.asarray(v, dtype=float)
         assert np.array_equal(a, n[k], equal_nan=True), \
             f"{k}: max |native - python| = {np.nanmax(np.abs(a - n[k]))}"
-    # Both wrote metrics over the same trajectory (numpy's pairwise sums vs the runner's
-    # running sums: equal to rounding).
+    # One definition of the metrics (quadsim's, which quadfmu.scenario asks): equal to the bit.
     m_py = scenario.metrics(s, r)
     m_native = json.loads((tmp_path / "metrics.json").read_text())["metrics"][controller]
     assert set(m_native) == set(m_py)
     for k, v in m_py.items():
-        if isinstance(v, float) and np.isfinite(v):
-            assert m_native[k] == pytest.approx(v, rel=1e-9, abs=1e-12), k
-        elif isinstance(v, float):
+        if isinstance(v, float) and not np.isfinite(v):
             assert m_native[k] is None, k  # JSON has no NaN: serde_json writes null
         else:
             assert m_native[k] == v, k

@@ -141,7 +141,11 @@ def test_mutated_scenario_files_are_read_or_refused_with_the_field(tmp_path, kin
             except scenario.ScenarioError as e:
                 refused += 1
                 message = str(e)
-                if not re.match(re.escape(str(path)) + ": " + FIELD + ": .", message):
+                # The field, or the line and column; an unknown key is named as it is, whatever
+                # its characters (as quadsim's own fuzz test accepts).
+                named = re.match(re.escape(str(path)) + ": " + FIELD + ": .", message) or re.match(
+                    re.escape(str(path)) + r": \S.*?: unknown field `", message, re.S)
+                if not named:
                     failures.append(f"{source.name} #{k}: message does not name file and field: {message[:200]}")
                 continue
             except Exception as e:  # noqa: BLE001 -- any other exception is the failure under test

@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import jsonschema
 import pytest
 
 from quadfmu import scenario
@@ -36,19 +37,25 @@ def test_the_papers_scenarios_are_shipped_and_valid():
             assert len(r["position_ref"]) == 3 and all(np.isfinite(r["position_ref"]))
 
 
+# A bad file is refused by the runner's reader (quadsim expand, which quadfmu.scenario asks), with
+# the field; and by scenarios/schema.json, the format's documentation (so the schema cannot
+# drift from what the reader accepts).
 BAD = [
-    ({"duration": "long"}, "duration: 'long' is not of type 'number'"),
-    ({"step": 0.5}, "step: 0.5 is greater than the maximum of 0.1"),
-    ({"colour": "red"}, "(top level): Additional properties are not allowed ('colour' was unexpected)"),
+    ({"duration": "long"}, 'duration: invalid type: string "long", expected f64'),
+    ({"step": 0.5}, "step: 0.5 must be in (0, 0.1] s"),
+    ({"colour": "red"}, "colour: unknown field `colour`, expected one of `name`"),
     ({"reference": {"kind": "steps", "steps": [{"time": -1, "position": [0, 0, 1]}]}},
-     "reference.steps[0].time: -1 is less than the minimum of 0"),
-    ({"reference": {"kind": "circle", "radius": 2, "omega": 0.5}}, "reference: 'center' is a required property"),
+     "reference.steps[0].time: -1 must be ≥ 0"),
+    ({"reference": {"kind": "circle", "radius": 2, "omega": 0.5}}, "reference: missing field `center`"),
     ({"faults": [{"time": 1, "input": "gyro_bias", "value": [0.5, 0.5]}]},
-     "faults[0].value: [0.5, 0.5] is too short"),
+     "faults[0].value: gyro_bias has 3 elements, got 2"),
     ({"faults": [{"time": 1, "input": "wind", "value": 3.0}]}, "faults[0].index: a single value needs the element"),
     ({"faults": [{"time": 1, "input": "gyro_bias", "index": 4, "value": 0.1}]}, "faults[0].index: gyro_bias has elements 1..3"),
-    ({"faults": [{"time": 1, "input": "rotor_power", "index": 1, "value": 0}]}, "faults[0].input: 'rotor_power' is not one of"),
+    ({"faults": [{"time": 1, "input": "rotor_power", "index": 1, "value": 0}]},
+     "faults[0].input: unknown variant `rotor_power`"),
 ]
+# What the schema alone cannot say (the element count of a single value's input).
+SCHEMA_SILENT = {"faults[0].index: a single value needs the element", "faults[0].index: gyro_bias has elements 1..3"}
 
 
 @pytest.mark.parametrize("change,message", BAD)
@@ -60,6 +67,16 @@ def test_a_bad_scenario_is_refused_naming_the_field(tmp_path, change, message):
     with pytest.raises(scenario.ScenarioError) as e:
         scenario.load(path)
     assert str(e.value).startswith(f"{path}: ") and message in str(e.value), str(e.value)
+    if message not in SCHEMA_SILENT:
+        schema = json.loads(scenario.SCHEMA.read_text())
+        assert list(jsonschema.Draft202012Validator(schema).iter_errors(s)), "the schema accepts what the reader refuses"
+
+
+def test_every_shipped_file_follows_the_schema():
+    schema = json.loads(scenario.SCHEMA.read_text())
+    for p in SHIPPED:
+        errors = [e.message for e in jsonschema.Draft202012Validator(schema).iter_errors(json.loads(p.read_text()))]
+        assert not errors, (p.name, errors)
 
 
 def test_broken_json_names_the_line(tmp_path):
