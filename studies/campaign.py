@@ -11,9 +11,17 @@ processes or on a Dask cluster.
 Factors (grid: every combination of the lists in --grid FILE.json or the defaults below; sample:
 --sample N cases drawn with --seed): fault rotor (1..4), fault time (s), rotor effectiveness after
 the fault (0 = complete loss), gyro fault (none, or a bias/drift on every axis from the fault
-time), wind (m/s along x, from t = 0), noise seed (the plant's sensor noise is on with the
-standard deviations of --noise when a case has a seed > 0). Every case hovers at 10 m and runs
-until `after` seconds past the fault.
+time), wind (m/s along x, from t = 0), plant mismatch (`mismatch`: a plant parameter off while
+the controllers keep their defaults, written name*factor or name[k]*factor, e.g. inertia*0.7,
+inertia[3]*0.7, rotor_inertia*2; default none), noise seed (the plant's sensor noise is on with
+the standard deviations of --noise when a case has a seed > 0). Every case hovers at 10 m and
+runs until `after` seconds past the fault.
+
+--space combined draws the combined-fault sample instead (quadfmu.campaign.COMBINED): a complete
+loss in a third of the cases, else an effectiveness uniform in [0, 1]; fault time uniform in
+[2, 6] s; gyro none, bias (each axis uniform in +-0.3 rad/s) or drift (+-0.03 rad/s^2) from the
+fault; wind up to 5 m/s from any horizontal direction; sensor noise always on; with --mismatch
+M ..., each case also draws one plant mismatch.
 
 Writes into --out (default studies/out/campaign/):
   results.jsonl   one line per finished case as it arrives (the campaign resumes from it: cases
@@ -34,7 +42,7 @@ import os
 import sys
 from pathlib import Path
 
-from quadfmu.campaign import CampaignError, grid_cases, run_campaign, sample_cases
+from quadfmu.campaign import CampaignError, combined_cases, grid_cases, run_campaign, sample_cases
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -103,9 +111,18 @@ def main(argv=None) -> int:
     ap.add_argument("--grid", help="JSON file: factor -> list of values (missing factors take the defaults)")
     ap.add_argument("--sample", type=int, help="draw this many random cases instead of the grid")
     ap.add_argument("--seed", type=int, default=0, help="seed of the random sample")
+    ap.add_argument("--space", choices=["default", "combined"], default="default",
+                    help="what --sample draws from (combined: the combined-fault space, see above)")
+    ap.add_argument("--mismatch", nargs="+", metavar="M", help="plant mismatches --space combined draws from")
+    ap.add_argument("--markdown", type=Path, metavar="FILE",
+                    help="also write the summary table (and what was run) into FILE")
     ap.add_argument("--after", type=float, default=6.0, help="seconds simulated after the fault")
     ap.add_argument("--step", type=float, default=0.005, help="communication step, s")
     ap.add_argument("--survival-error", type=float, default=2.0, help="largest position error of a survivor, m")
+    ap.add_argument("--survival", choices=["error", "band"], default="error",
+                    help="error: no crash and the position error within --survival-error all along; band: no "
+                         "crash, the altitude never 1 m below the reference after the fault and the position "
+                         "error below 1 m at the end (use --after 8)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local pool size")
     ap.add_argument("--batch-size", type=int, default=4, help="cases per quadsim process / Dask task")
     ap.add_argument("--scheduler", help="Dask scheduler address: run on that cluster")
@@ -114,19 +131,38 @@ def main(argv=None) -> int:
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
     try:
-        if args.sample:
+        if args.space == "combined" and not args.sample:
+            raise CampaignError("--space combined needs --sample N")
+        if args.sample and args.space == "combined":
+            cases = combined_cases(args.controllers, args.sample, args.seed, args.mismatch)
+        elif args.sample:
             cases = sample_cases(args.controllers, args.sample, args.seed)
         else:
             grid = json.loads(Path(args.grid).read_text()) if args.grid else {}
             cases = grid_cases(args.controllers, grid)
         res = run_campaign(cases, Path(args.out), workers=args.workers, scheduler=args.scheduler,
                            local_cluster=args.local_cluster, batch_size=args.batch_size, after=args.after,
-                           step=args.step, survival_error=args.survival_error, quiet=args.quiet)
+                           step=args.step, survival_error=args.survival_error, survival=args.survival,
+                           quiet=args.quiet)
     except CampaignError as e:
         print(f"campaign: {e}", file=sys.stderr)
         return 2
     plot(res["rows"], Path(args.out) / "survival.png")
     print(summary_table(res["rows"]))
+    if args.markdown:
+        what = (f"{args.sample} cases of the combined-fault space (seed {args.seed}"
+                + (f"; mismatches {', '.join(args.mismatch)}" if args.mismatch else "") + ")"
+                if args.space == "combined" else
+                f"{args.sample} random cases (seed {args.seed})" if args.sample else
+                f"the grid {args.grid or '(defaults)'}")
+        args.markdown.parent.mkdir(parents=True, exist_ok=True)
+        args.markdown.write_text(
+            f"<!-- generated by studies/campaign.py: do not edit -->\n\n"
+            f"`studies/campaign.py {' '.join(argv if argv is not None else sys.argv[1:])}`: {what}, "
+            f"{args.step * 1000:g} ms steps, {args.after:g} s after the fault; survived = "
+            + ("no crash, the altitude never 1 m below the reference after the fault, and the position error "
+               f"below 1 m {args.after:g} s after it" if args.survival == "band" else
+               f"no crash and the position error within {args.survival_error:g} m all along") + ".\n\n" + summary_table(res["rows"]) + "\n")
     rate = res["ran"] / res["wall_s"] if res["wall_s"] > 0 else float("nan")
     print(f"\n{res['cases']} cases ({res['ran']} run now, the rest from {args.out}/results.jsonl) on {res['engine']}: "
           f"{res['wall_s']:.1f} s, {rate:.1f} cases/s; wrote {args.out}/results.csv and survival.png")

@@ -18,6 +18,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from .master import REPO_ROOT
+from .scenario import quadsim_binary
 
 DEFAULT_GRID = {
     "rotor": [1, 2, 3, 4],
@@ -36,9 +37,23 @@ SAMPLE_SPACE = {
     "seed": list(range(16)),
 }
 GYRO_FAULTS = {"none": None, "bias": ("gyro_bias", 0.2), "drift": ("gyro_drift", 0.05)}
-FACTORS = ["controller", "rotor", "fault_time", "effectiveness", "gyro", "wind", "seed"]
+# The combined-fault sample (`--space combined`): effectiveness 0 with
+# probability 1/3, else uniform in [0, 1]; fault time uniform in [2, 6] s; gyro none, bias or
+# drift with every axis uniform in [-0.3, 0.3] rad/s or [-0.03, 0.03] rad/s^2 from the fault; wind
+# of a speed uniform in [0, 5] m/s from a uniform horizontal direction; sensor noise always on
+# (seed >= 1); the plant's parameters off by one of `mismatch` (default: none).
+COMBINED = {"complete_share": 1.0 / 3.0, "fault_time": (2.0, 6.0), "bias": 0.3, "drift": 0.03, "wind": 5.0}
+FACTORS = ["controller", "rotor", "fault_time", "effectiveness", "gyro", "gyro_value", "wind", "wind_direction",
+           "mismatch", "seed"]
+# Factors newer than the first campaigns, with the value that leaves a case as it was (and its id).
+DEFAULTS = {"gyro_value": None, "wind_direction": 0.0, "mismatch": "none"}
 METRICS = ["survived", "crashed", "crashed_at_s", "max_position_error_m", "final_position_error_m",
-           "rms_position_error_m", "peak_tilt_deg", "stop_reason"]
+           "rms_position_error_m", "peak_tilt_deg", "max_altitude_loss_after_fault_m", "stop_reason"]
+# What "survived" means (run_campaign's `survival`):
+#   "error" -- never crashed and the position error within `survival_error` all along;
+#   "band"  -- never crashed, the altitude never more than 1 m below the reference after
+#              the fault, and the position error below 1 m at the end (run `after` >= 8 s).
+SURVIVAL = ("error", "band")
 
 
 class CampaignError(RuntimeError):
@@ -50,22 +65,76 @@ class CampaignError(RuntimeError):
 # --------------------------------------------------------------------------------------------
 
 def case_id(case: dict) -> str:
-    """A stable, readable identifier of a case's factors."""
-    return (f"{Path(case['controller']).stem}_r{case['rotor']}_t{case['fault_time']:g}_e{case['effectiveness']:g}"
-            f"_{case['gyro']}_w{case['wind']:g}_s{case['seed']}")
+    """A stable, readable identifier of a case's factors (the newer factors appear only when set)."""
+    base = (f"{Path(case['controller']).stem}_r{case['rotor']}_t{case['fault_time']:g}_e{case['effectiveness']:g}"
+            f"_{case['gyro']}")
+    if case.get("gyro_value") is not None:
+        base += "[" + ",".join(f"{v:g}" for v in case["gyro_value"]) + "]"
+    base += f"_w{case['wind']:g}"
+    if case.get("wind_direction", 0.0):
+        base += f"@{case['wind_direction']:g}"
+    if case.get("mismatch", "none") != "none":
+        base += f"_m{case['mismatch']}"
+    return base + f"_s{case['seed']}"
+
+
+def parse_mismatch(text: str) -> tuple[str, int | None, float]:
+    """`name*factor` or `name[k]*factor` (k 1-based) -> (name, k or None, factor)."""
+    try:
+        name, factor = text.rsplit("*", 1)
+        index = None
+        if name.endswith("]"):
+            name, k = name[:-1].split("[")
+            index = int(k)
+        return name, index, float(factor)
+    except ValueError:
+        raise CampaignError(f"mismatch {text!r}: write name*factor or name[k]*factor, e.g. inertia*0.7, "
+                            f"inertia[3]*0.7, rotor_inertia*2") from None
+
+
+def mismatch_parameters(mismatch: str, plant_defaults: dict[str, float]) -> dict:
+    """The plant parameters of a mismatch (scalar names and `name[k]` elements, as the scenario
+    files name them), from the plant's default values."""
+    if mismatch == "none":
+        return {}
+    name, index, factor = parse_mismatch(mismatch)
+    elements = sorted((k for k in plant_defaults if k.startswith(name + "[")), key=lambda k: int(k[len(name) + 1:-1]))
+    if index is None and name in plant_defaults:
+        return {name: plant_defaults[name] * factor}
+    if not elements:
+        raise CampaignError(f"mismatch {mismatch!r}: the plant has no parameter {name!r}")
+    if index is None:
+        return {k: plant_defaults[k] * factor for k in elements}
+    if not 1 <= index <= len(elements):
+        raise CampaignError(f"mismatch {mismatch!r}: {name} has {len(elements)} elements")
+    return {elements[index - 1]: plant_defaults[elements[index - 1]] * factor}
+
+
+def plant_defaults(fmu_dir: str) -> dict[str, float]:
+    """The plant FMU's parameter start values (Real), by name."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(Path(fmu_dir) / "QuadrotorPlant.fmu"))
+    return {v.name: float(v.start) for v in md.modelVariables
+            if v.causality == "parameter" and v.type == "Real" and v.start is not None}
 
 
 def grid_cases(controllers: list[str], grid: dict) -> list[dict]:
-    unknown = set(grid) - set(DEFAULT_GRID)
+    known = {*DEFAULT_GRID, "mismatch"}
+    unknown = set(grid) - known
     if unknown:
-        raise CampaignError(f"--grid: unknown factor(s) {sorted(unknown)}; the factors are {sorted(DEFAULT_GRID)}")
-    g = {**DEFAULT_GRID, **grid}
+        raise CampaignError(f"--grid: unknown factor(s) {sorted(unknown)}; the factors are {sorted(known)}")
+    g = {**DEFAULT_GRID, "mismatch": ["none"], **grid}
+    for m in g["mismatch"]:
+        if m != "none":
+            parse_mismatch(m)
     cases = []
     for c in controllers:
-        for rotor, tf, eff, gyro, wind, seed in itertools.product(
-                g["rotor"], g["fault_time"], g["effectiveness"], g["gyro"], g["wind"], g["seed"]):
+        for rotor, tf, eff, gyro, wind, mismatch, seed in itertools.product(
+                g["rotor"], g["fault_time"], g["effectiveness"], g["gyro"], g["wind"], g["mismatch"], g["seed"]):
             cases.append({"controller": c, "rotor": int(rotor), "fault_time": float(tf), "effectiveness": float(eff),
-                          "gyro": gyro, "wind": float(wind), "seed": int(seed)})
+                          "gyro": gyro, "gyro_value": None, "wind": float(wind), "wind_direction": 0.0,
+                          "mismatch": mismatch, "seed": int(seed)})
     return cases
 
 
@@ -78,21 +147,59 @@ def sample_cases(controllers: list[str], n: int, seed: int) -> list[dict]:
     for _ in range(n):
         draws.append({k: v[int(rng.integers(len(v)))] for k, v in SAMPLE_SPACE.items()}
                      | {"effectiveness": round(float(rng.uniform(0.0, 1.0)), 3)})
-    return [{"controller": c, **{k: d[k] for k in FACTORS if k != "controller"}} for c in controllers for d in draws]
+    return [{"controller": c, **DEFAULTS, **{k: d[k] for k in FACTORS if k in d}} for c in controllers for d in draws]
 
 
-def scenario(case: dict, after: float, step: float, noise: dict) -> dict:
-    """The scenario file (scenarios/schema.json) of one case."""
+def combined_cases(controllers: list[str], n: int, seed: int, mismatches: list[str] | None = None) -> list[dict]:
+    """n cases of the combined-fault space (COMBINED); every controller flies the same n cases.
+    With `mismatches`, each case also draws one of them (uniformly)."""
+    import numpy as np
+
+    mismatches = mismatches or ["none"]
+    for m in mismatches:
+        if m != "none":
+            parse_mismatch(m)
+    rng = np.random.default_rng(seed)
+    draws = []
+    for _ in range(n):
+        rotor = int(rng.integers(1, 5))
+        complete = bool(rng.uniform() < COMBINED["complete_share"])
+        eff = 0.0 if complete else round(float(rng.uniform(0.0, 1.0)), 3)
+        tf = round(float(rng.uniform(*COMBINED["fault_time"])), 3)
+        gyro = ("none", "bias", "drift")[int(rng.integers(3))]
+        size = {"none": 0.0, "bias": COMBINED["bias"], "drift": COMBINED["drift"]}[gyro]
+        value = [round(float(v), 4) for v in rng.uniform(-size, size, 3)]
+        wind = round(float(rng.uniform(0.0, COMBINED["wind"])), 3)
+        direction = round(float(rng.uniform(0.0, 360.0)), 1)
+        mismatch = mismatches[int(rng.integers(len(mismatches)))]
+        draws.append({"rotor": rotor, "fault_time": tf, "effectiveness": eff, "gyro": gyro,
+                      "gyro_value": value if gyro != "none" else None, "wind": wind, "wind_direction": direction,
+                      "mismatch": mismatch, "seed": int(rng.integers(1, 16))})
+    return [{"controller": c, **d} for c in controllers for d in draws]
+
+
+def scenario(case: dict, after: float, step: float, noise: dict, plant: dict | None = None) -> dict:
+    """The scenario file (scenarios/schema.json) of one case; `plant`: the plant's default
+    parameter values (needed by a case with a mismatch)."""
+    import math
+
     faults = [{"time": case["fault_time"], "input": "rotor_effectiveness", "index": case["rotor"],
                "value": case["effectiveness"]}]
     gyro = GYRO_FAULTS[case["gyro"]]
     if gyro:
-        faults.append({"time": case["fault_time"], "input": gyro[0], "value": [gyro[1]] * 3})
+        value = case.get("gyro_value") or [gyro[1]] * 3
+        faults.append({"time": case["fault_time"], "input": gyro[0], "value": list(value)})
     if case["wind"]:
-        faults.append({"time": 0.0, "input": "wind", "value": [case["wind"], 0.0, 0.0]})
+        d = math.radians(case.get("wind_direction", 0.0))
+        value = [case["wind"], 0.0, 0.0] if d == 0.0 else [case["wind"] * math.cos(d), case["wind"] * math.sin(d), 0.0]
+        faults.append({"time": 0.0, "input": "wind", "value": value})
     s = {"name": case_id(case), "controller": case["controller"], "duration": case["fault_time"] + after,
          "step": step, "initial_position": [0, 0, 10], "reference": {"kind": "hold", "position": [0, 0, 10]},
          "faults": faults, "seed": case["seed"]}
+    if case.get("mismatch", "none") != "none":
+        if plant is None:
+            raise CampaignError("a case with a mismatch needs the plant's default parameters")
+        s["plant_parameters"] = mismatch_parameters(case["mismatch"], plant)
     if case["seed"] > 0:
         s["noise"] = noise
     return s
@@ -101,14 +208,6 @@ def scenario(case: dict, after: float, step: float, noise: dict) -> dict:
 # --------------------------------------------------------------------------------------------
 # Running batches with the native runner
 # --------------------------------------------------------------------------------------------
-
-def quadsim_binary() -> Path:
-    """$QUADSIM, else <cargo target dir>/release/quadsim."""
-    if os.environ.get("QUADSIM"):
-        return Path(os.environ["QUADSIM"])
-    target = Path(os.environ.get("CARGO_TARGET_DIR") or REPO_ROOT / "target")
-    return (target if target.is_absolute() else REPO_ROOT / target) / "release" / "quadsim"
-
 
 def run_batch(lines: list[str], binary: str, fmu_dir: str) -> list[dict]:
     """Runs `quadsim batch` on cases given as JSON lines; returns its answers (one per case).
@@ -170,12 +269,17 @@ def shipped_files(cases: list[dict], fmu_dir: str, binary: Path | None) -> dict[
     return files
 
 
-def row(case: dict, answer: dict, survival_error: float) -> dict:
+def row(case: dict, answer: dict, survival_error: float, survival: str = "error") -> dict:
     if "error" in answer:
         raise CampaignError(f"case {case_id(case)}: {answer['error']}")
     m = answer.get("metrics") or {}
-    survived = (not m.get("crashed", True) and not answer.get("stop_reason")
-                and m.get("max_position_error_m", float("inf")) <= survival_error)
+    flew = not m.get("crashed", True) and not answer.get("stop_reason")
+    if survival == "band":
+        loss = m.get("max_altitude_loss_after_fault_m")
+        survived = (flew and loss is not None and loss < 1.0
+                    and m.get("final_position_error_m", float("inf")) < 1.0)
+    else:
+        survived = flew and m.get("max_position_error_m", float("inf")) <= survival_error
     return {"id": case_id(case), **case, "controller": Path(case["controller"]).stem, "survived": survived,
             **{k: m.get(k) for k in METRICS if k in m}, "stop_reason": answer.get("stop_reason", "")}
 
@@ -203,7 +307,7 @@ class Bar:
 
 def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: str | None = None,
                  local_cluster: int | None = None, batch_size: int = 4, after: float = 6.0, step: float = 0.005,
-                 noise: dict | None = None, survival_error: float = 2.0, quiet: bool = False,
+                 noise: dict | None = None, survival_error: float = 2.0, survival: str = "error", quiet: bool = False,
                  worker_runner: str | None = None) -> dict:
     """Runs every case not yet in out/results.jsonl, then writes results.csv; returns a summary
     {"cases", "ran", "wall_s", "engine"}.
@@ -213,6 +317,8 @@ def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: s
     tasks. `worker_runner` (or $QUADSIM_ON_WORKERS) names the runner binary on the workers
     instead of shipping the client's (workers of another platform)."""
     noise = noise if noise is not None else {"position": 0.01, "velocity": 0.01, "attitude": 0.002, "gyro": 0.005}
+    if survival not in SURVIVAL:
+        raise CampaignError(f"survival {survival!r}: one of {', '.join(SURVIVAL)}")
     binary = quadsim_binary()
     if not binary.is_file():
         raise CampaignError(f"native runner not found at {binary}: build it with `cargo build --release -p quadsim` "
@@ -233,7 +339,9 @@ def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: s
                 continue  # a line cut off by an interrupted run: that case runs again
     todo = [c for c in cases if case_id(c) not in done]
     batches = [todo[i:i + batch_size] for i in range(0, len(todo), batch_size)]
-    lines = [[json.dumps({"id": case_id(c), "scenario": scenario(c, after, step, noise)}) for c in b] for b in batches]
+    plant = plant_defaults(fmu_dir) if any(c.get("mismatch", "none") != "none" for c in todo) else None
+    lines = [[json.dumps({"id": case_id(c), "scenario": scenario(c, after, step, noise, plant)}) for c in b]
+             for b in batches]
     bar = Bar(len(cases), len(cases) - len(todo), quiet)
     start = time.perf_counter()
     engine = "local pool"
@@ -243,7 +351,7 @@ def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: s
             if len(answers) != len(batch):
                 raise CampaignError(f"quadsim answered {len(answers)} of {len(batch)} cases")
             for c, a in zip(batch, answers):
-                r = row(c, a, survival_error)
+                r = row(c, a, survival_error, survival)
                 done[r["id"]] = r
                 sink.write(json.dumps(r) + "\n")
             sink.flush()
@@ -294,5 +402,7 @@ def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: s
         w = csv.DictWriter(f, fieldnames=["id", *FACTORS, *METRICS], extrasaction="ignore")
         w.writeheader()
         for r in rows:
-            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
+            w.writerow({k: (repr(v) if isinstance(v, float) else
+                            ";".join(repr(x) for x in v) if isinstance(v, list) else v)
+                        for k, v in {**DEFAULTS, **r}.items()})
     return {"cases": len(cases), "ran": len(todo), "wall_s": wall, "engine": engine, "rows": rows}
