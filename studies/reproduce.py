@@ -18,8 +18,10 @@ ROOT = Path(__file__).resolve().parents[1]
 # (script, its arguments): each writes docs/studies/<table>.md (or --docs/--out DIR).
 STUDIES = [
     ("studies/gyro_fault_study.py", ["--no-plots"]),
-    ("studies/paper000_altitude.py", []),
+    ("studies/paper000.py", []),
+    ("studies/mamdani_scenarios.py", ["--no-plots"]),
     ("studies/rotor_loss_campaign.py", []),
+    ("studies/fault_campaigns.py", []),
 ]
 
 

@@ -221,19 +221,25 @@ fn tuned_default_yaw_step_meets_the_spec() {
 /// closed_loop -- --nocapture step_metrics_of_both_presets`.
 #[test]
 fn step_metrics_of_both_presets() {
-    println!("| preset | step | overshoot | inside ±5 cm after | peak tilt | error at 8 s | error at 15 s |");
-    println!("| --- | --- | --- | --- | --- | --- | --- |");
-    for (preset, code) in [("tuned", 1.0), ("Table 1", 2.0)] {
+    // The table docs/controllers.md shows: printed here, and the docs must show it as printed.
+    let mut table = String::from(
+        "| preset | step | overshoot | inside ±5 cm after | peak tilt | error at 8 s | error at 15 s |\n\
+         | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for (preset, code) in [("tuned (1)", 1.0), ("Table 1 (2)", 2.0)] {
         for (label, axis) in [("1 m altitude", 2), ("1 m x", 0)] {
             let m = step_metrics(&[("gain_preset", code)], axis);
-            println!(
-                "| {preset} | {label} | {:.1} % | {:.2} s | {:.1}° | {:.1e} m | {:.1e} m |",
+            table += &format!(
+                "| {preset} | {label} | {:.1} % | {:.2} s | {:.1}° | {:.1e} m | {:.1e} m |\n",
                 m.overshoot_percent, m.time_into_5cm, m.peak_tilt_deg, m.error_at_8s, m.error_at_15s
             );
         }
         let (t_in, overshoot) = yaw_step_metrics(&[("gain_preset", code)]);
-        println!("| {preset} | 0.5 rad yaw | {overshoot:.1} % | {t_in:.2} s (±0.02 rad) | | | |");
+        table += &format!("| {preset} | 0.5 rad yaw | {overshoot:.1} % | {t_in:.2} s (±0.02 rad) | | | |\n");
     }
+    print!("{table}");
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/controllers.md")).unwrap();
+    assert!(docs.contains(&table), "docs/controllers.md's QuadPID preset table is stale; paste:\n{table}");
     // Table 1 stays as weak as the paper's PID (ζ ≈ 0.31): the preset is
     // kept exactly, so its altitude step overshoots far beyond 10 %.
     assert!(step_metrics(&[TABLE_1], 2).overshoot_percent > 30.0);
