@@ -139,6 +139,10 @@ impl AdaptiveFuzzy {
 
     /// One update with sample time `dt` (0: initialization — filters start
     /// at the current values, nothing is integrated).
+    ///
+    /// Long (about 100 lines) on purpose: it is paper 001's equation chain in the paper's order
+    /// (command filter, attitude loop, rate loop, adaptation), each step using the previous
+    /// one's values; split, the equations could no longer be read against the paper.
     pub fn update(&mut self, m: &Measurement, r: &Reference, dt: f64) -> Diagnostics {
         let c = self.cfg;
         let p = self.mixer.airframe.clone(); // plain numbers: no allocation

@@ -143,6 +143,30 @@ impl Detector {
             return;
         }
         let elapsed = self.since_fresh;
+        let (rho, best_d) = self.residual_against_models(gyro, accel_z, elapsed);
+        let thrust = self.models[best_d];
+        let alpha = 1.0 - (-elapsed / self.cfg.filter).exp();
+        for k in 0..3 {
+            self.residual[k] += alpha * (rho[k] - self.residual[k]);
+        }
+        self.last_gyro = gyro;
+        self.last_models = self.models;
+        self.since_fresh = 0.0;
+        match self.detected {
+            // Declared: keep refining the isolated rotor's estimate while it is still driven
+            // (the fault-tolerant law stops driving a lost rotor).
+            Some(i) => {
+                if thrust[i] >= self.cfg.min_thrust {
+                    self.health[i] = (1.0 - self.lost_thrust(i) / thrust[i]).clamp(0.0, 1.0);
+                }
+            }
+            None => self.isolate(&thrust, elapsed, time),
+        }
+    }
+
+    /// The residual `ρ` of this fresh reading against the rotor model closest to it (of the
+    /// [`DELAYS`] models), and which model that was.
+    fn residual_against_models(&self, gyro: Vec3, accel_z: f64, elapsed: f64) -> (Vec3, usize) {
         let p = &self.airframe;
         let (j, d) = (p.inertia, p.rotational_damping);
         let w_mid = [
@@ -183,34 +207,26 @@ impl Detector {
                 rho = r;
             }
         }
-        let thrust = self.models[best_d];
-        let alpha = 1.0 - (-elapsed / self.cfg.filter).exp();
-        for k in 0..3 {
-            self.residual[k] += alpha * (rho[k] - self.residual[k]);
-        }
-        self.last_gyro = gyro;
-        self.last_models = self.models;
-        self.since_fresh = 0.0;
+        (rho, best_d)
+    }
 
+    /// The thrust (N) rotor `i` would have lost to explain the filtered residual alone.
+    fn lost_thrust(&self, i: usize) -> f64 {
+        let (c, res) = (self.columns[i], self.residual);
+        -(c[0] * res[0] + c[1] * res[1] + c[2] * res[2]) / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2])
+    }
+
+    /// Isolation: the single rotor whose column explains the residual best; declared when its
+    /// judged effectiveness stays below the threshold for the persistence.
+    fn isolate(&mut self, thrust: &[f64; 4], elapsed: f64, time: f64) {
         let res = self.residual;
-        if let Some(i) = self.detected {
-            // Declared: keep refining the isolated rotor's estimate while it
-            // is still driven (the fault-tolerant law stops driving a lost rotor).
-            if thrust[i] >= self.cfg.min_thrust {
-                let c = self.columns[i];
-                let lost = -(c[0] * res[0] + c[1] * res[1] + c[2] * res[2]) / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-                self.health[i] = (1.0 - lost / thrust[i]).clamp(0.0, 1.0);
-            }
-            return;
-        }
-        // isolation: the single rotor whose column explains the residual best
         let mut best: Option<(usize, f64, f64)> = None;
         for i in 0..4 {
             if thrust[i] < self.cfg.min_thrust {
                 continue;
             }
             let c = self.columns[i];
-            let lost = -(c[0] * res[0] + c[1] * res[1] + c[2] * res[2]) / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+            let lost = self.lost_thrust(i);
             if lost <= 0.0 {
                 continue;
             }
@@ -221,36 +237,33 @@ impl Detector {
             }
         }
         self.health = [1.0; 4];
-        match best {
-            Some((i, lost, _)) => {
-                let h = (1.0 - lost / thrust[i]).clamp(0.0, 1.0);
-                self.health[i] = h;
-                // The decision divides by at least half the hover thrust: a rotor the law has
-                // commanded almost to 0 (a saturated manoeuvre) makes a small thrust whose ratio
-                // to a transient residual of a few tenths of a newton says nothing (measured: a
-                // 9 m start with a 0.5 rad/s gyro bias at 10 ms steps read 0.43 for a healthy
-                // rotor at 1 N). A lost rotor still reads below the threshold from 1 N on.
-                let judged = 1.0 - lost / thrust[i].max(self.judge_floor);
-                if judged < self.cfg.threshold {
-                    if self.candidate == Some(i) {
-                        self.below_for += elapsed;
-                    } else {
-                        self.candidate = Some(i);
-                        self.below_for = elapsed;
-                    }
-                    if self.below_for >= self.cfg.persistence {
-                        self.detected = Some(i);
-                        self.detection_time = time;
-                    }
-                } else {
-                    self.candidate = None;
-                    self.below_for = 0.0;
-                }
+        let Some((i, lost, _)) = best else {
+            self.candidate = None;
+            self.below_for = 0.0;
+            return;
+        };
+        let h = (1.0 - lost / thrust[i]).clamp(0.0, 1.0);
+        self.health[i] = h;
+        // The decision divides by at least half the hover thrust: a rotor the law has
+        // commanded almost to 0 (a saturated manoeuvre) makes a small thrust whose ratio
+        // to a transient residual of a few tenths of a newton says nothing (measured: a
+        // 9 m start with a 0.5 rad/s gyro bias at 10 ms steps read 0.43 for a healthy
+        // rotor at 1 N). A lost rotor still reads below the threshold from 1 N on.
+        let judged = 1.0 - lost / thrust[i].max(self.judge_floor);
+        if judged < self.cfg.threshold {
+            if self.candidate == Some(i) {
+                self.below_for += elapsed;
+            } else {
+                self.candidate = Some(i);
+                self.below_for = elapsed;
             }
-            None => {
-                self.candidate = None;
-                self.below_for = 0.0;
+            if self.below_for >= self.cfg.persistence {
+                self.detected = Some(i);
+                self.detection_time = time;
             }
+        } else {
+            self.candidate = None;
+            self.below_for = 0.0;
         }
     }
 }

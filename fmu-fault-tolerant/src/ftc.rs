@@ -208,6 +208,11 @@ impl ThreeRotorControl {
     /// One sample with rotor `lost` (0-based) out of use. With `indi`, the torque is INDI's
     /// increment on the measured angular acceleration ([`crate::indi`]) instead of the
     /// rigid-body model's inverse.
+    ///
+    /// About 90 lines: the reduced-attitude law's one pass (position and altitude loops, the
+    /// thrust direction, the target axis, the allocation), already split into
+    /// `thrust_vector`, `target_axis` and `allocate`; what is left is their sequencing and the
+    /// landing and fade logic between them.
     pub fn update(&mut self, lost: usize, m: &Measurement, reference: Vec3, dt: f64, indi: Option<&Indi>) -> FtOutput {
         let (attitude, gyro) = (m.attitude, m.gyro);
 

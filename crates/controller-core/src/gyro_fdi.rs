@@ -284,6 +284,39 @@ impl GyroFdi {
             self.out.rate = gyro;
             return self.out;
         }
+        self.judge_axes(attitude_rate, gyro, t, dt);
+        self.track_bias(attitude, gyro, dt);
+        self.last_attitude = attitude;
+        self.last_gyro = gyro;
+        // Whatever the inputs did to the filters, the law gets finite rates: the gyro itself.
+        if !(attitude_rate.iter().chain(&self.out.bias_estimate).all(|x| x.is_finite())) {
+            let detected = self.out.detected;
+            let fault_time = self.out.fault_time;
+            *self = GyroFdi::new(cfg);
+            self.out.detected = detected;
+            self.out.fault_time = fault_time;
+            self.out.rate = gyro;
+            return self.out;
+        }
+        self.out.attitude_rate = attitude_rate;
+        let correct = cfg.correct_bias;
+        self.out.rate = std::array::from_fn(|k| {
+            if self.out.detected[k] {
+                attitude_rate[k]
+            } else if correct {
+                gyro[k] - self.out.bias_estimate[k]
+            } else {
+                gyro[k]
+            }
+        });
+        self.out
+    }
+
+    /// Detection and isolation of a failed axis: gyro and attitude-derived rate through the same
+    /// band-pass, their amplitude ratio over WINDOW, the axis that moves least declared when the
+    /// ratio stays below `scale_threshold` while the motion is above `excitation`.
+    fn judge_axes(&mut self, attitude_rate: Vec3, gyro: Vec3, t: f64, dt: f64) {
+        let cfg = self.cfg;
         let forget = (-dt / WINDOW).exp();
         self.weight = forget * self.weight + 1.0;
         // Per axis: does it meet the failure condition, and by how much does it miss the motion.
@@ -329,6 +362,11 @@ impl GyroFdi {
                 self.out.detected[k] = true;
             }
         }
+    }
+
+    /// The bias of each healthy axis against the measured attitude (`bias_estimate`).
+    fn track_bias(&mut self, attitude: Vec3, gyro: Vec3, dt: f64) {
+        let cfg = self.cfg;
         // Bias: the gyro against the rate of the *measured* attitude differenced over one sample
         // (no filter, no input model: a commanded torque the mixer could not make would bias the
         // filter's rate), averaged over bias_time_constant. The attitude noise differenced and
@@ -349,30 +387,6 @@ impl GyroFdi {
                 *b += alpha * (0.5 * (gyro[k] + self.last_gyro[k]) - measured_rate[k] - *b);
             }
         }
-        self.last_attitude = attitude;
-        self.last_gyro = gyro;
-        // Whatever the inputs did to the filters, the law gets finite rates: the gyro itself.
-        if !(attitude_rate.iter().chain(&self.out.bias_estimate).all(|x| x.is_finite())) {
-            let detected = self.out.detected;
-            let fault_time = self.out.fault_time;
-            *self = GyroFdi::new(cfg);
-            self.out.detected = detected;
-            self.out.fault_time = fault_time;
-            self.out.rate = gyro;
-            return self.out;
-        }
-        self.out.attitude_rate = attitude_rate;
-        let correct = cfg.correct_bias;
-        self.out.rate = std::array::from_fn(|k| {
-            if self.out.detected[k] {
-                attitude_rate[k]
-            } else if correct {
-                gyro[k] - self.out.bias_estimate[k]
-            } else {
-                gyro[k]
-            }
-        });
-        self.out
     }
 }
 

@@ -247,6 +247,9 @@ pub fn get_version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
+/// `fmi2Instantiate`. About 90 lines: every argument's check (null pointers, the FMU type, the
+/// GUID, the resource URI) with its logged refusal, inside the one panic boundary, before the
+/// instance is boxed; kept together so the order of the checks is visible.
 pub fn instantiate<M: Model>(
     instance_name: *const c_char,
     fmu_type: c_int,

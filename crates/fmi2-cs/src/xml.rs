@@ -67,6 +67,10 @@ fn variability(v: &Variable) -> &'static str {
 }
 
 /// The model description of `M`, byte-for-byte deterministic.
+///
+/// Long (about 170 lines) on purpose: one writer walking modelDescription.xml's elements in
+/// the order the FMI 2.0 schema fixes them, so the output reads against the standard top to
+/// bottom.
 pub fn model_description<M: Model>(version: &str) -> String {
     let table = M::VARIABLES;
     let mut x = String::new();

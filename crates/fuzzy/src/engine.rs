@@ -388,6 +388,9 @@ fn premise_masks(fis: &Fis, in_offset: &[usize], n_terms: usize) -> Option<Premi
 
 impl Engine {
     /// Prepares `fis` for evaluation with `options`.
+    ///
+    /// About 100 lines: every check a rule base must pass before evaluation (each with its
+    /// error) and the precomputed tables, in one place so nothing is evaluated unchecked.
     pub fn new(fis: Fis, options: Options) -> Result<Engine, EngineError> {
         fis.validate().map_err(|e| EngineError::Invalid(e.to_string()))?;
         if options.points < 2 || options.fallback_points < 2 {

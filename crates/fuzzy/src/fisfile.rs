@@ -300,6 +300,9 @@ impl Fis {
     }
 
     /// Parses the text of a `.fis` file; `file` is the name used in errors.
+    ///
+    /// About 110 lines: one pass over the file's sections ([System], [Input*], [Output*],
+    /// [Rules]) that keeps the line number for every error; the per-section work is in helpers.
     pub fn from_fis_str(text: &str, file: &str) -> Result<Fis, FisError> {
         let ctx = Ctx { file };
         let Sections { system, inputs, outputs, rule_lines } = split_sections(&ctx, text)?;

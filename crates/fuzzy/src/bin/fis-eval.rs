@@ -128,6 +128,8 @@ impl Runner<'_> {
     }
 }
 
+/// The command line, argument by argument (about 110 lines: each option's parsing and its
+/// error message side by side, as the usage text lists them).
 fn run() -> Result<(), (u8, String)> {
     let args = parse_args().map_err(|e| (2, e))?;
     let mut fis = Fis::from_path(&args.file).map_err(|e| (1, e.to_string()))?;
