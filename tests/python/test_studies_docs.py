@@ -44,7 +44,9 @@ def test_the_readme_shows_the_combined_fault_campaign_as_generated():
     """The README's campaign table is the combined-fault table of docs/studies/fault_campaigns.md
     (itself checked against a fresh run above)."""
     text = (ROOT / "docs" / "studies" / "fault_campaigns.md").read_text()
-    section = text.split("## Combined faults\n", 1)[1]
-    table = "\n".join(line for line in section.split("\n\n")[2].splitlines() if line.startswith("|"))
+    lines = text.split("## Combined faults\n", 1)[1].splitlines()
+    first = next(k for k, line in enumerate(lines) if line.startswith("|"))
+    end = next((k for k in range(first, len(lines)) if not lines[k].startswith("|")), len(lines))
+    table = "\n".join(lines[first:end])
     assert table.count("\n") >= 3, table
     assert table in (ROOT / "README.md").read_text(), f"README.md's campaign table is stale; paste:\n{table}"
