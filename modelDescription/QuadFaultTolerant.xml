@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{f8005cc7-61f0-f694-5994-5dcb6c7338f5}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements) it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{d1af1d93-8303-8c81-501b-e3a79f07f746}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFaultTolerant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -480,87 +480,91 @@
       <Real unit="rad/s" min="0.0" max="100.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="rotor_time_constant" valueReference="113" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
+    <ScalarVariable name="two_rotor_output_angle" valueReference="113" description="Two opposite rotors lost (told): the angle, from the remaining pair&apos;s single torque axis in the sense of the spin, of the one reduced-attitude output that axis controls, y = cos(chi) n_x + sin(chi) n_y (Sun, de Visser, Chu, de Croon&apos;s output redefinition); the other combination is internal dynamics, stable from about 0.75 to 1.15 rad on the default airframe" causality="parameter" variability="fixed">
+      <Real unit="rad" min="-3.15" max="3.15" start="0.95"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="rotational_damping[1]" valueReference="114" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
+    <ScalarVariable name="rotor_time_constant" valueReference="114" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="rotational_damping[2]" valueReference="115" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotational_damping[1]" valueReference="115" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="rotational_damping[3]" valueReference="116" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
+    <ScalarVariable name="rotational_damping[2]" valueReference="116" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="rotor_inertia" valueReference="117" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
+    <ScalarVariable name="rotational_damping[3]" valueReference="117" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="max_rotor_speed" valueReference="118" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
+    <ScalarVariable name="rotor_inertia" valueReference="118" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="detection_threshold" valueReference="119" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.6"/>
+    <ScalarVariable name="max_rotor_speed" valueReference="119" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="detection_persistence" valueReference="120" description="Not told: ... for this long" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
+    <ScalarVariable name="detection_threshold" valueReference="120" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="detection_filter" valueReference="121" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
+    <ScalarVariable name="detection_persistence" valueReference="121" description="Not told: ... for this long" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="detection_min_thrust" valueReference="122" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
+    <ScalarVariable name="detection_filter" valueReference="122" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="rotor_health_estimate[1]" valueReference="123" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
-      <Real/>
+    <ScalarVariable name="detection_min_thrust" valueReference="123" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="rotor_health_estimate[2]" valueReference="124" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[1]" valueReference="124" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="rotor_health_estimate[3]" valueReference="125" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[2]" valueReference="125" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="rotor_health_estimate[4]" valueReference="126" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[3]" valueReference="126" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="detected_rotor" valueReference="127" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
-      <Integer/>
+    <ScalarVariable name="rotor_health_estimate[4]" valueReference="127" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+      <Real/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="detection_time" valueReference="128" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
-      <Real unit="s"/>
-    </ScalarVariable>
-    <!-- index 130 -->
-    <ScalarVariable name="lost_rotor" valueReference="129" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+    <ScalarVariable name="detected_rotor" valueReference="128" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="detection_time" valueReference="129" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
+      <Real unit="s"/>
+    </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="residual[1]" valueReference="130" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
-      <Real unit="N"/>
+    <ScalarVariable name="lost_rotor" valueReference="130" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+      <Integer/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="residual[2]" valueReference="131" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[1]" valueReference="131" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="residual[3]" valueReference="132" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[2]" valueReference="132" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="thrust_direction_error" valueReference="133" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[3]" valueReference="133" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="thrust_direction_error" valueReference="134" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
       <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
@@ -591,7 +595,6 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="124" dependencies=""/>
       <Unknown index="125" dependencies=""/>
       <Unknown index="126" dependencies=""/>
       <Unknown index="127" dependencies=""/>
@@ -602,6 +605,7 @@
       <Unknown index="132" dependencies=""/>
       <Unknown index="133" dependencies=""/>
       <Unknown index="134" dependencies=""/>
+      <Unknown index="135" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -629,7 +633,6 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
-      <Unknown index="124"/>
       <Unknown index="125"/>
       <Unknown index="126"/>
       <Unknown index="127"/>
@@ -640,6 +643,7 @@
       <Unknown index="132"/>
       <Unknown index="133"/>
       <Unknown index="134"/>
+      <Unknown index="135"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -16,8 +16,8 @@ cargo run --release -p packaging
 cargo build --release -p quadsim
 cargo test --workspace --exclude fmi-robustness
 # QuadFaultTolerant beyond its design point (model error, 10 ms steps, combined rotor and gyro
-# faults, partial losses on four rotors): about three minutes in release.
-cargo test --release -p fmu-fault-tolerant --test beyond_design_point --test partial_loss -- --ignored --nocapture
+# faults, partial losses on four rotors, two opposite rotors lost): about three minutes in release.
+cargo test --release -p fmu-fault-tolerant --test beyond_design_point --test partial_loss --test two_rotors -- --ignored --nocapture
 # The robustness suite over every FMU in dist/ (tests/robustness): misuse at the C ABI, bad
 # numbers, corrupted FMU state bytes, fuzzed call sequences (FMI_FUZZ_CASES per FMU), rollback,
 # concurrent instances, lifecycle cycles and library reloads.

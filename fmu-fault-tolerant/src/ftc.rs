@@ -43,6 +43,9 @@
 //!    torque is scaled down.
 //! 5. Rotor lag: a fraction `lag_compensation` of the dead-beat inverse of
 //!    the first-order lag (internal model of the rotor thrusts).
+//!
+//! Two opposite rotors lost (told): [`ThreeRotorControl::update_two`], the same position loop
+//! and reduced attitude with one output (the remaining pair has one torque axis).
 
 use airframe::math::{Mat3, cross, invert3, mat_mul, norm, rodrigues, rotate_inv, rotation_from_euler};
 use airframe::{Params, SPIN, Vec3};
@@ -78,6 +81,10 @@ pub struct FtGains {
     /// Spin rate (rad/s) from which the horizontal position loop has its
     /// full gain; below it the gain is scaled by (|r|/rate)² (0 = always full).
     pub position_fade_rate: f64,
+    /// Two opposite rotors lost: the angle of the one reduced-attitude output the single torque
+    /// axis controls, `y = cos χ n_x + sin χ n_y` (Sun et al.'s output redefinition), measured
+    /// from that torque axis in the sense of the spin (rad).
+    pub two_rotor_output_angle: f64,
 }
 
 /// Spin rate below which the opposite-rotor bias is not used, and above
@@ -214,19 +221,8 @@ impl ThreeRotorControl {
     /// `thrust_vector`, `target_axis` and `allocate`; what is left is their sequencing and the
     /// landing and fade logic between them.
     pub fn update(&mut self, lost: usize, m: &Measurement, reference: Vec3, dt: f64, indi: Option<&Indi>) -> FtOutput {
-        let (attitude, gyro) = (m.attitude, m.gyro);
-
-        // --- attitude: a fresh measurement, or the last one turned on by
-        // the gyro (the master holds inputs over a communication step).
-        if !self.have_rotation || attitude != self.last_attitude {
-            self.rotation = rotation_from_euler(attitude);
-            self.last_attitude = attitude;
-            self.have_rotation = true;
-        } else {
-            self.rotation = mat_mul(&self.rotation, &rodrigues([gyro[0] * dt, gyro[1] * dt, gyro[2] * dt]));
-        }
-        let tp = self.gains.prediction_time;
-        let rot = mat_mul(&self.rotation, &rodrigues([gyro[0] * tp, gyro[1] * tp, gyro[2] * tp]));
+        let gyro = m.gyro;
+        let rot = self.predicted_rotation(m, dt);
 
         // --- position loop → desired thrust vector (world)
         let Some(f) = self.thrust_vector(m, reference, dt) else {
@@ -302,6 +298,94 @@ impl ThreeRotorControl {
             torque: [scale * tau_x, scale * tau_y, tau_z_est],
             tilt_ref,
             direction_error: (err[0] * err[0] + err[1] * err[1]).sqrt(),
+            saturated,
+            landed: false,
+        }
+    }
+
+    /// The body-to-world rotation `prediction_time` ahead: a fresh attitude measurement, or the
+    /// last one turned on by the gyro (the master holds inputs over a communication step).
+    fn predicted_rotation(&mut self, m: &Measurement, dt: f64) -> Mat3 {
+        let (attitude, gyro) = (m.attitude, m.gyro);
+        if !self.have_rotation || attitude != self.last_attitude {
+            self.rotation = rotation_from_euler(attitude);
+            self.last_attitude = attitude;
+            self.have_rotation = true;
+        } else {
+            self.rotation = mat_mul(&self.rotation, &rodrigues([gyro[0] * dt, gyro[1] * dt, gyro[2] * dt]));
+        }
+        let tp = self.gains.prediction_time;
+        mat_mul(&self.rotation, &rodrigues([gyro[0] * tp, gyro[1] * tp, gyro[2] * tp]))
+    }
+
+    /// Two opposite rotors lost (`lost`, 0-based): the remaining pair spins the same way, so the
+    /// vehicle spins fast (≈ 20 rad/s) and their thrust difference is the only torque, about one
+    /// body axis `u`. Sun, de Visser, Chu & de Croon (IEEE T-CST 2021, complete loss of two
+    /// opposing rotors) control one combination of the reduced attitude, `y = cos χ n_x +
+    /// sin χ n_y` (the spin axis is the target, `h_t = 0`: the pair shares the thrust equally at
+    /// the equilibrium), and the altitude; the other combination is internal dynamics, stable
+    /// for a range of χ (`two_rotor_output_angle`, measured from the torque axis in the sense
+    /// of the spin). `ÿ` is affine in the thrust difference δ
+    /// through the Euler equations (the torque `δ u`), so `ÿ = −ω_n² y − 2ζω_n ẏ` is inverted
+    /// for δ; the total thrust carries |F| along the spin axis, the torque comes first.
+    pub fn update_two(&mut self, lost: [usize; 2], m: &Measurement, reference: Vec3, dt: f64) -> FtOutput {
+        let w = m.gyro;
+        let rot = self.predicted_rotation(m, dt);
+        let Some(f) = self.thrust_vector(m, reference, dt) else {
+            return FtOutput { landed: true, ..FtOutput::default() };
+        };
+        let (g, p) = (&self.gains, &self.airframe);
+        let t_max = p.max_rotor_thrust;
+        let f_norm = norm(f);
+        let n_w = [f[0] / f_norm, f[1] / f_norm, f[2] / f_norm];
+        let n = rotate_inv(&rot, n_w);
+        let (j, d) = (p.inertia, p.rotational_damping);
+        let h_r = self.rotor_momentum();
+        let r = w[2];
+        let (c_x, c_y) = (r * (j[2] - j[0]) + h_r, r * (j[2] - j[1]) + h_r);
+        let mut pair = (0..4).filter(|i| !lost.contains(i));
+        let (a, b) = (pair.next().unwrap_or(0), pair.next().unwrap_or(2));
+        let pos = p.layout.rotor_positions(p.arm_length);
+        // τ = T_a [y_a, −x_a] + T_b [y_b, −x_b] = (T_a − T_b) u for an opposite pair.
+        let u = [pos[a][1], -pos[a][0]];
+        let n_dot = cross(n, w);
+        let n_ddot_free = cross(n_dot, w);
+        let bm = p.layout.allocation(p.arm_length, p.yaw_moment_coefficient);
+        let tau_z_est = (0..4).map(|i| bm[3][i] * self.thrust_estimate[i]).sum::<f64>();
+        let r_dot = (tau_z_est - d[2] * r) / j[2];
+        // χ from the torque axis, in the sense the pair spins the body (the sign of its yaw
+        // torque): the same stable output for either pair (measured: the band 0.75–1.15 rad
+        // for both, with `two_rotor_output_angle` 0.95).
+        let spin = bm[3][a].signum();
+        let chi = u[1].atan2(u[0]) + spin * g.two_rotor_output_angle;
+        let (cs, sn) = (chi.cos(), chi.sin());
+        let nz = n[2].max(0.3);
+        // ḧ_x = (ṅ×ω)_x + n_y ṙ − n_z q̇, ḧ_y = (ṅ×ω)_y + n_z ṗ − n_x ṙ (as the three-rotor law), with
+        // ṗ = (δ u_x − q c_y − d_x p)/J_x and q̇ = (δ u_y + p c_x − d_y q)/J_y.
+        let p_dot0 = (-w[1] * c_y - d[0] * w[0]) / j[0];
+        let q_dot0 = (w[0] * c_x - d[1] * w[1]) / j[1];
+        let y = cs * n[0] + sn * n[1];
+        let y_dot = cs * n_dot[0] + sn * n_dot[1];
+        let (wn, zeta) = (g.attitude_frequency, g.attitude_damping);
+        let wanted = -wn * wn * y - 2.0 * zeta * wn * y_dot;
+        let free =
+            cs * (n_ddot_free[0] + n[1] * r_dot - nz * q_dot0) + sn * (n_ddot_free[1] - n[0] * r_dot + nz * p_dot0);
+        let gain = nz * (sn * u[0] / j[0] - cs * u[1] / j[1]);
+        let delta = if gain.abs() > 1e-9 { (wanted - free) / gain } else { 0.0 };
+        // Torque first: the difference as asked (within T_max), the total moved to fit it.
+        let delta = if delta.is_finite() { delta.clamp(-t_max, t_max) } else { 0.0 };
+        let total = (f_norm / n[2].clamp(0.5, 1.0)).clamp(delta.abs(), 2.0 * t_max - delta.abs());
+        let mut cmd = [0.0; 4];
+        cmd[a] = (0.5 * (total + delta)).clamp(0.0, t_max);
+        cmd[b] = (0.5 * (total - delta)).clamp(0.0, t_max);
+        let saturated = total != f_norm / n[2].clamp(0.5, 1.0);
+        let tilt_ref = [(-n_w[1]).asin(), (n_w[0] / (1.0 - n_w[1] * n_w[1]).sqrt().max(1e-9)).asin(), 0.0];
+        FtOutput {
+            thrust_cmd: cmd,
+            total_thrust: cmd[a] + cmd[b],
+            torque: [delta * u[0], delta * u[1], tau_z_est],
+            tilt_ref,
+            direction_error: (n[0] * n[0] + n[1] * n[1]).sqrt(),
             saturated,
             landed: false,
         }

@@ -83,6 +83,9 @@ controller_core::controller_variables! {
     PositionFadeRate => V::parameter("position_fade_rate", 1, &[DEFAULT_FT.position_fade_rate],
         "Three-rotor law: level first, then position. Below this spin rate the horizontal position loop's output is scaled by (|r|/position_fade_rate)^2 (while the spin builds up the thrust direction is barely controllable); 0 = full gain always")
         .unit("rad/s").range(0.0, 100.0),
+    TwoRotorOutputAngle => V::parameter("two_rotor_output_angle", 1, &[DEFAULT_FT.two_rotor_output_angle],
+        "Two opposite rotors lost (told): the angle, from the remaining pair's single torque axis in the sense of the spin, of the one reduced-attitude output that axis controls, y = cos(chi) n_x + sin(chi) n_y (Sun, de Visser, Chu, de Croon's output redefinition); the other combination is internal dynamics, stable from about 0.75 to 1.15 rad on the default airframe")
+        .unit("rad").range(-3.15, 3.15),
     // ---- the rotor and damping model the law assumes (defaults = the plant's)
     RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[PAPER_002_F.rotor_time_constant],
         "Assumed motor lag time constant (the plant's rotor_time_constant)").unit("s").range(1e-3, 1.0),
@@ -140,7 +143,13 @@ pub const DEFAULT_FT: FtGains = FtGains {
     lag_compensation: 0.0,
     landing_speed: 0.5,
     position_fade_rate: 10.0,
+    two_rotor_output_angle: TWO_ROTOR_OUTPUT_ANGLE,
 };
+
+/// Default output angle of the two-rotor law (rad from the torque axis, in the spin's sense),
+/// chosen by simulation: rotors 1 and 3 or 2 and 4 lost, 2 m/s wind, noise, a 1 m step, 12 N
+/// rotors, survive from 0.75 to 1.15 rad (test `two_opposite_rotors_lost`); the middle.
+pub const TWO_ROTOR_OUTPUT_ANGLE: f64 = 0.95;
 
 /// Not told: how long a declared rotor's effectiveness estimate settles (three rotor time
 /// constants of the default plant) before a partial loss is flown on four rotors (s). A complete
@@ -175,6 +184,8 @@ pub struct FtLaw {
     weakened_since: Option<f64>,
     /// Rotor (0-based) flown without, once lost.
     lost: Option<usize>,
+    /// Told: the rotor opposite `lost`, once it is lost too (the two-rotor law flies).
+    second_lost: Option<usize>,
     /// Time since initialization (s).
     clock: f64,
     last_ft: FtOutput,
@@ -182,8 +193,8 @@ pub struct FtLaw {
 
 impl ControlLaw for FtLaw {
     const MODEL_IDENTIFIER: &'static str = "QuadFaultTolerant";
-    const GUID: &'static str = "{f8005cc7-61f0-f694-5994-5dcb6c7338f5}";
-    const DESCRIPTION: &'static str = "Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements) it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller & D'Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project's common controller interface.";
+    const GUID: &'static str = "{d1af1d93-8303-8c81-501b-e3a79f07f746}";
+    const DESCRIPTION: &'static str = "Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller & D'Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project's common controller interface.";
     const VARIABLES: &'static [fmi2_cs::Variable] = FtVar::TABLE;
 
     fn new(_ctx: &Context) -> Self {
@@ -196,6 +207,7 @@ impl ControlLaw for FtLaw {
             four_rotor_limit: 0.5,
             weakened_since: None,
             lost: None,
+            second_lost: None,
             clock: 0.0,
             last_ft: FtOutput::default(),
         }
@@ -231,6 +243,7 @@ impl ControlLaw for FtLaw {
             lag_compensation: vars.scalar(F::LagCompensation),
             landing_speed: vars.scalar(F::LandingSpeed),
             position_fade_rate: vars.scalar(F::PositionFadeRate),
+            two_rotor_output_angle: vars.scalar(F::TwoRotorOutputAngle),
         };
         self.four_rotor_limit = (1.0 + vars.scalar(F::FourRotorMargin)) * airframe.hover_thrust_per_rotor()
             / airframe.max_rotor_thrust.max(1e-9);
@@ -286,7 +299,17 @@ impl ControlLaw for FtLaw {
         }
         let d = match self.lost {
             None => self.four_rotors(&mut parts, m, r, dt, &flight),
-            Some(lost) => self.three_rotors(&mut parts, lost, m, r, dt),
+            Some(lost) => {
+                // Told, the rotor opposite the lost one lost as well: the two-rotor law.
+                let o = (lost + 2) % 4;
+                if self.told && self.second_lost.is_none() && flight.health[o] < self.loss_threshold {
+                    self.second_lost = Some(o);
+                }
+                match self.second_lost {
+                    Some(o) => self.two_rotors(&mut parts, [lost, o], m, r, dt),
+                    None => self.three_rotors(&mut parts, lost, m, r, dt),
+                }
+            }
         };
 
         let det = &parts.detector;
@@ -422,6 +445,38 @@ impl FtLaw {
             parts.detector.command(&thrust, dt);
         }
         self.last_ft = FtOutput::default();
+        d
+    }
+
+    /// Two opposite rotors lost (told): the two-rotor law ([`crate::ftc::ThreeRotorControl::update_two`]).
+    fn two_rotors(
+        &mut self,
+        parts: &mut Parts,
+        lost: [usize; 2],
+        m: &Measurement,
+        r: &Reference,
+        dt: f64,
+    ) -> Diagnostics {
+        let p = &parts.pid.mixer.airframe;
+        let out = parts.ftc.update_two(lost, m, r.position, dt);
+        let mut model_health = [1.0; 4];
+        model_health[lost[0]] = 0.0;
+        model_health[lost[1]] = 0.0;
+        parts.ftc.advance_rotor_model(&out.thrust_cmd, &model_health, dt);
+        if dt > 0.0 {
+            parts.detector.command(&out.thrust_cmd, dt);
+        }
+        let motor_cmd =
+            std::array::from_fn(|i| if lost.contains(&i) { 0.0 } else { p.command_for_thrust(out.thrust_cmd[i]) });
+        let d = Diagnostics {
+            motor_cmd,
+            thrust: out.total_thrust,
+            torque: out.torque,
+            attitude_ref: out.tilt_ref,
+            rate_ref: [0.0; 3],
+            saturated: out.saturated,
+        };
+        self.last_ft = out;
         d
     }
 
