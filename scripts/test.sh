@@ -14,7 +14,10 @@ cargo run --release -p packaging
 # The native runner (quadsim/): the Python tests compare it with the Python master bit for bit
 # and the campaign tests drive it.
 cargo build --release -p quadsim
-cargo test --workspace --exclude fmi-robustness
+cargo test --workspace --exclude fmi-robustness --exclude packaging
+# packaging's every-FMU tests (metadata and GUIDs, every declared bound of every FMU in closed loop,
+# zero allocations, gyro failures): in release, about a minute (three in debug).
+cargo test --release -p packaging
 # QuadFaultTolerant beyond its design point (model error, 10 ms steps, combined rotor and gyro
 # faults, partial losses on four rotors, two opposite rotors lost): about three minutes in release.
 cargo test --release -p fmu-fault-tolerant --test beyond_design_point --test partial_loss --test two_rotors -- --ignored --nocapture
