@@ -38,7 +38,8 @@ cargo run -q --release -p packaging -- --write-model-descriptions --out "$scratc
 test -f modelDescription/QuadScratch.xml
 
 # 4. What every FMU gets.
-cargo test -q --release -p packaging --test every_fmu
+# (every FMU's metadata; the closed-loop sweeps for the new one: the others are checked by test.sh)
+EVERY_FMU_ONLY=QuadScratch cargo test -q --release -p packaging --test every_fmu
 grep -q '"identifier": "QuadScratch"' "$scratch/dist/fmus.json"
 test -f "$scratch/dist/QuadScratch.fmu" -a -f "$scratch/dist/QuadrotorClosedLoop_QuadScratch.ssp" \
   -a -f "$scratch/dist/doc/QuadScratch.html"

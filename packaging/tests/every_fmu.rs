@@ -147,10 +147,16 @@ fn fly(plant: &Fmu, controller: &Fmu, setting: &[(&str, f64)], duration: f64, wh
 /// five steps alone with reference errors and, for the bounds, 0.8 s closed loop with the plant
 /// through the fault and the bias. The plant's own bounds fly in `fmu-plant/tests/parameter_ranges.rs`
 /// (its equilibria need their own checks).
+/// `EVERY_FMU_ONLY=<model identifier>` restricts the two closed-loop sweeps below to that FMU
+/// (the new-controller walkthrough checks its scratch FMU without re-flying the others).
+fn selected(identifier: &str) -> bool {
+    std::env::var("EVERY_FMU_ONLY").map_or(true, |only| only.is_empty() || only == identifier)
+}
+
 #[test]
 fn every_value_inside_a_declared_range_of_every_controller_works() {
     let plant = packaging::plant();
-    for controller in packaging::controllers() {
+    for controller in packaging::controllers().into_iter().filter(|c| selected(c.identifier)) {
         let bounds = parameter_bounds(controller.variables);
         assert!(bounds.len() > 20, "{}: {} bounds", controller.identifier, bounds.len());
         let mut interior = Vec::new();
@@ -196,7 +202,7 @@ fn every_value_inside_a_declared_range_of_every_controller_works() {
 #[test]
 fn the_closed_loop_step_path_of_every_fmu_allocates_nothing() {
     let plant = packaging::plant();
-    for controller in packaging::controllers() {
+    for controller in packaging::controllers().into_iter().filter(|c| selected(c.identifier)) {
         for variant in mode_variants(controller.variables) {
             let what = format!("{} {variant:?}", controller.identifier);
             let mut p = demanding_plant(&plant);
