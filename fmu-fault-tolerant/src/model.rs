@@ -457,40 +457,30 @@ impl FtLaw {
         r: &Reference,
         dt: f64,
     ) -> Diagnostics {
-        let p = &parts.pid.mixer.airframe;
         let out = parts.ftc.update_two(lost, m, r.position, dt);
-        let mut model_health = [1.0; 4];
-        model_health[lost[0]] = 0.0;
-        model_health[lost[1]] = 0.0;
-        parts.ftc.advance_rotor_model(&out.thrust_cmd, &model_health, dt);
-        if dt > 0.0 {
-            parts.detector.command(&out.thrust_cmd, dt);
-        }
-        let motor_cmd =
-            std::array::from_fn(|i| if lost.contains(&i) { 0.0 } else { p.command_for_thrust(out.thrust_cmd[i]) });
-        let d = Diagnostics {
-            motor_cmd,
-            thrust: out.total_thrust,
-            torque: out.torque,
-            attitude_ref: out.tilt_ref,
-            rate_ref: [0.0; 3],
-            saturated: out.saturated,
-        };
-        self.last_ft = out;
-        d
+        self.fly_without(parts, &lost, out, dt)
     }
 
     /// Three rotors: the reduced-attitude law flies without `lost`.
     fn three_rotors(&mut self, parts: &mut Parts, lost: usize, m: &Measurement, r: &Reference, dt: f64) -> Diagnostics {
-        let p = &parts.pid.mixer.airframe;
         let out = parts.ftc.update(lost, m, r.position, dt, parts.indi.as_ref());
+        self.fly_without(parts, &[lost], out, dt)
+    }
+
+    /// The law's thrusts as motor commands, the `lost` rotors at 0; the rotor model and the
+    /// detector follow them.
+    fn fly_without(&mut self, parts: &mut Parts, lost: &[usize], out: FtOutput, dt: f64) -> Diagnostics {
         let mut model_health = [1.0; 4];
-        model_health[lost] = 0.0;
+        for &i in lost {
+            model_health[i] = 0.0;
+        }
         parts.ftc.advance_rotor_model(&out.thrust_cmd, &model_health, dt);
         if dt > 0.0 {
             parts.detector.command(&out.thrust_cmd, dt);
         }
-        let motor_cmd = std::array::from_fn(|i| if i == lost { 0.0 } else { p.command_for_thrust(out.thrust_cmd[i]) });
+        let p = &parts.pid.mixer.airframe;
+        let motor_cmd =
+            std::array::from_fn(|i| if lost.contains(&i) { 0.0 } else { p.command_for_thrust(out.thrust_cmd[i]) });
         let d = Diagnostics {
             motor_cmd,
             thrust: out.total_thrust,
