@@ -2,11 +2,16 @@
 //! by variable name, without the C ABI: for model tests and Rust-side
 //! closed loops. Every call panics with the logged reason on failure.
 
+use std::collections::HashMap;
+
 use fmi2_cs::instance::{Func, Incoming, Instance};
 use fmi2_cs::{Causality, Context, Fmi2Status, Log, Model, VarType, Variable};
 
 pub struct Harness<M: Model> {
     pub instance: Instance<M>,
+    /// Scalar name → value reference, built once: closed-loop tests look names up at every step
+    /// (a linear search over the names was most of their run time).
+    names: HashMap<String, u32>,
 }
 
 impl<M: Model> Default for Harness<M> {
@@ -37,15 +42,15 @@ impl<M: Model> Harness<M> {
 
     /// A harness whose instance sees `ctx` (e.g. a resource folder).
     pub fn with_context(ctx: Context) -> Self {
-        Harness { instance: Instance::new(Log::capture(), ctx) }
+        let instance = Instance::<M>::new(Log::capture(), ctx);
+        let vars = &instance.core.vars;
+        let names = (0..vars.len() as u32).map(|vr| (vars.name_of(vr), vr)).collect();
+        Harness { instance, names }
     }
 
     /// Value reference of a scalar variable name such as `motor_cmd[2]`.
     pub fn vr(&self, name: &str) -> u32 {
-        let vars = &self.instance.core.vars;
-        (0..vars.len() as u32)
-            .find(|&vr| vars.name_of(vr) == name)
-            .unwrap_or_else(|| panic!("{} has no variable {name}", M::MODEL_IDENTIFIER))
+        *self.names.get(name).unwrap_or_else(|| panic!("{} has no variable {name}", M::MODEL_IDENTIFIER))
     }
 
     fn last_log(&self) -> String {
