@@ -6,17 +6,19 @@
 //! altitude within 1 m all along after the fault.
 //!
 //! The table is printed; each row asserts the survivors measured (at least), so a regression
-//! fails and an improvement passes (then raise the number). About a minute in release, so the
+//! fails and an improvement passes (then raise the number). A few seconds in release (about a minute in debug), so the
 //! tests are `#[ignore]`d in the debug workspace run and `scripts/test.sh` runs them with
 //! `cargo test --release -p fmu-fault-tolerant --test beyond_design_point -- --ignored
 //! --nocapture`.
 //!
 //! Measured: INDI survives the 30 % lighter airframe (inertia ×0.7) told, 4/4 where the model
-//! inversion crashes 4/4; neither survives a yaw inertia ×0.7 or rotor_inertia ×2: the rotor
-//! opposite the lost one can only push one way, and with less coupling r (J_z − J_x) + h_r the
-//! spin does not build fast enough to turn the torque around before the tilt runs away. Not
-//! told, and at 10 ms steps, INDI is no better than the model inversion. These are the
-//! issue's open targets.
+//! inversion crashes 4/4. Neither survives a yaw inertia ×0.7 or rotor_inertia ×2, and nor does
+//! the model inversion given the exact values: those airframes are outside what the law flies,
+//! not a model error it fails to absorb. The rotor opposite the lost one can only push one way,
+//! and with less coupling r (J_z − J_x) + h_r the law settles into a coning flight, the rotor next
+//! to the lost one at full thrust, and sinks (yaw inertia ×0.9 already crashes, ×0.95 survives;
+//! rotor_inertia ×1.4 survives told, ×1.6 does not). Not told, and at 10 ms steps, INDI is no
+//! better than the model inversion. These are the open targets.
 
 mod common;
 
@@ -33,40 +35,47 @@ fn model_errors() -> Vec<(&'static str, Vec<(String, f64)>)> {
     let one = |name: &str, v: f64| vec![(name.to_string(), v)];
     vec![
         ("inertia x0.7", inertia([0.7; 3])),
-        ("yaw inertia x0.7", inertia([1.0, 1.0, 0.7])),
-        ("rotor_inertia x2", one("rotor_inertia", 2.0 * p.rotor_inertia)),
-        ("yaw_moment_coefficient x0.75", one("yaw_moment_coefficient", 0.75 * p.yaw_moment_coefficient)),
         ("inertia x1.3", inertia([1.3; 3])),
+        ("yaw inertia x0.7", inertia([1.0, 1.0, 0.7])),
+        ("yaw inertia x1.3", inertia([1.0, 1.0, 1.3])),
         ("rotor_inertia x0.5", one("rotor_inertia", 0.5 * p.rotor_inertia)),
+        ("rotor_inertia x2", one("rotor_inertia", 2.0 * p.rotor_inertia)),
         ("rotor_time_constant x0.5", one("rotor_time_constant", 0.5 * p.rotor_time_constant)),
         ("rotor_time_constant x2", one("rotor_time_constant", 2.0 * p.rotor_time_constant)),
+        ("yaw_moment_coefficient x0.75", one("yaw_moment_coefficient", 0.75 * p.yaw_moment_coefficient)),
+        ("yaw_moment_coefficient x1.25", one("yaw_moment_coefficient", 1.25 * p.yaw_moment_coefficient)),
         ("mass x0.9", one("mass", 0.9 * p.mass)),
         ("mass x1.1", one("mass", 1.1 * p.mass)),
     ]
 }
 
-/// Survivors measured, (model inversion, INDI), per row of [`model_errors`] × (told, not told).
-const MODEL_ERROR_SURVIVORS: [[(usize, usize); 2]; 10] = [
-    [(0, 4), (0, 0)],
-    [(0, 0), (0, 0)],
-    [(0, 0), (0, 0)],
-    [(4, 4), (0, 0)],
-    [(4, 4), (4, 4)],
-    [(4, 4), (4, 4)],
-    [(4, 4), (4, 4)],
-    [(4, 4), (0, 0)],
-    [(4, 4), (4, 4)],
-    [(0, 0), (0, 0)],
+/// Survivors measured per row of [`model_errors`] × (told, not told): (model inversion, INDI,
+/// model inversion given the plant's true value). The last column tells a model error from an
+/// airframe the law cannot fly: with the exact model the yaw inertia ×0.7, rotor_inertia ×2 and
+/// mass ×1.1 rows still fail.
+const MODEL_ERROR_SURVIVORS: [[(usize, usize, usize); 2]; 12] = [
+    [(0, 4, 4), (0, 0, 0)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(0, 0, 0), (0, 0, 0)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(0, 0, 0), (0, 0, 0)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(4, 4, 4), (0, 0, 0)],
+    [(4, 4, 4), (0, 0, 0)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(0, 0, 0), (0, 0, 0)],
 ];
 
 /// Survivors measured at 10 ms, (model inversion, INDI): (Gauss-Seidel, Jacobi) × (told, not told).
 const TEN_MS_SURVIVORS: [[(usize, usize); 2]; 2] = [[(4, 4), (0, 0)], [(0, 0), (0, 0)]];
 
-fn survivors(s: Scenario, plant: &[(&str, f64)], inner_loop: f64) -> (usize, f64) {
+fn survivors(s: Scenario, plant: &[(&str, f64)], ctrl: &[(&str, f64)]) -> (usize, f64) {
     let mut n = 0;
     let mut worst: f64 = 0.0;
     for rotor in 1..=4 {
-        let o = run_with::<QuadFaultTolerant>(&Scenario { rotor, ..s }, plant, &[("inner_loop", inner_loop)]);
+        let o = run_with::<QuadFaultTolerant>(&Scenario { rotor, ..s }, plant, ctrl);
         n += usize::from(o.survived());
         worst = worst.max(o.max_altitude_deviation);
     }
@@ -74,30 +83,57 @@ fn survivors(s: Scenario, plant: &[(&str, f64)], inner_loop: f64) -> (usize, f64
 }
 
 #[test]
-#[ignore = "about 50 s in release: scripts/test.sh runs it"]
+#[ignore = "about 10 s in release: scripts/test.sh runs it"]
 fn complete_loss_under_model_error() {
-    println!("| plant off the assumption | told | model inversion survive / worst altitude dev. | INDI |");
-    println!("| --- | --- | --- | --- |");
+    println!(
+        "| plant off the assumption | told | model inversion survive / worst altitude dev. | INDI | model inversion, exact model |"
+    );
+    println!("| --- | --- | --- | --- | --- |");
     let mut regressions = Vec::new();
     for (row, (name, plant)) in model_errors().into_iter().enumerate() {
         let plant: Vec<(&str, f64)> = plant.iter().map(|(n, v)| (n.as_str(), *v)).collect();
         let plant = plant.as_slice();
         for (col, told) in [true, false].into_iter().enumerate() {
             let s = Scenario::hover_loss(1, told);
-            let (m, mw) = survivors(s, plant, 1.0);
-            let (i, iw) = survivors(s, plant, 2.0);
-            println!("| {name} | {told} | {m}/4, {mw:.2} m | {i}/4, {iw:.2} m |");
-            let (em, ei) = MODEL_ERROR_SURVIVORS[row][col];
-            if m < em || i < ei {
-                regressions.push(format!("{name}, told {told}: {m}/4 and {i}/4, measured before {em}/4 and {ei}/4"));
+            let (m, mw) = survivors(s, plant, &[("inner_loop", 1.0)]);
+            let (i, iw) = survivors(s, plant, &[("inner_loop", 2.0)]);
+            // The controller given the plant's value (its parameters of the same names).
+            let (x, xw) = survivors(s, plant, plant);
+            println!("| {name} | {told} | {m}/4, {mw:.2} m | {i}/4, {iw:.2} m | {x}/4, {xw:.2} m |");
+            let (em, ei, ex) = MODEL_ERROR_SURVIVORS[row][col];
+            if m < em || i < ei || x < ex {
+                regressions
+                    .push(format!("{name}, told {told}: {m}/4, {i}/4, {x}/4, measured before {em}/4, {ei}/4, {ex}/4"));
             }
         }
     }
     assert!(regressions.is_empty(), "{regressions:#?}");
 }
 
+/// The mass ×1.1 row is the thrust margin, not the model: 10 % more weight asks the two rotors
+/// next to the lost one for about 9.6 N each against 9.5 N (the opposite rotor carries about 1 N,
+/// `opposite_rotor_thrust`), and the exact model fails as well. Measured: 9.75 N rotors (2.6 %
+/// more) bring all 8 inside the band, the controller still assuming the nominal mass.
 #[test]
-#[ignore = "about 30 s in release: scripts/test.sh runs it"]
+#[ignore = "a few seconds in release: scripts/test.sh runs it"]
+fn ten_percent_heavier_needs_two_and_a_half_percent_more_rotor_thrust() {
+    let mass = [("mass", 1.1 * airframe::PAPER_002.mass)];
+    for told in [true, false] {
+        let at =
+            |t_max: f64| survivors(Scenario { max_rotor_thrust: t_max, ..Scenario::hover_loss(1, told) }, &mass, &[]);
+        let (short, short_w) = at(9.5);
+        let (enough, enough_w) = at(9.75);
+        println!(
+            "mass x1.1, told {told}: 9.5 N rotors {short}/4 ({short_w:.2} m), 9.75 N {enough}/4 ({enough_w:.2} m)"
+        );
+        // Measured 0/4 (2.30 m told, 2.51 m not told) and 4/4 (0.82 m, 0.87 m).
+        assert_eq!(short, 0, "9.5 N rotors were measured short of 10 % more weight");
+        assert_eq!(enough, 4, "9.75 N rotors were measured enough");
+    }
+}
+
+#[test]
+#[ignore = "a few seconds in release: scripts/test.sh runs it"]
 fn complete_loss_at_10_ms_steps_under_both_exchange_orders() {
     println!("| 10 ms steps | told | model inversion | INDI |");
     println!("| --- | --- | --- | --- |");
@@ -105,8 +141,8 @@ fn complete_loss_at_10_ms_steps_under_both_exchange_orders() {
     for (row, gauss_seidel) in [true, false].into_iter().enumerate() {
         for (col, told) in [true, false].into_iter().enumerate() {
             let s = Scenario { h: 0.01, gauss_seidel, ..Scenario::hover_loss(1, told) };
-            let (m, mw) = survivors(s, &[], 1.0);
-            let (i, iw) = survivors(s, &[], 2.0);
+            let (m, mw) = survivors(s, &[], &[("inner_loop", 1.0)]);
+            let (i, iw) = survivors(s, &[], &[("inner_loop", 2.0)]);
             let order = if gauss_seidel { "Gauss-Seidel" } else { "Jacobi" };
             println!("| {order} | {told} | {m}/4, {mw:.2} m | {i}/4, {iw:.2} m |");
             let (em, ei) = TEN_MS_SURVIVORS[row][col];
@@ -127,7 +163,7 @@ fn complete_loss_at_10_ms_steps_under_both_exchange_orders() {
 /// still costs one rotor of four (5.1 m: the bias step reaches the detector's differentiated
 /// gyro before the slow bias estimate can take it).
 #[test]
-#[ignore = "about 20 s in release: scripts/test.sh runs it"]
+#[ignore = "a few seconds in release: scripts/test.sh runs it"]
 fn rotor_loss_with_a_gyro_bias_or_drift() {
     const FAULTS: [(f64, f64); 4] = [(0.2, 0.0), (0.5, 0.0), (0.0, 0.05), (0.2, 0.05)];
     const SURVIVORS: [[(usize, usize); 4]; 4] = [
