@@ -85,11 +85,18 @@ pub struct FtGains {
     /// axis controls, `y = cos χ n_x + sin χ n_y` (Sun et al.'s output redefinition), measured
     /// from that torque axis in the sense of the spin (rad).
     pub two_rotor_output_angle: f64,
+    /// Gain (1/s) of the steering through the gyroscopic coupling when the one-sided axis
+    /// cannot give the acceleration asked ([`ThreeRotorControl::steer_through_coupling`]); 0 = off.
+    pub coupling_steering: f64,
 }
 
 /// Spin rate below which the opposite-rotor bias is not used, and above
 /// which it is fully used (rad/s): the equilibrium tilt `h_t ∝ 1/r²`.
 const BIAS_FADE: (f64, f64) = (5.0, 10.0);
+/// Coupling below which [`ThreeRotorControl::steer_through_coupling`] does not steer (N m s).
+const MIN_COUPLING: f64 = 0.02;
+/// Largest rate about the pair's axis it asks for (rad/s).
+const MAX_STEERED_RATE: f64 = 3.0;
 /// Largest spin-axis tilt the bias may ask for (rad).
 const MAX_TARGET_TILT: f64 = 0.2;
 /// Altitude below which a landing cuts the motors (m): the touch-down,
@@ -265,6 +272,7 @@ impl ThreeRotorControl {
         // ḧ_x = (ṅ×ω)_x + n_y ṙ − n_z q̇ ;  ḧ_y = (ṅ×ω)_y + n_z ṗ − n_x ṙ
         let q_dot = (n_ddot_free[0] + n[1] * r_dot - nu[0]) / nz;
         let p_dot = (nu[1] - n_ddot_free[1] + n[0] * r_dot) / nz;
+        let [p_dot, q_dot] = self.steer_through_coupling(lost, w, [p_dot, q_dot], 0.5 * (c_x + c_y), h_r);
         let tau = match indi {
             Some(indi) => {
                 let t = indi.torque([p_dot, q_dot, 0.0], j);
@@ -301,6 +309,51 @@ impl ThreeRotorControl {
             saturated,
             landed: false,
         }
+    }
+
+    /// Steering through the gyroscopic coupling while the one-sided axis cannot act.
+    ///
+    /// The rotor opposite the lost one makes torque about its lever `u_b` one way only; the
+    /// remaining pair makes it both ways about `u_a = [u_b,y, −u_b,x]`. With `J_x = J_y = J` the
+    /// Euler equations read `J ω̇_b = τ_b − d ω_b + c ω_a`, c the coupling `r (J_z − J) + h_r`.
+    /// When the acceleration `ν_b` the reduced-attitude loop asks needs `τ_b < 0`, the coupling
+    /// can give it instead: the rate about `u_a` is steered to `ω_a* = (J ν_b + d ω_b)/c`
+    /// (`ν_a = k (ω_a* − ω_a)`, at most MAX_STEERED_RATE), which leaves `τ_b = 0`.
+    ///
+    /// Why it matters: during the command delay and the rotor lag after a loss, the opposite rotor
+    /// still pushes, and builds a rate about `u_b` that its one-way torque cannot take out. Without
+    /// this the law carried that rate until the spin had turned the opposite rotor round (0.43 rad/s
+    /// told, 0.66 not told at 5 ms steps, carried for ≈ 0.8 s: 0.4–0.7 rad of tilt). Right after
+    /// the loss, before the body spins, `c` is the rotors' gyroscopic momentum `h_r` alone (≈ 0.11
+    /// N m s on the default airframe), a gyroscope the pair can steer (the pair `(ω_a, ω_b)` is
+    /// controllable from `τ_a` whenever c ≠ 0). This is the law's own addition, not from the cited
+    /// papers: Sun et al.'s vehicles neglect `h_r` against the body's spin. `coupling_steering` is
+    /// k (1/s; 0 = off, the law before it).
+    fn steer_through_coupling(&self, lost: usize, w: Vec3, nu: [f64; 2], c: f64, h_r: f64) -> [f64; 2] {
+        let k = self.gains.coupling_steering;
+        // Only while the rotors' momentum dominates the coupling (before the spin r (J_z − J)
+        // cancels it, near 4 rad/s on the default airframe): afterwards the relaxed-hover bias
+        // keeps the opposite rotor usable both ways, and steering there was measured to make the
+        // steady spin worse (yaw inertia ×0.95 crashed with it).
+        if k <= 0.0 || c.abs() < MIN_COUPLING || c * h_r <= 0.0 {
+            return nu;
+        }
+        let p = &self.airframe;
+        let pos = p.layout.rotor_positions(p.arm_length);
+        let o = (lost + 2) % 4;
+        let lever = [pos[o][1], -pos[o][0]];
+        let len = (lever[0] * lever[0] + lever[1] * lever[1]).sqrt().max(1e-9);
+        let ub = [lever[0] / len, lever[1] / len];
+        let ua = [ub[1], -ub[0]];
+        let (j, d) = (0.5 * (p.inertia[0] + p.inertia[1]), 0.5 * (p.rotational_damping[0] + p.rotational_damping[1]));
+        let (wa, wb) = (w[0] * ua[0] + w[1] * ua[1], w[0] * ub[0] + w[1] * ub[1]);
+        let nu_b = nu[0] * ub[0] + nu[1] * ub[1];
+        if j * nu_b + d * wb - c * wa >= 0.0 {
+            return nu;
+        }
+        let wa_star = ((j * nu_b + d * wb) / c).clamp(-MAX_STEERED_RATE, MAX_STEERED_RATE);
+        let nu_a = k * (wa_star - wa);
+        [nu_a * ua[0] + nu_b * ub[0], nu_a * ua[1] + nu_b * ub[1]]
     }
 
     /// The body-to-world rotation `prediction_time` ahead: a fresh attitude measurement, or the

@@ -86,6 +86,9 @@ controller_core::controller_variables! {
     TwoRotorOutputAngle => V::parameter("two_rotor_output_angle", 1, &[DEFAULT_FT.two_rotor_output_angle],
         "Two opposite rotors lost (told): the angle, from the remaining pair's single torque axis in the sense of the spin, of the one reduced-attitude output that axis controls, y = cos(chi) n_x + sin(chi) n_y (Sun, de Visser, Chu, de Croon's output redefinition); the other combination is internal dynamics, stable from about 0.75 to 1.15 rad on the default airframe")
         .unit("rad").range(-3.15, 3.15),
+    CouplingSteering => V::parameter("coupling_steering", 1, &[DEFAULT_FT.coupling_steering],
+        "Three-rotor law: while the rotor opposite the lost one would have to pull (its torque acts one way) and the rotors' gyroscopic momentum still dominates the coupling (before the spin builds up), the rate about the remaining pair's torque axis is steered (at this gain) to the value whose gyroscopic coupling gives the wanted acceleration instead; takes out the rate the loss builds up during the command delay. 0 = off (the law without it)")
+        .unit("1/s").range(0.0, 100.0),
     // ---- the rotor and damping model the law assumes (defaults = the plant's)
     RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[PAPER_002_F.rotor_time_constant],
         "Assumed motor lag time constant (the plant's rotor_time_constant)").unit("s").range(1e-3, 1.0),
@@ -144,7 +147,14 @@ pub const DEFAULT_FT: FtGains = FtGains {
     landing_speed: 0.5,
     position_fade_rate: 10.0,
     two_rotor_output_angle: TWO_ROTOR_OUTPUT_ANGLE,
+    coupling_steering: COUPLING_STEERING,
 };
+
+/// Gain of the steering through the gyroscopic coupling (1/s), chosen by simulation: 5 and 8
+/// both bring every combined-fault case of the campaign inside the band and every rotor loss at
+/// 10 ms inside it; 5 loses less altitude not told at 5 ms steps (0.04 m against 0.06 m), and
+/// 10 or more gives the told losses more (0.19 m at 10, 0.32 m at 20).
+pub const COUPLING_STEERING: f64 = 5.0;
 
 /// Default output angle of the two-rotor law (rad from the torque axis, in the spin's sense),
 /// chosen by simulation: rotors 1 and 3 or 2 and 4 lost, 2 m/s wind, noise, a 1 m step, 12 N
@@ -193,7 +203,7 @@ pub struct FtLaw {
 
 impl ControlLaw for FtLaw {
     const MODEL_IDENTIFIER: &'static str = "QuadFaultTolerant";
-    const GUID: &'static str = "{d1af1d93-8303-8c81-501b-e3a79f07f746}";
+    const GUID: &'static str = "{bce2a2f2-3be6-1aad-db35-6f9bc7ff1f4a}";
     const DESCRIPTION: &'static str = "Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller & D'Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project's common controller interface.";
     const VARIABLES: &'static [fmi2_cs::Variable] = FtVar::TABLE;
 
@@ -244,6 +254,7 @@ impl ControlLaw for FtLaw {
             landing_speed: vars.scalar(F::LandingSpeed),
             position_fade_rate: vars.scalar(F::PositionFadeRate),
             two_rotor_output_angle: vars.scalar(F::TwoRotorOutputAngle),
+            coupling_steering: vars.scalar(F::CouplingSteering),
         };
         self.four_rotor_limit = (1.0 + vars.scalar(F::FourRotorMargin)) * airframe.hover_thrust_per_rotor()
             / airframe.max_rotor_thrust.max(1e-9);

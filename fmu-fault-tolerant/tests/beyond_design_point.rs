@@ -11,14 +11,13 @@
 //! `cargo test --release -p fmu-fault-tolerant --test beyond_design_point -- --ignored
 //! --nocapture`.
 //!
-//! Measured: INDI survives the 30 % lighter airframe (inertia ×0.7) told, 4/4 where the model
-//! inversion crashes 4/4. Neither survives a yaw inertia ×0.7 or rotor_inertia ×2, and nor does
-//! the model inversion given the exact values: those airframes are outside what the law flies,
-//! not a model error it fails to absorb. The rotor opposite the lost one can only push one way,
-//! and with less coupling r (J_z − J_x) + h_r the law settles into a coning flight, the rotor next
-//! to the lost one at full thrust, and sinks (yaw inertia ×0.9 already crashes, ×0.95 survives;
-//! rotor_inertia ×1.4 survives told, ×1.6 does not). Not told, and at 10 ms steps, INDI is no
-//! better than the model inversion. These are the open targets.
+//! Measured (with `coupling_steering`, the default 5): every row survives with the exact model
+//! but mass ×1.1 not told (the thrust margin); with the controller at its defaults INDI adds the
+//! 30 % lighter airframe (inertia ×0.7, 4/4 told and not told, where the model inversion
+//! crashes), and yaw inertia ×0.7 and rotor_inertia ×2 crash with either loop: the coupling
+//! r (J_z − J_x) + h_r the law steers through and builds its relaxed-hover target on is the
+//! model's. At 10 ms steps every case survives with either loop, both exchange orders, told and
+//! not told.
 
 mod common;
 
@@ -51,25 +50,25 @@ fn model_errors() -> Vec<(&'static str, Vec<(String, f64)>)> {
 
 /// Survivors measured per row of [`model_errors`] × (told, not told): (model inversion, INDI,
 /// model inversion given the plant's true value). The last column tells a model error from an
-/// airframe the law cannot fly: with the exact model the yaw inertia ×0.7, rotor_inertia ×2 and
-/// mass ×1.1 rows still fail.
+/// airframe the law cannot fly: with the exact model every row survives but mass ×1.1 not told
+/// (the thrust margin, [`ten_percent_heavier_needs_two_and_a_half_percent_more_rotor_thrust`]).
 const MODEL_ERROR_SURVIVORS: [[(usize, usize, usize); 2]; 12] = [
-    [(0, 4, 4), (0, 0, 0)],
+    [(0, 4, 4), (0, 4, 4)],
     [(4, 4, 4), (4, 4, 4)],
-    [(0, 0, 0), (0, 0, 0)],
+    [(0, 0, 4), (0, 0, 4)],
     [(4, 4, 4), (4, 4, 4)],
     [(4, 4, 4), (4, 4, 4)],
-    [(0, 0, 0), (0, 0, 0)],
+    [(0, 0, 4), (0, 0, 4)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(4, 4, 4), (4, 4, 4)],
+    [(4, 4, 4), (4, 4, 4)],
     [(4, 4, 4), (4, 4, 4)],
     [(4, 4, 4), (0, 0, 0)],
-    [(4, 4, 4), (0, 0, 0)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(0, 0, 0), (0, 0, 0)],
 ];
 
 /// Survivors measured at 10 ms, (model inversion, INDI): (Gauss-Seidel, Jacobi) × (told, not told).
-const TEN_MS_SURVIVORS: [[(usize, usize); 2]; 2] = [[(4, 4), (0, 0)], [(0, 0), (0, 0)]];
+const TEN_MS_SURVIVORS: [[(usize, usize); 2]; 2] = [[(4, 4), (4, 4)], [(4, 4), (4, 4)]];
 
 fn survivors(s: Scenario, plant: &[(&str, f64)], ctrl: &[(&str, f64)]) -> (usize, f64) {
     let mut n = 0;
@@ -110,26 +109,28 @@ fn complete_loss_under_model_error() {
     assert!(regressions.is_empty(), "{regressions:#?}");
 }
 
-/// The mass ×1.1 row is the thrust margin, not the model: 10 % more weight asks the two rotors
-/// next to the lost one for about 9.6 N each against 9.5 N (the opposite rotor carries about 1 N,
-/// `opposite_rotor_thrust`), and the exact model fails as well. Measured: 9.75 N rotors (2.6 %
-/// more) bring all 8 inside the band, the controller still assuming the nominal mass.
+/// The mass ×1.1 row, not told, is the thrust margin, not the model: 10 % more weight asks the
+/// two rotors next to the lost one for about 9.6 N each against 9.5 N (the opposite rotor carries
+/// about 1 N, `opposite_rotor_thrust`), and the exact model fails as well. Told it survives at
+/// 9.5 N; not told it loses 1.1 m there, and 9.75 N rotors (2.6 % more) bring it inside the band,
+/// the controller still assuming the nominal mass.
 #[test]
 #[ignore = "a few seconds in release: scripts/test.sh runs it"]
 fn ten_percent_heavier_needs_two_and_a_half_percent_more_rotor_thrust() {
     let mass = [("mass", 1.1 * airframe::PAPER_002.mass)];
-    for told in [true, false] {
-        let at =
-            |t_max: f64| survivors(Scenario { max_rotor_thrust: t_max, ..Scenario::hover_loss(1, told) }, &mass, &[]);
-        let (short, short_w) = at(9.5);
-        let (enough, enough_w) = at(9.75);
-        println!(
-            "mass x1.1, told {told}: 9.5 N rotors {short}/4 ({short_w:.2} m), 9.75 N {enough}/4 ({enough_w:.2} m)"
-        );
-        // Measured 0/4 (2.30 m told, 2.51 m not told) and 4/4 (0.82 m, 0.87 m).
-        assert_eq!(short, 0, "9.5 N rotors were measured short of 10 % more weight");
-        assert_eq!(enough, 4, "9.75 N rotors were measured enough");
-    }
+    let at = |told: bool, t_max: f64| {
+        survivors(Scenario { max_rotor_thrust: t_max, ..Scenario::hover_loss(1, told) }, &mass, &[])
+    };
+    let (told, told_w) = at(true, 9.5);
+    let (short, short_w) = at(false, 9.5);
+    let (enough, enough_w) = at(false, 9.75);
+    println!(
+        "mass x1.1: told, 9.5 N rotors {told}/4 ({told_w:.2} m); not told, 9.5 N {short}/4 ({short_w:.2} m), 9.75 N {enough}/4 ({enough_w:.2} m)"
+    );
+    // Measured 4/4 (0.87 m), 0/4 (1.11 m) and 4/4.
+    assert_eq!(told, 4, "told, 9.5 N rotors were measured enough");
+    assert_eq!(short, 0, "not told, 9.5 N rotors were measured short of 10 % more weight");
+    assert_eq!(enough, 4, "not told, 9.75 N rotors were measured enough");
 }
 
 #[test]
@@ -157,20 +158,18 @@ fn complete_loss_at_10_ms_steps_under_both_exchange_orders() {
 /// Combined faults: the rotor loss (complete, or 50 %) and a gyro bias or drift on every axis
 /// from the same moment, told and not told, with the bias correction (`gyro_fdi = 2`, the
 /// default) and without it (`gyro_fdi = 0`). Survivors measured, (gyro_fdi 0, gyro_fdi 2), per
-/// row of (bias, drift) × (told, not told) × (lost, 50 %). Measured: the correction halves the
-/// told altitude loss with a 0.5 rad/s bias (0.76 → 0.38 m) and saves the not-told bias + drift
-/// row (3/4 → 4/4); a 0.5 rad/s bias appearing at the very instant of a complete loss, not told,
-/// still costs one rotor of four (5.1 m: the bias step reaches the detector's differentiated
-/// gyro before the slow bias estimate can take it).
+/// row of (bias, drift) × (told, not told) × (lost, 50 %). Measured: a 0.5 rad/s bias appearing at
+/// the very instant of a complete loss, not told, costs one rotor of four without the correction
+/// (1.51 m) and none with it (0.90 m); told, the correction takes the loss from 0.12 m to 0.01 m.
 #[test]
 #[ignore = "a few seconds in release: scripts/test.sh runs it"]
 fn rotor_loss_with_a_gyro_bias_or_drift() {
     const FAULTS: [(f64, f64); 4] = [(0.2, 0.0), (0.5, 0.0), (0.0, 0.05), (0.2, 0.05)];
     const SURVIVORS: [[(usize, usize); 4]; 4] = [
         [(4, 4), (4, 4), (4, 4), (4, 4)],
-        [(4, 4), (4, 4), (3, 3), (4, 4)],
-        [(4, 4), (4, 4), (4, 4), (4, 4)],
         [(4, 4), (4, 4), (3, 4), (4, 4)],
+        [(4, 4), (4, 4), (4, 4), (4, 4)],
+        [(4, 4), (4, 4), (4, 4), (4, 4)],
     ];
     println!("| bias, drift | told | loss | gyro_fdi 0 | gyro_fdi 2 |");
     println!("| --- | --- | --- | --- | --- |");
