@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{bce2a2f2-3be6-1aad-db35-6f9bc7ff1f4a}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{9d376229-0b33-cbcd-58e7-b9be0903856a}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFaultTolerant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -488,87 +488,91 @@
       <Real unit="1/s" min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="rotor_time_constant" valueReference="115" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
+    <ScalarVariable name="coupling_estimation" valueReference="115" description="Three-rotor law: 1 = estimate the roll/pitch rate coupling r (J_z - J_x) + h_r online (least squares on the measured angular acceleration, the assumed inertia and rotor inertia as the prior) and fly on the estimate; 0 = the assumed airframe&apos;s. With the yaw inertia or rotor_inertia off the assumption the model&apos;s coupling has the wrong size and, during the spin-up, the wrong sign" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="rotational_damping[1]" valueReference="116" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
+    <ScalarVariable name="rotor_time_constant" valueReference="116" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="rotational_damping[2]" valueReference="117" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotational_damping[1]" valueReference="117" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="rotational_damping[3]" valueReference="118" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
+    <ScalarVariable name="rotational_damping[2]" valueReference="118" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="rotor_inertia" valueReference="119" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
+    <ScalarVariable name="rotational_damping[3]" valueReference="119" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="max_rotor_speed" valueReference="120" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
+    <ScalarVariable name="rotor_inertia" valueReference="120" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="detection_threshold" valueReference="121" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.6"/>
+    <ScalarVariable name="max_rotor_speed" valueReference="121" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="detection_persistence" valueReference="122" description="Not told: ... for this long" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
+    <ScalarVariable name="detection_threshold" valueReference="122" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="detection_filter" valueReference="123" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
+    <ScalarVariable name="detection_persistence" valueReference="123" description="Not told: ... for this long" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="detection_min_thrust" valueReference="124" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
+    <ScalarVariable name="detection_filter" valueReference="124" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="rotor_health_estimate[1]" valueReference="125" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
-      <Real/>
+    <ScalarVariable name="detection_min_thrust" valueReference="125" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="rotor_health_estimate[2]" valueReference="126" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[1]" valueReference="126" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="rotor_health_estimate[3]" valueReference="127" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[2]" valueReference="127" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="rotor_health_estimate[4]" valueReference="128" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[3]" valueReference="128" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="detected_rotor" valueReference="129" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
-      <Integer/>
+    <ScalarVariable name="rotor_health_estimate[4]" valueReference="129" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+      <Real/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="detection_time" valueReference="130" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
-      <Real unit="s"/>
-    </ScalarVariable>
-    <!-- index 132 -->
-    <ScalarVariable name="lost_rotor" valueReference="131" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+    <ScalarVariable name="detected_rotor" valueReference="130" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="detection_time" valueReference="131" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
+      <Real unit="s"/>
+    </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="residual[1]" valueReference="132" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
-      <Real unit="N"/>
+    <ScalarVariable name="lost_rotor" valueReference="132" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+      <Integer/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="residual[2]" valueReference="133" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[1]" valueReference="133" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="residual[3]" valueReference="134" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[2]" valueReference="134" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 136 -->
-    <ScalarVariable name="thrust_direction_error" valueReference="135" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[3]" valueReference="135" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="thrust_direction_error" valueReference="136" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
       <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
@@ -599,7 +603,6 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="126" dependencies=""/>
       <Unknown index="127" dependencies=""/>
       <Unknown index="128" dependencies=""/>
       <Unknown index="129" dependencies=""/>
@@ -610,6 +613,7 @@
       <Unknown index="134" dependencies=""/>
       <Unknown index="135" dependencies=""/>
       <Unknown index="136" dependencies=""/>
+      <Unknown index="137" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -637,7 +641,6 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
-      <Unknown index="126"/>
       <Unknown index="127"/>
       <Unknown index="128"/>
       <Unknown index="129"/>
@@ -648,6 +651,7 @@
       <Unknown index="134"/>
       <Unknown index="135"/>
       <Unknown index="136"/>
+      <Unknown index="137"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

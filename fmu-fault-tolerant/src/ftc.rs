@@ -43,6 +43,9 @@
 //!    torque is scaled down.
 //! 5. Rotor lag: a fraction `lag_compensation` of the dead-beat inverse of
 //!    the first-order lag (internal model of the rotor thrusts).
+//! 6. While the rotor opposite the lost one would have to pull, the rates are steered through
+//!    the gyroscopic coupling (`ThreeRotorControl::steer_through_coupling`), and the coupling
+//!    `c` of steps 2–3 is estimated in flight ([`CouplingEstimate`]).
 //!
 //! Two opposite rotors lost (told): [`ThreeRotorControl::update_two`], the same position loop
 //! and reduced attitude with one output (the remaining pair has one torque axis).
@@ -86,7 +89,7 @@ pub struct FtGains {
     /// from that torque axis in the sense of the spin (rad).
     pub two_rotor_output_angle: f64,
     /// Gain (1/s) of the steering through the gyroscopic coupling when the one-sided axis
-    /// cannot give the acceleration asked ([`ThreeRotorControl::steer_through_coupling`]); 0 = off.
+    /// cannot give the acceleration asked (`ThreeRotorControl::steer_through_coupling`); 0 = off.
     pub coupling_steering: f64,
 }
 
@@ -146,6 +149,67 @@ pub struct ThreeRotorControl {
     last_attitude: Vec3,
     have_rotation: bool,
     landed: bool,
+    /// The coupling's online estimate (`coupling_estimation = 1`).
+    pub coupling: CouplingEstimate,
+}
+
+/// Online estimate of the coupling `c = a r + b h_r` of the roll/pitch rates (a = J_z − J_x,
+/// b = 1 on the assumed airframe). The law steers through c, inverts it and builds its
+/// relaxed-hover target on it; with the yaw inertia or the rotor inertia off the assumption the
+/// model's c has the wrong size and, between the two zero crossings, the wrong sign (measured:
+/// yaw inertia ×0.7 and rotor_inertia ×2 crash with the model's c and survive with the true one).
+///
+/// From the Euler equations, `J ω̇ + d ω − τ = c [−q, p]` (x, y), with ω̇, ω and the rotor-model
+/// torque τ through one filter (synchronized as INDI's, [`crate::indi`]): least squares for (a, b)
+/// over the three-rotor flight, with the assumed values as a prior (`PRIOR_WEIGHT`). The same
+/// idea as INDI's, that the measured angular acceleration carries what the model does not know
+/// (Sun, de Visser et al.), applied to the one model term the law cannot do without: estimated
+/// instead of cancelled. Allocation-free: five running sums.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CouplingEstimate {
+    pub enabled: bool,
+    filter: Indi,
+    sums: [f64; 5],
+    a0: f64,
+    /// Current estimates of a (kg m²) and b.
+    pub a: f64,
+    pub b: f64,
+}
+
+/// Prior weights of a and b in the least squares (units of the summed squared regressors × s),
+/// chosen by simulation: worth about 3 s of the rates right after a loss. 1/100 of it (30 ms)
+/// learns as fast but lets the noise through (the 10 ms combined campaign lost 25 of 300); from
+/// 1 to 3 times it every model-error row survives; 10 times it is too slow for yaw inertia ×0.7.
+const PRIOR_WEIGHT: [f64; 2] = [2.0, 5e-3];
+/// Residual (N m) at which a sample's weight is halved, chosen by simulation: with 0.2 a
+/// 0.5 rad/s gyro bias on every axis at the instant of a complete loss, not told, survives 4/4
+/// (without the weighting 3/4) and every model-error row still does; with 0.1 yaw inertia ×0.7
+/// told does not.
+const RESIDUAL_SCALE: f64 = 0.2;
+
+impl CouplingEstimate {
+    fn new(a0: f64, enabled: bool) -> Self {
+        CouplingEstimate {
+            enabled,
+            filter: Indi::new(crate::indi::IndiConfig::DEFAULT),
+            sums: [0.0; 5],
+            a0,
+            a: a0,
+            b: 1.0,
+        }
+    }
+
+    /// Starts a new estimate at the prior (the three-rotor law engages).
+    fn restart(&mut self) {
+        self.sums = [0.0; 5];
+        self.a = self.a0;
+        self.b = 1.0;
+    }
+
+    /// The coupling `a r + b h_r`.
+    pub fn coupling(&self, r: f64, h_r: f64) -> f64 {
+        self.a * r + self.b * h_r
+    }
 }
 
 impl ThreeRotorControl {
@@ -165,6 +229,7 @@ impl ThreeRotorControl {
             inverse[f] = invert3(m).ok_or("the three-rotor allocation of the assumed airframe is singular")?;
         }
         let hover = airframe.hover_thrust_per_rotor().min(airframe.max_rotor_thrust);
+        let a0 = airframe.inertia[2] - 0.5 * (airframe.inertia[0] + airframe.inertia[1]);
         Ok(ThreeRotorControl {
             gains,
             airframe,
@@ -177,7 +242,54 @@ impl ThreeRotorControl {
             last_attitude: [0.0; 3],
             have_rotation: false,
             landed: false,
+            coupling: CouplingEstimate::new(a0, false),
         })
+    }
+
+    /// Turns the coupling estimate on (`coupling_estimation = 1`).
+    pub fn estimate_coupling(&mut self, on: bool) {
+        self.coupling.enabled = on;
+    }
+
+    /// Every sample, both modes: the estimator's filter sees the gyro and the rotor-model torque;
+    /// with `learn` (three rotors) the sums take the sample.
+    pub fn observe_coupling(&mut self, gyro: Vec3, dt: f64, learn: bool) {
+        if !self.coupling.enabled {
+            return;
+        }
+        let torque = self.rotor_torque();
+        let h_r = self.rotor_momentum();
+        let (j, d) = (self.airframe.inertia, self.airframe.rotational_damping);
+        let e = &mut self.coupling;
+        e.filter.observe(gyro, torque, dt);
+        if !learn || dt <= 0.0 {
+            return;
+        }
+        let (w, tau) = e.filter.filtered();
+        let wd = e.filter.angular_acceleration();
+        let y = [j[0] * wd[0] + d[0] * w[0] - tau[0], j[1] * wd[1] + d[1] * w[1] - tau[1]];
+        let phi = [-w[1], w[0]];
+        let f1 = [w[2] * phi[0], w[2] * phi[1]];
+        let f2 = [h_r * phi[0], h_r * phi[1]];
+        let dot = |u: [f64; 2], v: [f64; 2]| u[0] * v[0] + u[1] * v[1];
+        let add = [dot(f1, f1), dot(f1, f2), dot(f2, f2), dot(f1, y), dot(f2, y)];
+        // A sample the current estimate explains badly weighs less (Cauchy weight): a gyro bias
+        // stepping in at the loss makes a spike of ω̇ that is not coupling.
+        let c = e.a * w[2] + e.b * h_r;
+        let res = [y[0] - c * phi[0], y[1] - c * phi[1]];
+        let weight = 1.0 / (1.0 + dot(res, res) / (RESIDUAL_SCALE * RESIDUAL_SCALE));
+        for k in 0..5 {
+            e.sums[k] += weight * dt * add[k];
+        }
+        let [s11, s12, s22, t1, t2] = e.sums;
+        let (la, lb) = (PRIOR_WEIGHT[0], PRIOR_WEIGHT[1]);
+        let (m11, m12, m22) = (s11 + la, s12, s22 + lb);
+        let det = m11 * m22 - m12 * m12;
+        if det > 0.0 && det.is_finite() {
+            let (r1, r2) = (t1 + la * e.a0, t2 + lb);
+            e.a = ((m22 * r1 - m12 * r2) / det).clamp(0.0, 3.0 * e.a0.abs());
+            e.b = ((m11 * r2 - m12 * r1) / det).clamp(0.0, 4.0);
+        }
     }
 
     /// Rotor speed `Ω_max √(T/T_max)`.
@@ -206,6 +318,7 @@ impl ThreeRotorControl {
     /// controller's commands), without integrator state.
     pub fn engage(&mut self, thrust_estimate: [f64; 4]) {
         self.thrust_estimate = thrust_estimate;
+        self.coupling.restart();
         self.integral_xy = [0.0; 2];
         self.integral_z = 0.0;
         self.landed = false;
@@ -247,8 +360,14 @@ impl ThreeRotorControl {
         let (j, d) = (p.inertia, p.rotational_damping);
         let h_r = self.rotor_momentum();
         let r = w[2];
-        let c_x = r * (j[2] - j[0]) + h_r;
-        let c_y = r * (j[2] - j[1]) + h_r;
+        let (c_x, c_y) = if self.coupling.enabled {
+            let c = self.coupling.coupling(r, h_r);
+            (c, c)
+        } else {
+            (r * (j[2] - j[0]) + h_r, r * (j[2] - j[1]) + h_r)
+        };
+        // The rotors' share of it, as estimated (the steering's window).
+        let h_r = if self.coupling.enabled { self.coupling.b * h_r } else { h_r };
 
         // target: body direction of the spin axis at the biased equilibrium
         let h_t = self.target_axis(lost, r, c_x, c_y);
@@ -600,5 +719,45 @@ impl ThreeRotorControl {
         }
 
         Allocation { desired, total_thrust: thrust_total, scale, tau_x, tau_y, saturated }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A free precession with a known coupling: four rotors at hover thrust (no torque, no rotor
+    /// momentum: h_r = 0, so only a = J_z − J is seen), a constant spin r, and the roll/pitch rate
+    /// vector turning and decaying as `J ω̇ + d ω = c [−q, p]` prescribes, exactly (sampled every
+    /// 5 ms). The estimate starts at the assumed a0 and must find the true a.
+    #[test]
+    fn the_coupling_estimate_finds_the_coupling_of_a_free_precession() {
+        let airframe = airframe::PAPER_002;
+        let gains = crate::model::DEFAULT_FT;
+        let mut law = ThreeRotorControl::new(gains, airframe.clone()).unwrap();
+        law.estimate_coupling(true);
+        law.thrust_estimate = [airframe.hover_thrust_per_rotor(); 4];
+        let a0 = law.coupling.a;
+        let a_true = 0.4 * a0; // the yaw inertia 0.7 times the assumed one gives 0.37 a0
+        let (j, d) = (airframe.inertia[0], airframe.rotational_damping[0]);
+        let r = 15.0;
+        let c = a_true * r;
+        let (omega, decay) = (c / j, d / j);
+        let rate = |t: f64| {
+            let (s, k) = ((omega * t).sin(), (-decay * t).exp());
+            let cs = (omega * t).cos();
+            // [p, q] = k R(Ω t) [0.5, 0]: ṗ = −Ω q − (d/J) p, q̇ = Ω p − (d/J) q.
+            [0.5 * k * cs, 0.5 * k * s, r]
+        };
+        let dt = 0.005;
+        law.observe_coupling(rate(0.0), 0.0, false);
+        for n in 1..=400 {
+            law.observe_coupling(rate(n as f64 * dt), dt, true);
+        }
+        let got = law.coupling.a;
+        // Measured 2.5 % above the true value after 2 s: the prior's pull (its weight 2 against
+        // about 110 of summed data, times a0 − a); a 3 % bound, and it must have left the prior.
+        assert!((got - a_true).abs() < 0.03 * a_true, "a = {got}, true {a_true}, assumed {a0}");
+        assert!((law.coupling.b - 1.0).abs() < 1e-3, "b = {} moved without rotor momentum", law.coupling.b);
     }
 }

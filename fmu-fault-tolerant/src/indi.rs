@@ -86,6 +86,11 @@ impl Indi {
         self.rate.v
     }
 
+    /// The filtered rate and the filtered rotor-model torque (the same filter as ω̇_f).
+    pub fn filtered(&self) -> (Vec3, Vec3) {
+        (self.rate.x, self.torque.x)
+    }
+
     /// `τ_f + J (ν − ω̇_f)` for the desired angular acceleration `nu`.
     pub fn torque(&self, nu: Vec3, inertia: Vec3) -> Vec3 {
         std::array::from_fn(|k| self.torque.x[k] + inertia[k] * (nu[k] - self.rate.v[k]))

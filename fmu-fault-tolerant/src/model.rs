@@ -89,6 +89,9 @@ controller_core::controller_variables! {
     CouplingSteering => V::parameter("coupling_steering", 1, &[DEFAULT_FT.coupling_steering],
         "Three-rotor law: while the rotor opposite the lost one would have to pull (its torque acts one way) and the rotors' gyroscopic momentum still dominates the coupling (before the spin builds up), the rate about the remaining pair's torque axis is steered (at this gain) to the value whose gyroscopic coupling gives the wanted acceleration instead; takes out the rate the loss builds up during the command delay. 0 = off (the law without it)")
         .unit("1/s").range(0.0, 100.0),
+    CouplingEstimation => V::integer_parameter("coupling_estimation", 1,
+        "Three-rotor law: 1 = estimate the roll/pitch rate coupling r (J_z - J_x) + h_r online (least squares on the measured angular acceleration, the assumed inertia and rotor inertia as the prior) and fly on the estimate; 0 = the assumed airframe's. With the yaw inertia or rotor_inertia off the assumption the model's coupling has the wrong size and, during the spin-up, the wrong sign")
+        .range(0.0, 1.0),
     // ---- the rotor and damping model the law assumes (defaults = the plant's)
     RotorTimeConstant => V::parameter("rotor_time_constant", 1, &[PAPER_002_F.rotor_time_constant],
         "Assumed motor lag time constant (the plant's rotor_time_constant)").unit("s").range(1e-3, 1.0),
@@ -203,7 +206,7 @@ pub struct FtLaw {
 
 impl ControlLaw for FtLaw {
     const MODEL_IDENTIFIER: &'static str = "QuadFaultTolerant";
-    const GUID: &'static str = "{bce2a2f2-3be6-1aad-db35-6f9bc7ff1f4a}";
+    const GUID: &'static str = "{9d376229-0b33-cbcd-58e7-b9be0903856a}";
     const DESCRIPTION: &'static str = "Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller & D'Andrea 2014/2015, Sun, de Visser et al. 2018-2021), holds position and lands on command. Shares the project's common controller interface.";
     const VARIABLES: &'static [fmi2_cs::Variable] = FtVar::TABLE;
 
@@ -266,7 +269,11 @@ impl ControlLaw for FtLaw {
         };
         self.parts = Some(Parts {
             pid: controller_core::pid_from(vars, airframe.clone())?,
-            ftc: ThreeRotorControl::new(gains, airframe.clone())?,
+            ftc: {
+                let mut ftc = ThreeRotorControl::new(gains, airframe.clone())?;
+                ftc.estimate_coupling(vars.integer(F::CouplingEstimation) == 1);
+                ftc
+            },
             detector: Detector::new(cfg, airframe),
             indi: (vars.integer(F::InnerLoop) == 2).then(|| {
                 Indi::new(IndiConfig {
@@ -298,6 +305,7 @@ impl ControlLaw for FtLaw {
         if let Some(indi) = &mut parts.indi {
             indi.observe(m.gyro, parts.ftc.rotor_torque(), dt);
         }
+        parts.ftc.observe_coupling(m.gyro, dt, self.lost.is_some() && self.second_lost.is_none());
         // --- detection (runs in both modes; decides only when not told)
         if dt > 0.0 {
             // The reading itself: the detector differentiates between fresh readings of the

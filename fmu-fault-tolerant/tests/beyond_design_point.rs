@@ -11,11 +11,11 @@
 //! `cargo test --release -p fmu-fault-tolerant --test beyond_design_point -- --ignored
 //! --nocapture`.
 //!
-//! Measured (with `coupling_steering`, the default 5): every row survives with the exact model
-//! but mass ×1.1 not told (the thrust margin); with the controller at its defaults INDI adds the
-//! 30 % lighter airframe (inertia ×0.7, 4/4 told and not told, where the model inversion
-//! crashes), and yaw inertia ×0.7 and rotor_inertia ×2 crash with either loop: the coupling
-//! r (J_z − J_x) + h_r the law steers through and builds its relaxed-hover target on is the
+//! Measured with the defaults (`coupling_steering` 5, `coupling_estimation` 1): every row
+//! survives, told and not told, but mass ×1.1 not told (the thrust margin, which the exact model
+//! does not survive either). INDI misses yaw inertia ×0.7 told (1.37 m). Without the coupling
+//! estimate the lighter airframe (inertia ×0.7), yaw inertia ×0.7 and rotor_inertia ×2 crash: the coupling
+//! r (J_z − J_x) + h_r the law steers through and builds its relaxed-hover target on would be the
 //! model's. At 10 ms steps every case survives with either loop, both exchange orders, told and
 //! not told.
 
@@ -48,23 +48,39 @@ fn model_errors() -> Vec<(&'static str, Vec<(String, f64)>)> {
     ]
 }
 
-/// Survivors measured per row of [`model_errors`] × (told, not told): (model inversion, INDI,
-/// model inversion given the plant's true value). The last column tells a model error from an
-/// airframe the law cannot fly: with the exact model every row survives but mass ×1.1 not told
-/// (the thrust margin, [`ten_percent_heavier_needs_two_and_a_half_percent_more_rotor_thrust`]).
-const MODEL_ERROR_SURVIVORS: [[(usize, usize, usize); 2]; 12] = [
-    [(0, 4, 4), (0, 4, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(0, 0, 4), (0, 0, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(0, 0, 4), (0, 0, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(4, 4, 4), (4, 4, 4)],
-    [(4, 4, 4), (0, 0, 0)],
+/// The variants each row is flown with: the defaults, INDI, without the coupling estimate,
+/// without it and without the coupling steering (the law before both), and the model inversion
+/// given the plant's true value (its parameters of the same names), which tells a model error from
+/// an airframe the law cannot fly.
+const VARIANTS: [&str; 5] = ["model inversion", "INDI", "no coupling estimate", "neither", "exact model"];
+
+fn variant_parameters<'a>(variant: usize, plant: &[(&'a str, f64)]) -> Vec<(&'a str, f64)> {
+    match variant {
+        1 => vec![("inner_loop", 2.0)],
+        2 => vec![("coupling_estimation", 0.0)],
+        3 => vec![("coupling_estimation", 0.0), ("coupling_steering", 0.0)],
+        4 => plant.to_vec(),
+        _ => vec![],
+    }
+}
+
+/// Survivors measured per row of [`model_errors`] × (told, not told), per [`VARIANTS`]. With the
+/// defaults every row survives but mass ×1.1 not told: the thrust margin
+/// ([`ten_percent_heavier_needs_two_and_a_half_percent_more_rotor_thrust`]), which the exact model
+/// does not survive either.
+const MODEL_ERROR_SURVIVORS: [[[usize; 5]; 2]; 12] = [
+    [[4, 4, 0, 0, 4], [4, 4, 0, 0, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 4, 4]],
+    [[4, 0, 0, 0, 4], [4, 4, 0, 0, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 4, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 4, 4]],
+    [[4, 4, 0, 0, 4], [4, 4, 0, 0, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 4, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 0, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 0, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 4, 4]],
+    [[4, 4, 4, 4, 4], [4, 4, 4, 4, 4]],
+    [[4, 4, 4, 0, 4], [0, 0, 0, 0, 0]],
 ];
 
 /// Survivors measured at 10 ms, (model inversion, INDI): (Gauss-Seidel, Jacobi) × (told, not told).
@@ -82,28 +98,26 @@ fn survivors(s: Scenario, plant: &[(&str, f64)], ctrl: &[(&str, f64)]) -> (usize
 }
 
 #[test]
-#[ignore = "about 10 s in release: scripts/test.sh runs it"]
+#[ignore = "about 25 s in release: scripts/test.sh runs it"]
 fn complete_loss_under_model_error() {
-    println!(
-        "| plant off the assumption | told | model inversion survive / worst altitude dev. | INDI | model inversion, exact model |"
-    );
-    println!("| --- | --- | --- | --- | --- |");
+    println!("| plant off the assumption | told | {} |", VARIANTS.join(" | "));
+    println!("| --- | --- |{}", " --- |".repeat(VARIANTS.len()));
     let mut regressions = Vec::new();
     for (row, (name, plant)) in model_errors().into_iter().enumerate() {
         let plant: Vec<(&str, f64)> = plant.iter().map(|(n, v)| (n.as_str(), *v)).collect();
         let plant = plant.as_slice();
         for (col, told) in [true, false].into_iter().enumerate() {
             let s = Scenario::hover_loss(1, told);
-            let (m, mw) = survivors(s, plant, &[("inner_loop", 1.0)]);
-            let (i, iw) = survivors(s, plant, &[("inner_loop", 2.0)]);
-            // The controller given the plant's value (its parameters of the same names).
-            let (x, xw) = survivors(s, plant, plant);
-            println!("| {name} | {told} | {m}/4, {mw:.2} m | {i}/4, {iw:.2} m | {x}/4, {xw:.2} m |");
-            let (em, ei, ex) = MODEL_ERROR_SURVIVORS[row][col];
-            if m < em || i < ei || x < ex {
-                regressions
-                    .push(format!("{name}, told {told}: {m}/4, {i}/4, {x}/4, measured before {em}/4, {ei}/4, {ex}/4"));
+            let mut cells = Vec::new();
+            for (v, expected) in MODEL_ERROR_SURVIVORS[row][col].into_iter().enumerate() {
+                let (n, worst) = survivors(s, plant, &variant_parameters(v, plant));
+                cells.push(format!("{n}/4, {worst:.2} m"));
+                if n < expected {
+                    regressions
+                        .push(format!("{name}, told {told}, {}: {n}/4, measured before {expected}/4", VARIANTS[v]));
+                }
             }
+            println!("| {name} | {told} | {} |", cells.join(" | "));
         }
     }
     assert!(regressions.is_empty(), "{regressions:#?}");
@@ -158,18 +172,19 @@ fn complete_loss_at_10_ms_steps_under_both_exchange_orders() {
 /// Combined faults: the rotor loss (complete, or 50 %) and a gyro bias or drift on every axis
 /// from the same moment, told and not told, with the bias correction (`gyro_fdi = 2`, the
 /// default) and without it (`gyro_fdi = 0`). Survivors measured, (gyro_fdi 0, gyro_fdi 2), per
-/// row of (bias, drift) × (told, not told) × (lost, 50 %). Measured: a 0.5 rad/s bias appearing at
-/// the very instant of a complete loss, not told, costs one rotor of four without the correction
-/// (1.51 m) and none with it (0.90 m); told, the correction takes the loss from 0.12 m to 0.01 m.
+/// row of (bias, drift) × (told, not told) × (lost, 50 %). Measured: with the correction every case
+/// survives (a 0.5 rad/s bias on every axis at the very instant of a complete loss: 0.17 m told,
+/// 0.82 m not told); without it the 0.2 rad/s bias with a 0.05 rad/s² drift loses one rotor of four
+/// (1.19 m told, 1.13 m not told: the coupling estimate learns from the drifting rates).
 #[test]
 #[ignore = "a few seconds in release: scripts/test.sh runs it"]
 fn rotor_loss_with_a_gyro_bias_or_drift() {
     const FAULTS: [(f64, f64); 4] = [(0.2, 0.0), (0.5, 0.0), (0.0, 0.05), (0.2, 0.05)];
     const SURVIVORS: [[(usize, usize); 4]; 4] = [
         [(4, 4), (4, 4), (4, 4), (4, 4)],
-        [(4, 4), (4, 4), (3, 4), (4, 4)],
         [(4, 4), (4, 4), (4, 4), (4, 4)],
         [(4, 4), (4, 4), (4, 4), (4, 4)],
+        [(3, 4), (4, 4), (3, 4), (4, 4)],
     ];
     println!("| bias, drift | told | loss | gyro_fdi 0 | gyro_fdi 2 |");
     println!("| --- | --- | --- | --- | --- |");
