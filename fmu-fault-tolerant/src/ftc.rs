@@ -177,9 +177,9 @@ pub struct CouplingEstimate {
 }
 
 /// Prior weights of a and b in the least squares (units of the summed squared regressors × s),
-/// chosen by simulation: worth about 3 s of the rates right after a loss. 1/100 of it (30 ms)
-/// learns as fast but lets the noise through (the 10 ms combined campaign lost 25 of 300); from
-/// 1 to 3 times it every model-error row survives; 10 times it is too slow for yaw inertia ×0.7.
+/// chosen by simulation (before the residual weighting was added): 1/300 of it lets the noise
+/// through (the 10 ms combined campaign lost 25 of 300), from 1 to 3 times it every model-error
+/// row survives, 10 times it is too slow for yaw inertia ×0.7.
 const PRIOR_WEIGHT: [f64; 2] = [2.0, 5e-3];
 /// Residual (N m) at which a sample's weight is halved, chosen by simulation: with 0.2 a
 /// 0.5 rad/s gyro bias on every axis at the instant of a complete loss, not told, survives 4/4
