@@ -52,14 +52,15 @@ def test_complete_rotor_loss_in_hover(fmus, rotor, told):
     assert not res.stopped_early, res.stop_reason
     assert not np.any(res["crashed"])
     assert np.all(pos[:, 2] > 0.0)
-    # Measured (this master, 0.005 s steps): altitude loss 0.004 m told, 0.311 m not told; error 5 s
-    # after the fault 0.092 m / 0.119 m; spin 12.71 / 12.77 rad/s 4-5 s after the fault (still
+    # Measured (this master, 0.005 s steps): altitude loss 0.004 m told, 0.038 m not told; error 5 s
+    # after the fault 0.105 m / 0.184 m; spin 12.66 / 12.68 rad/s 4-5 s after the fault (still
     # rising toward ~17.5 rad/s, J_z/D_z = 4 s), clockwise (r < 0) after losing a clockwise rotor
     # (1, 3). Bounds: the measured values with 50 % margin (0.05 m for the told altitude loss,
-    # numerical-noise sized), and the spin within 10 % of the measured.
+    # numerical-noise sized), and the spin within 10 % of the measured. (Before the coupling
+    # steering and estimate: 0.311 m not told, and errors of 0.092 / 0.119 m.)
     assert altitude_dev < 1.0
-    assert altitude_loss < (0.05 if told else 0.47), altitude_loss
-    assert error_5s < (0.14 if told else 0.18), error_5s
+    assert altitude_loss < (0.05 if told else 0.06), altitude_loss
+    assert error_5s < (0.16 if told else 0.28), error_5s
     sign = -1.0 if rotor % 2 == 1 else 1.0
     assert 11.4 < sign * spin < 14.0, spin
     assert int(res["lost_rotor"][-1]) == rotor
