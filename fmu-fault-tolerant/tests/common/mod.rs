@@ -137,8 +137,6 @@ pub struct Outcome {
     pub late_position_error: f64,
     pub yaw_rate: f64,
     pub detection_delay: Option<f64>,
-    /// Time from the fault to the three-rotor law taking over (s).
-    pub lost_delay: Option<f64>,
     pub detected_rotor: u8,
     pub lost_rotor: u8,
 }
@@ -219,9 +217,6 @@ pub fn run_with<C: Controller>(s: &Scenario, extra_plant: &[(&str, f64)], extra_
                 o.late_position_error = o.late_position_error.max(e);
                 spin_sum += l.plant.get("body_rate[3]");
                 spin_n += 1;
-            }
-            if C::TOLD_INPUT && o.lost_delay.is_none() && l.ctrl.get("lost_rotor") > 0.0 {
-                o.lost_delay = Some(t - s.fault_time);
             }
             if C::TOLD_INPUT && o.detection_delay.is_none() && l.ctrl.get("detected_rotor") > 0.0 {
                 o.detection_delay = Some(l.ctrl.get("detection_time") - s.fault_time);
