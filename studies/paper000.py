@@ -18,8 +18,8 @@ the controls a reviewer asks for. Writes docs/studies/paper000.md:
 
 Metrics: the step's overshoot (%) and 2 % settling time; after the loss the largest altitude
 deviation (m, and in % of the 10 m hover height -- the reading of the paper's "overshoot" used
-here), crash time, the time the altitude is back within 5 cm, and survival as in the rotor-loss
-campaign: no crash and the altitude within 1 m of the reference all along after the fault.
+here), crash time, the time the altitude is back within 5 cm, and the run's outcome as quadsim
+scores it (survived / landed / lost / crashed: the one definition, README "Outcome").
 
 Every run is a scenario (hover at 10 m, the step or the hold, the rotor fault as the plant's
 fault_rotor/fault_time/fault_effectiveness start values, the variant's controller parameters),
@@ -112,7 +112,8 @@ def step_metrics(res) -> str:
 
 def loss_result(res, fault_time=FAULT_TIME) -> dict:
     """Crash time (or None), largest altitude deviation after the fault, back within 5 cm after
-    (None while outside at the end), survived (no crash, within 1 m all along after the fault)."""
+    (None while outside at the end), and the run's outcome as quadsim scores it (the one
+    definition: README, "Outcome"), survived when it is "survived"."""
     z, t = res["position"][:, 2], res.t
     crashed = bool(np.any(res["crashed"]))
     after = t >= fault_time
@@ -120,8 +121,9 @@ def loss_result(res, fault_time=FAULT_TIME) -> dict:
     outside = np.nonzero((np.abs(z - HOVER) > 0.05) & after)[0]
     back = None if crashed or (len(outside) and outside[-1] + 1 >= len(t)) else (
         float(t[outside[-1] + 1] - fault_time) if len(outside) else 0.0)
-    return {"crash": float(t[-1]) if crashed else None, "dev": dev, "back": back,
-            "survived": not crashed and dev < 1.0}
+    outcome = res.metrics["outcome"]
+    return {"crash": float(t[-1]) if crashed else None, "dev": dev, "back": back, "outcome": outcome,
+            "survived": outcome == "survived"}
 
 
 def loss_metrics(res) -> str:
@@ -129,7 +131,7 @@ def loss_metrics(res) -> str:
     if r["crash"] is not None:
         return f"crashed at {r['crash']:.2f} s | {r['dev']:.2f} m | -"
     back = "not within the run" if r["back"] is None else f"{r['back']:.2f} s"
-    return f"survived | {r['dev']:.3f} m ({100 * r['dev'] / HOVER:.1f} %) | {back}"
+    return f"{r['outcome']} | {r['dev']:.3f} m ({100 * r['dev'] / HOVER:.1f} %) | {back}"
 
 
 def loss_cell(res) -> str:
@@ -137,7 +139,7 @@ def loss_cell(res) -> str:
     r = loss_result(res)
     if r["crash"] is not None:
         return f"crash at +{r['crash'] - FAULT_TIME:.1f} s"
-    return f"{r['dev']:.3f}" + ("" if r["survived"] else " (> 1 m)")
+    return f"{r['dev']:.3f}" + ("" if r["survived"] else f" ({r['outcome']})")
 
 
 def verdict(got: dict) -> list[str]:
@@ -151,7 +153,7 @@ def verdict(got: dict) -> list[str]:
     def dip(label, eff, pname="tuned"):
         r = got["sweep", label, pname, eff]
         return f"crash at +{r['crash'] - FAULT_TIME:.1f} s" if r["crash"] is not None else (
-            f"{r['dev']:.3f} m" + ("" if r["survived"] else " (lost: > 1 m)"))
+            f"{r['dev']:.3f} m" + ("" if r["survived"] else f" ({r['outcome']})"))
 
     complete_all_crash = all(got["loss", lab, p]["crash"] is not None for lab in (pid, fuz, ctl)
                              for p in ("tuned", "Table 1"))
@@ -266,8 +268,9 @@ def main(argv: list[str] | None = None) -> int:
 
     lines += ["", "## Effectiveness sweep", "",
               f"Rotor 1 left with the effectiveness in the first column from 12 s, {SWEEP_AFTER:g} s flown after "
-              "it. Each cell: the largest altitude deviation after the fault (m); '(> 1 m)' marks a case that "
-              "survives the crash but leaves the 1 m band (lost by the campaign's criterion).", "",
+              "it. Each cell: the largest altitude deviation after the fault (m); '(lost)' marks a case that "
+              "does not crash but is not survived by the one outcome (README, \"Outcome\": more than 1 m "
+              "below the reference after the fault, or 1 m or more off at the end).", "",
               "| effectiveness | " + " | ".join(f"{lab} ({p})" for lab, _, _, p in variants) + " |",
               "|" + " --- |" * (len(variants) + 1)]
     for eff in SWEEP:

@@ -23,6 +23,7 @@ STUDIES = [
     ("studies/rotor_loss_campaign.py", []),
     ("studies/fault_campaigns.py", []),
     ("studies/aero_study.py", []),
+    ("studies/double_faults.py", []),
 ]
 
 

@@ -1,5 +1,6 @@
 """Rotor-loss campaign: QuadFaultTolerant (told and not told) and QuadPID on
-the full nonlinear plant, through fmpy (quadfmu.master).
+the full nonlinear plant, each case a scenario flown by the native runner (quadfmu.scenario.fly,
+``quadsim run``).
 
 Also the project's other controller FMUs (those dist/fmus.json lists: QuadFuzzyPID, QuadMamdani,
 QuadKalmanPID, QuadAdaptiveFuzzy, ...) found next to them, with their defaults, and paper 000's
@@ -11,10 +12,12 @@ ending 8 s after the fault.  Forward flight: the vehicle starts at 2 m/s
 along x with the reference moving at 2 m/s; at the fault the reference
 stops where it is (hold that point).
 
-Metrics per run (after the fault): survived = no crash, no touch-down and
-the altitude within 1 m of the reference throughout; max altitude loss;
-horizontal position error 5 s after the fault; steady yaw rate (mean over
-the last 2 s); detection time (not told: detection_time - fault_time).
+Metrics per run (after the fault): the outcome as quadsim scores it (the one
+definition, README "Outcome": survived = no crash, never more than 1 m below
+the reference after the fault and within 1 m of it at the end); max altitude
+loss; position error 5 s after the fault; steady yaw rate (mean over the last
+2 s); detection time (detection_time - fault_time, where the controller
+reports one).
 
 Also: the smallest max_rotor_thrust (plant and controller's assumed value)
 at which a complete loss of rotor 1 at 5 s in hover is still survived,
@@ -31,7 +34,9 @@ from __future__ import annotations
 
 import argparse
 import csv
+import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +44,7 @@ import numpy as np
 from quadfmu import controls
 from quadfmu import master as cosim
 from quadfmu import registry
+from quadfmu import scenario
 
 HERE = Path(__file__).resolve().parent
 
@@ -55,40 +61,48 @@ CONTROLLERS = [
 ]
 
 
-def run_case(plant, ctrl, ctrl_params, rotor, fault_time, effectiveness, speed, max_thrust=None):
-    pp = {"initial_position": [0.0, 0.0, ALTITUDE], "initial_velocity": [speed, 0.0, 0.0],
-          "fault_rotor": rotor, "fault_time": fault_time, "fault_effectiveness": effectiveness}
-    cp = dict(ctrl_params)
+def case_scenario(ctrl_file, ctrl_params, rotor, fault_time, effectiveness, speed, max_thrust=None) -> dict:
+    """One case as a scenario for the native runner: hover at 10 m (or 2 m/s along x, the
+    reference moving with it until the fault, then holding that point: a steps reference with one
+    row per communication point, which is the ramp exactly where the controller reads it), the
+    rotor fault as a scheduled input."""
+    pp, cp = {}, dict(ctrl_params)
+    if speed:
+        pp["initial_velocity[1]"] = speed
     if max_thrust is not None:
         pp["max_rotor_thrust"] = max_thrust
         cp["max_rotor_thrust"] = max_thrust
+    if speed:
+        n = int(round(fault_time / H))
+        reference = {"kind": "steps", "steps": [{"time": k * H, "position": [speed * k * H, 0.0, ALTITUDE]}
+                                                for k in range(n + 1)]}
+    else:
+        reference = {"kind": "hold", "position": [0.0, 0.0, ALTITUDE]}
+    return {"name": f"rotor_loss_{rotor}_{fault_time:g}_{effectiveness:g}_{speed:g}", "controller": ctrl_file,
+            "duration": fault_time + AFTER, "step": H, "initial_position": [0.0, 0.0, ALTITUDE],
+            "reference": reference, "plant_parameters": pp, "controller_parameters": cp,
+            "faults": [{"time": fault_time, "input": "rotor_effectiveness", "index": rotor,
+                        "value": effectiveness}]}
 
-    def ref(t):
-        return {"position_ref": [speed * min(t, fault_time), 0.0, ALTITUDE], "yaw_ref": 0.0}
 
-    names = ["position", "crashed", "body_rate"]
-    if "detected_rotor" in ctrl.variables:
-        names += ["detected_rotor", "detection_time"]
-    res = cosim.run_closed_loop(fault_time + AFTER, H, plant=plant, controller=ctrl, plant_parameters=pp,
-                                controller_parameters=cp, reference=ref, record=names, stop_on_crash=True)
-    t, pos = res.t, res["position"]
-    after = t >= fault_time - 1e-9
-    crashed = bool(np.any(res["crashed"])) or res.stopped_early
-    touched = bool(np.any(pos[after, 2] <= 0.0))
-    dz = pos[after, 2] - ALTITUDE
-    xref = speed * fault_time
-    k5 = int(np.argmin(np.abs(t - (fault_time + 5.0))))
-    err5 = float(np.hypot(pos[k5, 0] - xref, pos[k5, 1])) if t[-1] >= fault_time + 5.0 - 1e-6 else float("nan")
+def run_case(s: dict) -> dict:
+    """Flies one case (``quadsim run``) and scores it: the outcome is quadsim's (the one
+    definition, README "Outcome": survived = no crash, never more than 1 m below the reference
+    after the fault, within 1 m of it at the end); the rest from its metrics and record."""
+    res = next(iter(scenario.fly(s).values()))
+    m = res.metrics
+    fault_time = s["faults"][0]["time"]
+    t = res.t
     late = t >= t[-1] - 2.0
-    yaw_rate = float(np.mean(res["body_rate"][late, 2]))
-    survived = (not crashed) and (not touched) and float(np.max(np.abs(dz))) < 1.0 and t[-1] >= fault_time + AFTER - 1e-6
-    det = float("nan")
-    if "detected_rotor" in res and res["detected_rotor"][-1] > 0:
-        det = float(res["detection_time"][-1] - fault_time)
+    det = m.get("detection_time_s")
     return {
-        "survived": survived, "crashed": crashed, "max_altitude_loss": float(max(0.0, -dz.min())),
-        "position_error_5s": err5, "yaw_rate": yaw_rate, "detection_delay": det,
-        "detected_rotor": int(res["detected_rotor"][-1]) if "detected_rotor" in res else 0,
+        "outcome": m["outcome"], "survived": m["outcome"] == "survived", "crashed": bool(m["crashed"]),
+        "max_altitude_loss": float(m["max_altitude_loss_after_fault_m"]),
+        "position_error_5s": float("nan") if m.get("error_5s_after_fault_m") is None
+        else float(m["error_5s_after_fault_m"]),
+        "final_position_error": float(m["final_position_error_m"]),
+        "yaw_rate": float(np.mean(res["body_rate"][late, 2])),
+        "detection_delay": float("nan") if det is None else float(det - fault_time),
     }
 
 
@@ -105,7 +119,6 @@ def main():
     def say(text=""):
         print(text)
         lines.append(text)
-    plant = cosim.Model(cosim.fmu_path(cosim.PLANT_FILE))
     # The project's other controllers (dist/fmus.json), with their defaults, when their FMUs are there.
     for f in (registry.entry(c)["file"] for c in registry.controllers()):
         if (cosim.fmu_dir() / f).is_file() and all(c[1] != f for c in CONTROLLERS):
@@ -113,24 +126,24 @@ def main():
     # Paper 000's fixed-gain control: QuadPID at every gain QuadFuzzyPID schedules in hover
     # (altitude and roll/pitch Kp, Ki, Kd), so its row against QuadFuzzyPID's isolates the scheduling.
     if (cosim.fmu_dir() / "QuadFuzzyPID.fmu").is_file():
+        plant = cosim.Model(cosim.fmu_path(cosim.PLANT_FILE))
         fuzzy = cosim.Model(cosim.fmu_path("QuadFuzzyPID.fmu"))
         hover_gains, _ = controls.fuzzy_pid_hover_gains(plant, fuzzy, 1, step=H, hover=ALTITUDE)
         fuzzy.cleanup()
+        plant.cleanup()
         at = next(k for k, c in enumerate(CONTROLLERS) if c[1] == "QuadFuzzyPID.fmu") + 1
         CONTROLLERS.insert(at, ("QuadPID at QuadFuzzyPID's hover gains", "QuadPID.fmu", hover_gains))
-    models = {f: cosim.Model(cosim.fmu_path(f)) for _, f, _ in CONTROLLERS}
     times = [5.0] if args.quick else [2.0, 5.0, 12.0]
-    rows = []
     t0 = time.time()
-    for label, fname, cp in CONTROLLERS:
-        for speed in (0.0, SPEED):
-            for eff in (0.5, 0.25, 0.0):
-                for ft in times:
-                    for rotor in (1, 2, 3, 4):
-                        m = run_case(plant, models[fname], cp, rotor, ft, eff, speed)
-                        rows.append({"controller": label, "flight": "hover" if speed == 0 else "2 m/s forward",
-                                     "effectiveness": eff, "fault_time": ft, "rotor": rotor, **m})
-        print(f"{label}: done ({time.time() - t0:.0f} s)", flush=True)
+    keys = [(label, fname, cp, speed, eff, ft, rotor) for label, fname, cp in CONTROLLERS for speed in (0.0, SPEED)
+            for eff in (0.5, 0.25, 0.0) for ft in times for rotor in (1, 2, 3, 4)]
+    # Each case is one quadsim process: two at a time on the two cores.
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        results = list(pool.map(lambda k: run_case(case_scenario(k[1], k[2], k[6], k[5], k[4], k[3])), keys))
+    rows = [{"controller": label, "flight": "hover" if speed == 0 else "2 m/s forward", "effectiveness": eff,
+             "fault_time": ft, "rotor": rotor, **m}
+            for (label, _, _, speed, eff, ft, rotor), m in zip(keys, results)]
+    print(f"{len(rows)} cases flown ({time.time() - t0:.0f} s)", flush=True)
 
     with open(out / "rotor_loss_campaign.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -138,16 +151,23 @@ def main():
         w.writerows(rows)
 
     # ---- table: per controller x flight x effectiveness (over rotors and fault times)
+    say(f"Rotor 1-4 x fault at {', '.join(f'{t:g}' for t in times)} s x effectiveness left, in hover at 10 m and "
+        f"in 2 m/s forward flight (the reference stops at the fault), {H * 1000:g} ms steps, {AFTER:g} s flown "
+        "after the fault, each case a scenario flown by `quadsim run`. The outcome is quadsim's, the one "
+        "definition (README, \"Outcome\"): survived = no crash, never more than 1 m below the reference after the "
+        "fault and within 1 m of it at the end; landed = on the ground without a crash; lost = neither. The "
+        "medians are over the survivors; the error at +5 s is the distance to the reference 5 s after the fault.")
     say()
-    say("| controller | flight | effectiveness | survived | max altitude loss (median / max, m) "
+    say("| controller | flight | effectiveness | survived | lost / landed / crashed | max altitude loss (median / max, m) "
           "| error at +5 s (median / max, m) | steady yaw rate (median |r|, rad/s) | detection (median / max, s) |")
-    say("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    say("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for label, _, _ in CONTROLLERS:
         for flight in ("hover", "2 m/s forward"):
             for eff in (0.5, 0.25, 0.0):
                 sel = [r for r in rows if r["controller"] == label and r["flight"] == flight
                        and r["effectiveness"] == eff]
                 n_ok = sum(r["survived"] for r in sel)
+                others = " / ".join(str(sum(r["outcome"] == o for r in sel)) for o in ("lost", "landed", "crashed"))
                 ok = [r for r in sel if r["survived"]]
                 alt = np.array([r["max_altitude_loss"] for r in ok])
                 err = np.array([r["position_error_5s"] for r in ok])
@@ -155,9 +175,9 @@ def main():
                 det = np.array([r["detection_delay"] for r in sel if np.isfinite(r["detection_delay"])])
                 f2 = lambda a: f"{np.median(a):.3f} / {np.max(a):.3f}" if len(a) else "-"  # noqa: E731
                 dets = f"{np.median(det):.3f} / {np.max(det):.3f} ({len(det)}/{len(sel)})" if len(det) else "-"
-                say(f"| {label} | {flight} | {eff} | {n_ok}/{len(sel)} | {f2(alt)} | {f2(err)} | "
+                say(f"| {label} | {flight} | {eff} | {n_ok}/{len(sel)} | {others} | {f2(alt)} | {f2(err)} | "
                       f"{np.median(yaw):.1f} | {dets} |" if len(yaw) else
-                      f"| {label} | {flight} | {eff} | {n_ok}/{len(sel)} | - | - | - | {dets} |")
+                      f"| {label} | {flight} | {eff} | {n_ok}/{len(sel)} | {others} | - | - | - | {dets} |")
 
     # ---- targets (complete loss in hover)
     say()
@@ -169,12 +189,11 @@ def main():
 
     # ---- smallest max_rotor_thrust
     thrust_rows = []
-    ft = models["QuadFaultTolerant.fmu"]
     say()
     for label, cp in (("told", {"fault_information": 1}), ("not told", {"fault_information": 0})):
         smallest = None
         for tmax in np.round(np.arange(9.5, 6.95, -0.25), 2):
-            m = run_case(plant, ft, cp, 1, 5.0, 0.0, 0.0, max_thrust=float(tmax))
+            m = run_case(case_scenario("QuadFaultTolerant.fmu", cp, 1, 5.0, 0.0, 0.0, max_thrust=float(tmax)))
             thrust_rows.append({"mode": label, "max_rotor_thrust": float(tmax), **m})
             say(f"max_rotor_thrust {tmax:5.2f} N ({label}): survived {m['survived']}, altitude loss "
                   f"{m['max_altitude_loss']:.3f} m, error at +5 s {m['position_error_5s']:.3f} m")
@@ -217,8 +236,6 @@ def main():
         (args.docs / "rotor_loss_campaign.md").write_text("\n".join(lines) + "\n")
     print(f"\nwrote {out / 'rotor_loss_campaign.csv'}, {out / 'rotor_loss_campaign.png'}, "
           f"{out / 'max_rotor_thrust.csv'} ({time.time() - t0:.0f} s)")
-    for m in [plant, *models.values()]:
-        m.cleanup()
 
 
 if __name__ == "__main__":

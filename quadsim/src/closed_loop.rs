@@ -29,8 +29,10 @@ use crate::fmu::{Causality, Fmu, FmuError, Kind, StepOutcome};
 use crate::mapping::Mapping;
 use crate::scenario::{Scenario, StartValue};
 
-/// The signals a run records, as in `studies/scenario.py` (bases; arrays are expanded).
-pub const RECORD: [&str; 9] = [
+/// The signals a run records, as in `studies/scenario.py` (bases; arrays are expanded), and
+/// what [`crate::Metrics`] reads besides (`detection_time`, a controller output where it exists),
+/// so a run with every signal scores as one without.
+pub const RECORD: [&str; 10] = [
     "position",
     "velocity",
     "attitude",
@@ -40,6 +42,7 @@ pub const RECORD: [&str; 9] = [
     "crashed",
     "position_ref",
     "yaw_ref",
+    "detection_time",
 ];
 
 /// What a run without [`Options::record_all`] records: the signals [`crate::Metrics`] reads.

@@ -26,7 +26,7 @@ pub const SATURATION_TOLERANCE: f64 = 1e-6;
 /// * `crashed`: the plant's crashed flag latched;
 /// * `survived`: not crashed, the run flew to its end (no discarded step), the altitude never
 ///   more than [`OUTCOME_ALTITUDE_BAND_M`] below the reference after the first fault (any
-///   scheduled fault input, or the plant's `gyro_axis_fault_time`; no fault: not checked) and the
+///   fault, [`first_fault_time`]; no fault: not checked) and the
 ///   position error at the end below [`OUTCOME_FINAL_ERROR_M`];
 /// * `landed`: not crashed and on the ground (z < [`OUTCOME_GROUND_Z_M`]) at the end, so touched
 ///   down slower than `crash_speed` (an infeasible case's best outcome);
@@ -71,7 +71,7 @@ pub struct Metrics {
     /// ... and the position error 5 s after it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error_5s_after_fault_m: Option<f64>,
-    /// The first fault's time (any scheduled input, or `gyro_axis_fault_time`) ...
+    /// The first fault's time ([`first_fault_time`]) ...
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_fault_s: Option<f64>,
     /// ... and the most altitude lost below the reference from then on (≥ 0), m.
@@ -86,6 +86,49 @@ pub struct Metrics {
     /// A controller reporting `detection_time` (QuadFaultTolerant): its last value when ≥ 0, s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub detection_time_s: Option<f64>,
+}
+
+/// The first rotor fault's time (infinite without one): a scheduled `rotor_effectiveness` input,
+/// or the plant's scheduled rotor fault (`fault_rotor` > 0 at `fault_time`, default 12 s, to an
+/// effectiveness `fault_effectiveness` < 1), start values as paper 000's study sets them.
+pub fn rotor_fault_time(s: &Scenario) -> f64 {
+    let p = &s.plant_parameters;
+    let num = |k: &str, default: f64| p.get(k).and_then(serde_json::Value::as_f64).unwrap_or(default);
+    let scheduled = s
+        .faults
+        .iter()
+        .filter(|f| f.input == FaultInput::RotorEffectiveness)
+        .map(|f| f.time)
+        .fold(f64::INFINITY, f64::min);
+    if num("fault_rotor", 0.0) > 0.0 && num("fault_effectiveness", 0.0) < 1.0 {
+        scheduled.min(num("fault_time", 12.0))
+    } else {
+        scheduled
+    }
+}
+
+/// The first fault's time in a scenario (infinite without one): any scheduled fault input, the
+/// first rotor fault ([`rotor_fault_time`]), a gyro axis failure (`gyro_axis_fault` ≠ 0 at `gyro_axis_fault_time`) or a
+/// gyro bias, drift or scale fault given as start values (at `gyro_fault_time`, default 0 s, as
+/// `gyro_axis_fault_time`'s).
+pub fn first_fault_time(s: &Scenario) -> f64 {
+    let p = &s.plant_parameters;
+    let num = |k: &str, default: f64| p.get(k).and_then(serde_json::Value::as_f64).unwrap_or(default);
+    // Any element `name[i]` (or the scalar `name`) set to a value other than `idle`.
+    let set = |name: &str, idle: f64| {
+        p.iter().any(|(k, v)| {
+            (k == name || k.strip_prefix(name).is_some_and(|r| r.starts_with('[')))
+                && v.as_f64().is_some_and(|x| x != idle)
+        })
+    };
+    let mut tf = s.faults.iter().map(|f| f.time).fold(rotor_fault_time(s), f64::min);
+    if set("gyro_axis_fault", 0.0) {
+        tf = tf.min(num("gyro_axis_fault_time", 0.0));
+    }
+    if set("gyro_bias", 0.0) || set("gyro_drift", 0.0) || set("gyro_scale", 1.0) {
+        tf = tf.min(num("gyro_fault_time", 0.0));
+    }
+    tf
 }
 
 /// Step-response numbers of `y` after `t_step` for a step `y0 -> y1` (`cosim.step_metrics`):
@@ -175,13 +218,7 @@ impl Metrics {
 
     /// The [`Outcome`] (and the first fault's time and the altitude lost after it).
     fn outcome(&mut self, s: &Scenario, r: &Record, z: &[f64], z_ref: &[f64]) {
-        let mut tf = s.faults.iter().map(|f| f.time).fold(f64::INFINITY, f64::min);
-        let axis_fault =
-            s.plant_parameters.iter().any(|(k, v)| k.starts_with("gyro_axis_fault[") && v.as_f64() != Some(0.0));
-        if axis_fault {
-            let t = s.plant_parameters.get("gyro_axis_fault_time").and_then(serde_json::Value::as_f64).unwrap_or(0.0);
-            tf = tf.min(t);
-        }
+        let tf = first_fault_time(s);
         let n = r.time.len();
         let mut band_ok = true;
         if tf.is_finite() {
@@ -260,12 +297,7 @@ impl Metrics {
 
     /// As `studies/scenario.py`'s `after_fault`.
     fn after_fault(&mut self, s: &Scenario, r: &Record, p: &[&[f64]; 3], z_ref: &[f64]) -> Option<()> {
-        let tf = s
-            .faults
-            .iter()
-            .filter(|f| f.input == FaultInput::RotorEffectiveness)
-            .map(|f| f.time)
-            .fold(f64::INFINITY, f64::min);
+        let tf = rotor_fault_time(s);
         if tf == f64::INFINITY {
             return Some(());
         }
@@ -285,5 +317,38 @@ impl Metrics {
         self.max_altitude_loss_after_fault_m = Some(loss.max(0.0));
         self.error_5s_after_fault_m = Some(err5);
         Some(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn scenario(extra: &str) -> Scenario {
+        let text = format!(
+            r#"{{"name": "t", "duration": 20, "step": 0.005, "reference": {{"kind": "hold", "position": [0, 0, 10]}}{extra}}}"#
+        );
+        Scenario::from_slice(text.as_bytes(), "t", Path::new(".")).unwrap()
+    }
+
+    /// Every way a scenario states a fault starts the outcome's altitude band; none, no band.
+    #[test]
+    fn first_fault_time_of_each_way_to_state_a_fault() {
+        assert_eq!(first_fault_time(&scenario("")), f64::INFINITY);
+        let rotor = r#", "plant_parameters": {"fault_rotor": 1, "fault_time": 3.5}"#;
+        assert_eq!(first_fault_time(&scenario(rotor)), 3.5);
+        assert_eq!(rotor_fault_time(&scenario(rotor)), 3.5);
+        // The plant's default fault time (12 s); an effectiveness of 1 is no fault.
+        assert_eq!(first_fault_time(&scenario(r#", "plant_parameters": {"fault_rotor": 2}"#)), 12.0);
+        let none = r#", "plant_parameters": {"fault_rotor": 2, "fault_effectiveness": 1}"#;
+        assert_eq!(first_fault_time(&scenario(none)), f64::INFINITY);
+        let axis = r#", "plant_parameters": {"gyro_axis_fault[2]": 1, "gyro_axis_fault_time": 5}"#;
+        assert_eq!(first_fault_time(&scenario(axis)), 5.0);
+        assert_eq!(rotor_fault_time(&scenario(axis)), f64::INFINITY);
+        let bias = r#", "plant_parameters": {"gyro_bias[2]": 0.1, "gyro_fault_time": 4}"#;
+        assert_eq!(first_fault_time(&scenario(bias)), 4.0);
+        let healthy_scale = r#", "plant_parameters": {"gyro_scale[1]": 1, "gyro_fault_time": 4}"#;
+        assert_eq!(first_fault_time(&scenario(healthy_scale)), f64::INFINITY);
     }
 }

@@ -18,6 +18,7 @@ TABLES = [
     ("studies/rotor_loss_campaign.py", ["--docs"], "rotor_loss_campaign.md"),
     ("studies/fault_campaigns.py", ["--docs"], "fault_campaigns.md"),
     ("studies/aero_study.py", ["--docs"], "aero.md"),
+    ("studies/double_faults.py", ["--docs"], "double_faults.md"),
 ]
 
 

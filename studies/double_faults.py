@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""Double rotor faults against what physics allows (issue 27's table). Writes
+docs/studies/double_faults.md.
+
+Each case: hover at 10 m, a first rotor fault at 2-4 s and a second on another rotor 1-4 s later
+(partial then complete, complete then partial, or both partial, any pair; a partial fault leaves
+an effectiveness of 0.3-0.9), not told, sensor noise on, a steady wind of up to 5 m/s from any
+direction, 5 ms steps, flown to 20 s (long enough to touch down from 10 m at a controlled speed).
+The feasibility oracle (crates/feasibility, ``quadsim feasible``) says for each case whether a
+steady flight state that holds altitude exists on the rotor effectiveness left after both faults;
+every shipped controller flies every case through ``quadsim batch``, and each run's outcome is
+quadsim's (the one definition, README "Outcome"). The score: survived among the feasible cases,
+landed (or survived) among the infeasible ones.
+
+Two samples, each drawn from its own seed fixed here: DEV (for choosing parameters) and TEST
+(reported below; no parameter was chosen on it). QuadFaultTolerant's double-fault parameters were
+chosen on `fmu-fault-tolerant/tests/double_faults.rs`'s DEV sample, another draw; neither sample
+of this study was used to choose anything.
+
+    cargo run --release -p packaging && cargo build --release -p quadsim
+    .venv/bin/python studies/double_faults.py [--docs DIR] [--sample dev|test]   # about 30 s
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from quadfmu import bench
+from quadfmu.scenario import quadsim_binary
+
+ROOT = Path(__file__).resolve().parents[1]
+SAMPLES = {"dev": 0x27DE7, "test": 0x27E57}
+CASES = 60
+CONTROLLERS = bench.SHIPPED
+ALTITUDE = 10.0
+DURATION = 20.0
+STEP = 0.005
+PARTIAL = (0.3, 0.9)
+FIRST = (2.0, 4.0)
+GAP = (1.0, 4.0)
+WIND = (0.0, 5.0)
+KINDS = ("partial then complete", "complete then partial", "two partial")
+
+
+def cases(sample: str) -> list[dict]:
+    """The sample's cases: {"id", "kind", "faults", "scenario"} in a fixed order."""
+    rng = np.random.default_rng(SAMPLES[sample])
+    noise = bench.load_suite()["noise"]
+    out = []
+    for k in range(CASES):
+        kind = KINDS[int(rng.integers(0, len(KINDS)))]
+        r1 = int(rng.integers(1, 5))
+        r2 = int(rng.choice([r for r in (1, 2, 3, 4) if r != r1]))
+        e1 = 0.0 if kind == "complete then partial" else round(float(rng.uniform(*PARTIAL)), 3)
+        e2 = 0.0 if kind == "partial then complete" else round(float(rng.uniform(*PARTIAL)), 3)
+        t1 = round(float(rng.uniform(*FIRST)), 3)
+        t2 = round(t1 + float(rng.uniform(*GAP)), 3)
+        speed, heading = float(rng.uniform(*WIND)), float(rng.uniform(0.0, 2.0 * math.pi))
+        wind = [round(speed * math.cos(heading), 3), round(speed * math.sin(heading), 3), 0.0]
+        faults = [{"time": t1, "input": "rotor_effectiveness", "index": r1, "value": e1},
+                  {"time": t2, "input": "rotor_effectiveness", "index": r2, "value": e2}]
+        name = f"{sample}-{k:03d}"
+        s = {"name": name, "description": f"studies/double_faults.py: {kind}", "duration": DURATION, "step": STEP,
+             "initial_position": [0.0, 0.0, ALTITUDE], "reference": {"kind": "hold", "position": [0.0, 0.0, ALTITUDE]},
+             "seed": int(rng.integers(1, 16)), "noise": noise,
+             "faults": [{"time": 0.0, "input": "wind", "value": wind}, *faults]}
+        out.append({"id": name, "kind": kind, "faults": faults, "wind": math.hypot(wind[0], wind[1]), "scenario": s})
+    return out
+
+
+def fly(todo: list[dict], controller: str) -> dict[str, dict]:
+    """`quadsim batch` of the cases with `controller`: {id: metrics}."""
+    with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as f:
+        f.writelines(json.dumps({"id": c["id"], "scenario": {**c["scenario"], "controller": controller}}) + "\n"
+                     for c in todo)
+        path = f.name
+    try:
+        p = subprocess.run([str(quadsim_binary()), "batch", path, "--jobs", str(os.cpu_count() or 1), "--no-timing"],
+                           capture_output=True, text=True)
+    finally:
+        os.unlink(path)
+    if p.returncode != 0:
+        raise SystemExit(f"quadsim batch failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
+    out = {}
+    for line in p.stdout.splitlines():
+        r = json.loads(line)
+        if "error" in r:
+            raise SystemExit(f"quadsim batch: {r['id']}: {r['error']}")
+        out[r["id"]] = r["metrics"]
+    return out
+
+
+def describe(c: dict) -> str:
+    return ", then ".join(f"rotor {f['index']} at {f['value']:g} ({f['time']:g} s)" for f in c["faults"])
+
+
+MODES = {"FourRotors": "four rotors", "ThreeRotors": "three rotors", "TwoOpposite": "two opposite rotors",
+         "TwoAdjacent": "two adjacent rotors", "OneRotor": "one rotor", "None": "none"}
+MARK = {"survived": "S", "landed": "L", "lost": "-", "crashed": "X"}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--docs", type=Path, default=ROOT / "docs" / "studies",
+                    help="folder of double_faults.md (default docs/studies; the dev sample: double_faults_dev.md)")
+    ap.add_argument("--sample", choices=sorted(SAMPLES), default="test",
+                    help="the sample to fly (default test, the one the docs report)")
+    args = ap.parse_args(argv)
+    todo = cases(args.sample)
+    verdicts = bench.oracle(todo)
+    results = {name: fly(todo, f"{name}.fmu") for name in CONTROLLERS}
+    feasible = [c for c in todo if verdicts[c["id"]]["feasible"]]
+    infeasible = [c for c in todo if not verdicts[c["id"]]["feasible"]]
+
+    lines = ["<!-- generated by studies/double_faults.py: do not edit -->", "# Double rotor faults", "",
+             " ".join(__doc__.split("\n\n")[1].split()).replace("``", "`"), "",
+             f"Sample **{args.sample}** (seed {SAMPLES[args.sample]:#x}), {len(todo)} cases: the oracle calls "
+             f"{len(feasible)} feasible and {len(infeasible)} infeasible.", "",
+             "## Score", "",
+             "| controller | survived (feasible) | landed or survived (infeasible) | lost | crashed |",
+             "| --- | --- | --- | --- | --- |"]
+    for name in CONTROLLERS:
+        m = results[name]
+        surv = sum(m[c["id"]]["outcome"] == "survived" for c in feasible)
+        land = sum(m[c["id"]]["outcome"] in ("landed", "survived") for c in infeasible)
+        lost = sum(m[c["id"]]["outcome"] == "lost" for c in todo)
+        crash = sum(m[c["id"]]["outcome"] == "crashed" for c in todo)
+        pct = lambda a, b: f"{a}/{b} ({100 * a / b:.0f} %)" if b else "-"  # noqa: E731
+        lines.append(f"| {name} | {pct(surv, len(feasible))} | {pct(land, len(infeasible))} | {lost} | {crash} |")
+    lines += ["", "## Per kind (QuadFaultTolerant)", "",
+              "| kind | feasible: survived | infeasible: landed or survived |", "| --- | --- | --- |"]
+    ft = results["QuadFaultTolerant"]
+    for kind in KINDS:
+        f = [c for c in feasible if c["kind"] == kind]
+        i = [c for c in infeasible if c["kind"] == kind]
+        fs = sum(ft[c["id"]]["outcome"] == "survived" for c in f)
+        il = sum(ft[c["id"]]["outcome"] in ("landed", "survived") for c in i)
+        lines.append(f"| {kind} | {fs}/{len(f)} | {il}/{len(i)} |")
+    lines += ["", "## Every case", "",
+              "Outcome per controller: S survived, L landed, - lost, X crashed. Oracle: the mode of the steady "
+              "state (four, three or two opposite rotors) and its margin (the smallest rotor headroom over "
+              "`max_rotor_thrust`; negative: the share of `max_rotor_thrust` a rotor lacks in the best steady "
+              "state).", "",
+              "| case | faults | wind m/s | oracle | " + " | ".join(CONTROLLERS) + " |",
+              "|" + " --- |" * (4 + len(CONTROLLERS))]
+    for c in todo:
+        v = verdicts[c["id"]]
+        mode = MODES.get(v["mode"], v["mode"])
+        if v["margin"] is None:
+            oracle = "infeasible: no steady state even without rotor limits"
+        elif v["feasible"]:
+            oracle = f"feasible, {mode}, margin {v['margin']:.2f}"
+        else:
+            oracle = f"infeasible, margin {v['margin']:.2f} (best: {mode})"
+        marks = " | ".join(MARK[results[n][c["id"]]["outcome"]] for n in CONTROLLERS)
+        lines.append(f"| {c['id']} | {describe(c)} | {c['wind']:.1f} | {oracle} | {marks} |")
+    args.docs.mkdir(parents=True, exist_ok=True)
+    # The DEV sample's table beside it, never in place of the reported one.
+    out = args.docs / ("double_faults.md" if args.sample == "test" else "double_faults_dev.md")
+    out.write_text("\n".join(lines) + "\n")
+    print("\n".join(lines[:20]))
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
