@@ -47,13 +47,11 @@ FACTORS = ["controller", "rotor", "fault_time", "effectiveness", "gyro", "gyro_v
            "mismatch", "seed"]
 # Factors newer than the first campaigns, with the value that leaves a case as it was (and its id).
 DEFAULTS = {"gyro_value": None, "wind_direction": 0.0, "mismatch": "none"}
-METRICS = ["survived", "crashed", "crashed_at_s", "max_position_error_m", "final_position_error_m",
+METRICS = ["outcome", "crashed", "crashed_at_s", "max_position_error_m", "final_position_error_m",
            "rms_position_error_m", "peak_tilt_deg", "max_altitude_loss_after_fault_m", "stop_reason"]
-# What "survived" means (run_campaign's `survival`):
-#   "error" -- never crashed and the position error within `survival_error` all along;
-#   "band"  -- never crashed, the altitude never more than 1 m below the reference after
-#              the fault, and the position error below 1 m at the end (run `after` >= 8 s).
-SURVIVAL = ("error", "band")
+# "survived" is quadsim's outcome, the one definition (quadsim/src/metrics.rs, README
+# "Outcome"): never crashed, the altitude never more than 1 m below the reference after the
+# first fault, and the position error below 1 m at the end of the run (`after` s after the fault).
 
 
 class CampaignError(RuntimeError):
@@ -269,18 +267,11 @@ def shipped_files(cases: list[dict], fmu_dir: str, binary: Path | None) -> dict[
     return files
 
 
-def row(case: dict, answer: dict, survival_error: float, survival: str = "error") -> dict:
+def row(case: dict, answer: dict) -> dict:
     if "error" in answer:
         raise CampaignError(f"case {case_id(case)}: {answer['error']}")
     m = answer.get("metrics") or {}
-    flew = not m.get("crashed", True) and not answer.get("stop_reason")
-    if survival == "band":
-        # quadsim's outcome, the one definition (quadsim/src/metrics.rs, README "Outcome"): no
-        # crash, the altitude never 1 m below the reference after the first fault, the position
-        # error below 1 m at the end.
-        survived = m.get("outcome") == "survived"
-    else:
-        survived = flew and m.get("max_position_error_m", float("inf")) <= survival_error
+    survived = m.get("outcome") == "survived"
     return {"id": case_id(case), **case, "controller": Path(case["controller"]).stem, "survived": survived,
             **{k: m.get(k) for k in METRICS if k in m}, "stop_reason": answer.get("stop_reason", "")}
 
@@ -329,7 +320,7 @@ class Bar:
 
 def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: str | None = None,
                  local_cluster: int | None = None, batch_size: int = 4, after: float = 6.0, step: float = 0.005,
-                 noise: dict | None = None, survival_error: float = 2.0, survival: str = "error", quiet: bool = False,
+                 noise: dict | None = None, quiet: bool = False,
                  worker_runner: str | None = None) -> dict:
     """Runs every case not yet in out/results.jsonl, then writes results.csv; returns a summary
     {"cases", "ran", "wall_s", "engine"}.
@@ -339,8 +330,6 @@ def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: s
     tasks. `worker_runner` (or $QUADSIM_ON_WORKERS) names the runner binary on the workers
     instead of shipping the client's (workers of another platform)."""
     noise = noise if noise is not None else {"position": 0.01, "velocity": 0.01, "attitude": 0.002, "gyro": 0.005}
-    if survival not in SURVIVAL:
-        raise CampaignError(f"survival {survival!r}: one of {', '.join(SURVIVAL)}")
     binary = quadsim_binary()
     if not binary.is_file():
         raise CampaignError(f"native runner not found at {binary}: build it with `cargo build --release -p quadsim` "
@@ -366,7 +355,7 @@ def run_campaign(cases: list[dict], out: Path, *, workers: int = 2, scheduler: s
             if len(answers) != len(batch):
                 raise CampaignError(f"quadsim answered {len(answers)} of {len(batch)} cases")
             for c, a in zip(batch, answers):
-                r = row(c, a, survival_error, survival)
+                r = row(c, a)
                 done[r["id"]] = r
                 sink.write(json.dumps(r) + "\n")
             sink.flush()
