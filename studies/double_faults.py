@@ -77,6 +77,58 @@ def cases(sample: str) -> list[dict]:
     return out
 
 
+GYRO_CASES = 48
+GYRO_DURATION = 16.0
+GYRO_BASES = ("hover", "step_x", "circle", "forward")
+GYRO_WITH = ("alone", "partial rotor loss first", "partial rotor loss after")
+GYRO_PARTIAL = (0.5, 0.9)
+STUCK = (0.05, 0.5)
+
+
+def gyro_cases(sample: str) -> list[dict]:
+    """A dead or stuck roll, pitch or yaw gyro, alone or with a partial rotor loss (0.5-0.9 left,
+    four-rotor flight still possible) before or after it, 1-3 s apart, in hover, a 1-4 m x step
+    (1 s after the last fault), a circle or 1.5 m/s forward flight (bench/suite.json's bases),
+    sensor noise on: {"id", "kind", "base", "faults", "scenario"}."""
+    rng = np.random.default_rng([SAMPLES[sample], 2])
+    suite = bench.load_suite()
+    suite = {**suite, "duration": GYRO_DURATION}
+    out = []
+    for k in range(GYRO_CASES):
+        base = GYRO_BASES[int(rng.integers(0, len(GYRO_BASES)))]
+        with_ = GYRO_WITH[int(rng.integers(0, len(GYRO_WITH)))]
+        axis = int(rng.integers(1, 4))
+        stuck = rng.uniform() < 0.5
+        value = round(float(rng.uniform(*STUCK)) * (1 if rng.uniform() < 0.5 else -1), 3)
+        t1 = round(float(rng.uniform(*FIRST)), 3)
+        t2 = round(t1 + float(rng.uniform(1.0, 3.0)), 3)
+        rotor, eff = int(rng.integers(1, 5)), round(float(rng.uniform(*GYRO_PARTIAL)), 3)
+        t_gyro, t_rotor = {"alone": (t1, None), "partial rotor loss first": (t2, t1),
+                           "partial rotor loss after": (t1, t2)}[with_]
+        ref, start = bench.reference(suite, "hover" if base == "step_x" else base, rng)
+        if base == "step_x":
+            size = round(float(rng.uniform(1.0, 4.0)), 3)
+            t_step = round(max(t_gyro, t_rotor or 0.0) + 1.0, 3)
+            ref = {"kind": "steps", "steps": [{"time": 0.0, "position": start},
+                                              {"time": t_step, "position": [start[0] + size, start[1], start[2]]}]}
+        pp = {f"gyro_axis_fault[{axis}]": 2 if stuck else 1, "gyro_axis_fault_time": t_gyro}
+        if stuck:
+            pp[f"gyro_stuck_value[{axis}]"] = value
+        faults = [] if t_rotor is None else [
+            {"time": t_rotor, "input": "rotor_effectiveness", "index": rotor, "value": eff}]
+        name = f"{sample}-gyro-{k:03d}"
+        what = f"{'roll pitch yaw'.split()[axis - 1]} gyro " + (f"stuck at {value:g} rad/s" if stuck else "dead")
+        what += f" ({t_gyro:g} s)"
+        if t_rotor is not None:
+            rotor_text = f"rotor {rotor} at {eff:g} ({t_rotor:g} s)"
+            what = f"{rotor_text}, then {what}" if t_rotor < t_gyro else f"{what}, then {rotor_text}"
+        s = {"name": name, "description": f"studies/double_faults.py: gyro, {with_}", "duration": GYRO_DURATION,
+             "step": STEP, "initial_position": start, "reference": ref, "seed": int(rng.integers(1, 16)),
+             "noise": suite["noise"], "plant_parameters": pp, "faults": faults}
+        out.append({"id": name, "kind": with_, "base": base, "what": what, "scenario": s})
+    return out
+
+
 def fly(todo: list[dict], controller: str) -> dict[str, dict]:
     """`quadsim batch` of the cases with `controller`: {id: metrics}."""
     with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as f:
@@ -163,6 +215,24 @@ def main(argv: list[str] | None = None) -> int:
             oracle = f"infeasible, margin {v['margin']:.2f} (best: {mode})"
         marks = " | ".join(MARK[results[n][c["id"]]["outcome"]] for n in CONTROLLERS)
         lines.append(f"| {c['id']} | {describe(c)} | {c['wind']:.1f} | {oracle} | {marks} |")
+    gyro = gyro_cases(args.sample)
+    gres = {name: fly(gyro, f"{name}.fmu") for name in CONTROLLERS}
+    lines += ["", "## Gyro failures, alone or with a partial rotor loss", "",
+              " ".join(gyro_cases.__doc__.split(": {")[0].split()) + ".", "",
+              f"{len(gyro)} cases, from the same sample's seed; every one leaves a steady state on four rotors. "
+              "Survived is the outcome. Survived cases per base trajectory:", "",
+              "| controller | " + " | ".join(GYRO_BASES) + " | all |", "|" + " --- |" * (len(GYRO_BASES) + 2)]
+    for name in CONTROLLERS:
+        m = gres[name]
+        cells = []
+        for base in (*GYRO_BASES, None):
+            sel = [c for c in gyro if base is None or c["base"] == base]
+            cells.append(f"{sum(m[c['id']]['outcome'] == 'survived' for c in sel)}/{len(sel)}")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "| case | base | faults | " + " | ".join(CONTROLLERS) + " |", "|" + " --- |" * (3 + len(CONTROLLERS))]
+    for c in gyro:
+        marks = " | ".join(MARK[gres[n][c["id"]]["outcome"]] for n in CONTROLLERS)
+        lines.append(f"| {c['id']} | {c['base']} | {c['what']} | {marks} |")
     args.docs.mkdir(parents=True, exist_ok=True)
     # The DEV sample's table beside it, never in place of the reported one.
     out = args.docs / ("double_faults.md" if args.sample == "test" else "double_faults_dev.md")
