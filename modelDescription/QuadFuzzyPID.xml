@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFuzzyPID" guid="{1820feef-f8b6-cdc0-a896-458c2dab96a1}" description="Fuzzy gain-scheduled PID quadrotor controller (paper 000): the shared cascaded PID with its altitude, roll and pitch Kp, Ki, Kd increased by Mamdani rule bases (MATLAB .fis files, Table 2) from the error and its rate. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFuzzyPID" guid="{cc44c1bb-d6dd-721e-79cc-e54db157da6b}" description="Fuzzy gain-scheduled PID quadrotor controller (paper 000): the shared cascaded PID with its altitude, roll and pitch Kp, Ki, Kd increased by Mamdani rule bases (MATLAB .fis files, Table 2) from the error and its rate. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFuzzyPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -360,7 +360,7 @@
       <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
+    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 = plain PID position loop (the default of the papers&apos; PID-based controllers), 1 = full (QuadAdaptiveFuzzy&apos;s own loop and QuadFaultTolerant&apos;s default)" causality="parameter" variability="fixed">
       <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 85 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadKalmanPID" guid="{98416119-77ed-3f13-ac42-895a5b735a52}" description="Kalman-filter baseline for gyro faults (paper 001): a multiplicative EKF on the attitude quaternion estimates attitude and gyro bias from gyro, attitude_measured (and optionally the accelerometer); the project&apos;s cascaded PID runs on the estimated attitude and bias-corrected rates. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadKalmanPID" guid="{7237316b-7f1a-1ca5-03d1-f87c20a9e810}" description="Kalman-filter baseline for gyro faults (paper 001): a multiplicative EKF on the attitude quaternion estimates attitude and gyro bias from gyro, attitude_measured (and optionally the accelerometer); the project&apos;s cascaded PID runs on the estimated attitude and bias-corrected rates. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadKalmanPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -359,7 +359,7 @@
       <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
+    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 = plain PID position loop (the default of the papers&apos; PID-based controllers), 1 = full (QuadAdaptiveFuzzy&apos;s own loop and QuadFaultTolerant&apos;s default)" causality="parameter" variability="fixed">
       <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 85 -->

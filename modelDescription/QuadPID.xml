@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadPID" guid="{1be333b8-d01d-33a1-b996-85a45027d952}" description="Cascaded PID quadrotor controller (position -&gt; attitude -&gt; body rate -&gt; mixer) with two gain presets (tuned, the default; paper 000&apos;s Table 1 gains in this cascade), an inner rate loop, anti-windup and output saturation. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadPID" guid="{b5348ebb-c7a9-0feb-4e97-1ec427fb4f30}" description="Cascaded PID quadrotor controller (position -&gt; attitude -&gt; body rate -&gt; mixer) with two gain presets (tuned, the default; paper 000&apos;s Table 1 gains in this cascade), an inner rate loop, anti-windup and output saturation. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadPID" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -359,7 +359,7 @@
       <Real min="0.0" max="1000.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy&apos;s" causality="parameter" variability="fixed">
+    <ScalarVariable name="reference_feedforward" valueReference="83" description="Scale of the position loop&apos;s reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 = plain PID position loop (the default of the papers&apos; PID-based controllers), 1 = full (QuadAdaptiveFuzzy&apos;s own loop and QuadFaultTolerant&apos;s default)" causality="parameter" variability="fixed">
       <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 85 -->

@@ -14,7 +14,10 @@ use crate::indi::{Indi, IndiConfig};
 
 controller_core::controller_variables! {
     pub enum FtVar;
-    with_pid_gains;
+    // The reference feed-forward on (QuadPID's and the papers' controllers keep it off): without it
+    // the position loop lags a moving reference by about v kd/kp, 1.5 m at 1.5 m/s, which leaves a
+    // circle or forward flight outside the outcome's 1 m at the end (docs/studies/double_faults.md).
+    with_pid_gains(reference_feedforward = 1.0);
     gyro_fdi_bias;
     // ---- fault information
     RotorHealth => V::input("rotor_health", 4, &[1.0],

@@ -130,12 +130,14 @@ fn healthy_flight_is_quadpids() {
     // noise, 0.81 with it) the commands are QuadPID's — bit for bit with the gyro FDI off
     // (measured difference 0: asserted 0). With its default gyro_fdi = 2 the law gets the gyro
     // less its bias estimate (what the manoeuvres leave in it), which moves the trajectory by up
-    // to 0.0524 m without noise, 0.0240 m with it (measured; bounds +50 %: 0.0786 m, 0.0361 m).
+    // to 0.0527 m without noise, 0.0844 m with it (measured, both with the reference feed-forward
+    // QuadFaultTolerant starts with; bounds +50 %: 0.0790 m, 0.1266 m).
     // Hover error (first 10 s) no worse than QuadPID's: measured equal but with noise and
     // gyro_fdi 2 (3.754e-3 m against 3.738e-3 m, 1.56e-5 m more; slack +50 %: 2.4e-5 m).
     for noise in [false, true] {
-        let (pid, _, hover_pid) = healthy_flight::<QuadPid>(noise, 60.0, &[]);
-        let fdi_on = if noise { (2.0, 0.0361, 2.4e-5) } else { (2.0, 0.0786, 0.0) };
+        // QuadPID with QuadFaultTolerant's default reference feed-forward (QuadPID's own is off).
+        let (pid, _, hover_pid) = healthy_flight::<QuadPid>(noise, 60.0, &[("reference_feedforward", 1.0)]);
+        let fdi_on = if noise { (2.0, 0.1266, 2.4e-5) } else { (2.0, 0.0790, 0.0) };
         for (fdi, bound, hover_slack) in [(0.0, 0.0, 0.0), fdi_on] {
             let (ft, _, hover_ft) = healthy_flight::<QuadFaultTolerant>(noise, 60.0, &[("gyro_fdi", fdi)]);
             let diff = ft

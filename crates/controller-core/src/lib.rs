@@ -42,7 +42,9 @@ use fmi2_cs::{ModelResult, VariableGroup, Vars};
 /// [`Common`]), then, after `with_pid_gains;`, the cascaded PID's gain rows
 /// ([`WithPidGains`]), then the controller's own rows. `gyro_fdi_on;` (after
 /// `with_pid_gains;` if both) makes the gyro FDI's default on (`gyro_fdi = 1`;
-/// the rows are in every table, off by default):
+/// the rows are in every table, off by default). `with_pid_gains(reference_feedforward = 1.0);`
+/// (before `gyro_fdi_bias;`) starts the position loop's reference feed-forward at that scale
+/// instead of the group's 0:
 ///
 /// ```ignore
 /// controller_core::controller_variables! {
@@ -98,6 +100,18 @@ macro_rules! controller_variables {
             Feedforward => group $crate::Feedforward,
             $($rest)*
         }
+    };
+    (@pid_ff $ff:expr, $fdi:ident, $vis:vis enum $name:ident; $($rest:tt)*) => {
+        $crate::controller_variables! {
+            @common $fdi, $vis enum $name;
+            GainPreset => $crate::rows::GAIN_PRESET,
+            Gains => group $crate::Gains,
+            Feedforward => group $crate::Feedforward where { "reference_feedforward" = $ff },
+            $($rest)*
+        }
+    };
+    ($vis:vis enum $name:ident; with_pid_gains(reference_feedforward = $ff:expr); gyro_fdi_bias; $($rest:tt)*) => {
+        $crate::controller_variables! { @pid_ff $ff, GYRO_FDI_BIAS, $vis enum $name; $($rest)* }
     };
     ($vis:vis enum $name:ident; with_pid_gains; gyro_fdi_bias; $($rest:tt)*) => {
         $crate::controller_variables! { @pid GYRO_FDI_BIAS, $vis enum $name; $($rest)* }

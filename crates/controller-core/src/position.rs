@@ -38,7 +38,7 @@ pub const GATE_RECOVERY: f64 = 1.0;
 /// `reference_bandwidth` parameters (off by default; QuadAdaptiveFuzzy declares its own, on).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, fmi2_cs::VariableGroup)]
 pub struct Feedforward {
-    /// Scale of the position loop's reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 (default) = plain PID position loop, 1 = full, as QuadAdaptiveFuzzy's
+    /// Scale of the position loop's reference velocity and acceleration feed-forward (from a critically damped filter on position_ref, gated off for references the vehicle cannot follow): 0 = plain PID position loop (the default of the papers' PID-based controllers), 1 = full (QuadAdaptiveFuzzy's own loop and QuadFaultTolerant's default)
     #[fmi(name = "reference_feedforward", start = 0.0, range = (0.0, 1.0))]
     pub gain: f64,
     /// Bandwidth of the critically damped second-order filter that differentiates position_ref for the feed-forward (capped at 0.5/sample_period)

@@ -198,6 +198,10 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
 /// `PlantVar::TABLE` is the table; `PlantVar::MotorCmd` indexes its row in
 /// [`Vars`] accessors, and a group's variant its first row
 /// (`Params::read(vars, vars.vr_of(PlantVar::Airframe))`).
+///
+/// A table whose model starts a group's variable elsewhere than the group declares names the
+/// new start values after `where`, everything else still the group's:
+/// `Feedforward => group Feedforward where { "reference_feedforward" = 1.0 }`.
 #[macro_export]
 macro_rules! variables {
     ($vis:vis enum $name:ident; $($rows:tt)*) => {
@@ -210,6 +214,12 @@ macro_rules! variables {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __variables_rows {
+    (@rows $vis:vis $name:ident [$($v:tt)*] [$($p:tt)*] [$n:expr] $row:ident => group $g:ty where { $($sn:literal = $sv:expr),+ $(,)? } $(, $($rest:tt)*)?) => {
+        $crate::__variables_rows! { @rows $vis $name [$($v)* $row = $n,]
+            [$($p)* &$crate::vars::with_starts::<{ <$g as $crate::VariableGroup>::ROWS.len() }>(
+                <$g as $crate::VariableGroup>::ROWS, &[$(($sn, &[$sv])),+]),]
+            [$n + <$g as $crate::VariableGroup>::ROWS.len()] $($($rest)*)? }
+    };
     (@rows $vis:vis $name:ident [$($v:tt)*] [$($p:tt)*] [$n:expr] $row:ident => group $g:ty $(, $($rest:tt)*)?) => {
         $crate::__variables_rows! { @rows $vis $name [$($v)* $row = $n,] [$($p)* <$g as $crate::VariableGroup>::ROWS,]
             [$n + <$g as $crate::VariableGroup>::ROWS.len()] $($($rest)*)? }

@@ -118,6 +118,50 @@ pub const fn concat_rows<const N: usize>(parts: &[&[Variable]]) -> [Variable; N]
     out
 }
 
+/// `rows` (a group's, [`VariableGroup::ROWS`]) with other start values: `starts` pairs a row's
+/// name with its new start, for a table whose model starts elsewhere than the group's declaration
+/// (`Row => group Type where { "name" = value }` in [`variables!`](crate::variables)). Evaluated
+/// at compile time; a name that is not a row of the group fails the build.
+pub const fn with_starts<const N: usize>(rows: &[Variable], starts: &[(&str, &'static [f64])]) -> [Variable; N] {
+    let mut out = [Variable::BLANK; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = rows[i];
+        i += 1;
+    }
+    let mut s = 0;
+    while s < starts.len() {
+        let (name, start) = starts[s];
+        let mut found = false;
+        let mut i = 0;
+        while i < N {
+            if const_str_eq(out[i].name, name) {
+                out[i].start = start;
+                found = true;
+            }
+            i += 1;
+        }
+        assert!(found, "with_starts: a name is not a row of the group");
+        s += 1;
+    }
+    out
+}
+
+const fn const_str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
 /// The value reference of element 0 of row `row` of `table` (the sum of the lengths before it).
 pub const fn first_vr(table: &[Variable], row: usize) -> usize {
     let (mut vr, mut g) = (0, 0);
@@ -653,5 +697,31 @@ impl Vars {
         for (mine, theirs) in self.texts.iter_mut().zip(other.texts.iter()) {
             mine.1.clone_from(&theirs.1);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ROWS: [Variable; 2] =
+        [Variable::parameter("gain", 1, &[0.0], "A gain"), Variable::parameter("bandwidth", 1, &[20.0], "A bandwidth")];
+
+    /// The named row takes the new start at compile time; every other attribute and row is the group's.
+    #[test]
+    fn with_starts_replaces_only_the_named_start() {
+        const OVERRIDDEN: [Variable; 2] = with_starts::<2>(&ROWS, &[("gain", &[1.0])]);
+        assert_eq!(OVERRIDDEN[0].start, &[1.0]);
+        assert_eq!(OVERRIDDEN[0].name, "gain");
+        assert_eq!(OVERRIDDEN[0].description, ROWS[0].description);
+        assert_eq!(OVERRIDDEN[1].start, &[20.0]);
+        assert_eq!(ROWS[0].start, &[0.0]);
+    }
+
+    /// A name that is not a row is refused (at compile time in a table; here at run time).
+    #[test]
+    #[should_panic(expected = "not a row of the group")]
+    fn with_starts_refuses_an_unknown_name() {
+        let _ = with_starts::<2>(&ROWS, &[("gian", &[1.0])]);
     }
 }
