@@ -27,13 +27,17 @@
 //!   but the rotor is declared lost and flown on three rotors (4 failures: the torque residual of
 //!   the dead axis makes the loss look larger; sizing it from the thrust residual alone broke
 //!   partial_loss and was not kept).
-//! * DEV random double rotor faults: 13/35 feasible (16/35 without a crash), 0/1 infeasible.
-//! * TEST random double rotor faults: 12/35 feasible (15/35 without a crash), 0/1 infeasible —
-//!   the issue's targets (95 % and 90 %) are not met. What fails is a weakened neighbour of a lost
-//!   rotor (partial then an adjacent complete loss, or the reverse): until the spin builds up
-//!   (J_z/D_z is 4 s) the pair next to the lost rotor must make equal thrust, so the weakened one
-//!   caps the pair, the vehicle sinks and its attitude diverges. Two adjacent rotors lost fall.
-//!   (The classification counts these as feasible from the thrust sum alone.)
+//! * DEV random double rotor faults (classified by the oracle): 13/27 feasible (16/27 without a
+//!   crash), 0/9 infeasible touched down without a crash. (With the interim thrust-sum rule that
+//!   preceded the oracle: 13/35, 0/1.)
+//! * TEST random double rotor faults (classified by the oracle): 12/21 feasible (15/21 without a
+//!   crash), 0/15 infeasible touched down without a crash — the issue's targets (95 % and 90 %)
+//!   are not met. (With the interim rule: 12/35, 0/1; the oracle moves 14 cases to infeasible: a
+//!   neighbour of a lost rotor weakened to about 0.6 or less; 0.64 and above stay feasible.) What
+//!   fails among the feasible is a weakened neighbour of a lost rotor (partial then an adjacent
+//!   complete loss, or the reverse): until the spin builds up (J_z/D_z is 4 s) the pair next to
+//!   the lost rotor must make equal thrust, so the weakened one caps the pair, the vehicle sinks
+//!   and its attitude diverges. The infeasible ones fall (flight_mode 3 does not land them).
 //! * TEST gyro: 37/42 (42/42 without a crash). The five that score false: four with a partial
 //!   rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: flown on three rotors by design,
 //!   which counts as a rotor declared lost; three of them hold the 1 m band), and a dead pitch
@@ -43,9 +47,8 @@
 //!   yaw -1 needs nothing (the yaw loop is slow).
 //!
 //! Survival: no crash, altitude within 1 m of the reference from the first fault on, horizontal
-//! error < 1 m at the end. Feasibility (until the oracle `crates/feasibility` lands on main):
-//! feasible = not two adjacent rotors fully lost, the healthy-thrust sum over the remaining
-//! rotors >= 1.05 m g and, for two opposite rotors lost, each remaining >= m g / 2 ([`feasible`]).
+//! error < 1 m at the end. Feasibility: the oracle `crates/feasibility` ([`feasible`]): a steady
+//! static or relaxed hover exists with the final rotor effectiveness on the airframe flown.
 //! An infeasible case scores a controlled touch-down: no crash. A gyro case scores survival and
 //! no rotor declared lost.
 //!
@@ -100,25 +103,14 @@ impl Case {
     }
 }
 
-/// The classification the issue prescribes until the feasibility oracle lands (see the module).
+/// The oracle's classification (`crates/feasibility`): a steady (static or relaxed) hover exists
+/// for the airframe the plant flies (PAPER_002 with `max_rotor_thrust` 9.5 N, as [`fly`] sets it,
+/// built as `quadsim/src/feasible.rs` builds it) and the rotor effectiveness once both faults
+/// have happened.
 fn feasible(h: [f64; 4]) -> bool {
-    let t_max = 9.5;
-    let mg = 4.0 * airframe::PAPER_002.hover_thrust_per_rotor();
-    let lost: Vec<usize> = (0..4).filter(|&i| h[i] == 0.0).collect();
-    if lost.len() >= 3 {
-        return false;
-    }
-    if lost.len() == 2 && (lost[1] - lost[0]) % 2 == 1 {
-        return false;
-    }
-    let sum: f64 = h.iter().map(|e| e * t_max).sum();
-    if sum < 1.05 * mg {
-        return false;
-    }
-    if lost.len() == 2 {
-        return (0..4).filter(|i| !lost.contains(i)).all(|i| h[i] * t_max >= 0.5 * mg);
-    }
-    true
+    let mut p = airframe::Params::paper_002();
+    p.max_rotor_thrust = 9.5;
+    feasibility::verdict(&p, h).feasible
 }
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -456,7 +448,7 @@ fn dev_sample() {
 
 /// Survivors measured on [`dev_double_rotor_cases`]: (feasible scored, feasible, infeasible
 /// scored, infeasible).
-const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (13, 35, 0, 1);
+const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (13, 27, 0, 9);
 
 #[test]
 #[ignore = "about 20 s in release: scripts/test.sh runs it"]
@@ -467,7 +459,7 @@ fn dev_sample_double_rotor_faults() {
 }
 
 /// Survivors measured on [`test_double_rotor_cases`].
-const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (12, 35, 0, 1);
+const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (12, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
 const TEST_GYRO_MEASURED: (usize, usize, usize, usize) = (37, 42, 0, 0);
 
