@@ -121,6 +121,8 @@ struct Flight {
     final_altitude: f64,
     rotor_declared: bool,
     flight_mode: i32,
+    /// The plant's touch-down speed (full speed, m/s), 0 if it never touched down.
+    touchdown_speed: f64,
 }
 
 fn fly(c: &Case) -> Flight {
@@ -167,6 +169,7 @@ fn fly(c: &Case) -> Flight {
         l.ctrl.set("position_ref[1]", x_ref);
         l.step(h);
         let p = l.plant.get_array::<3>("position");
+        f.touchdown_speed = l.plant.get("touchdown_speed");
         if l.plant.get("crashed") != 0.0 {
             f.crashed = true;
             break;
@@ -392,15 +395,17 @@ fn test_gyro_cases() -> Vec<Case> {
 
 /// Flies every case, prints its row; (scored, crashed) per case.
 fn table(cases: &[Case]) -> Vec<(u8, bool)> {
-    println!("| case | feasible | scored | crashed | altitude dev. | final error | final z | rotor declared | mode |");
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!(
+        "| case | feasible | scored | crashed | altitude dev. | final error | final z | rotor declared | mode | touch-down speed |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     cases
         .iter()
         .map(|c| {
             let f = fly(c);
             let s = scored(c, &f);
             println!(
-                "| {} | {} | {} | {} | {:.2} m | {:.2} m | {:.2} m | {} | {} |",
+                "| {} | {} | {} | {} | {:.2} m | {:.2} m | {:.2} m | {} | {} | {:.2} m/s |",
                 c.name,
                 feasible(c.final_health()),
                 s,
@@ -409,7 +414,8 @@ fn table(cases: &[Case]) -> Vec<(u8, bool)> {
                 f.final_error,
                 f.final_altitude,
                 f.rotor_declared,
-                f.flight_mode
+                f.flight_mode,
+                f.touchdown_speed
             );
             (u8::from(s), f.crashed)
         })
@@ -479,12 +485,67 @@ fn test_sample_gyro_faults() {
     assert_eq!(summary("TEST gyro", &cases, &got), TEST_GYRO_MEASURED);
 }
 
-/// `CASE=<index of dev_cases> [NOGYRO=1]`: prints the trace of one DEV case (for debugging).
+/// The most vertical force a steady state (static or relaxed hover, the oracle's equations:
+/// `feasibility::steady_rates`) gives within the rotor limits, over a grid of the thrusts of the
+/// rotors left (41 levels each), N.
+fn most_steady_lift(h: [f64; 4]) -> f64 {
+    let mut p = airframe::Params::paper_002();
+    p.max_rotor_thrust = 9.5;
+    let n = 40;
+    let mut best: f64 = 0.0;
+    let levels = |i: usize| if h[i] > 0.0 { n } else { 0 };
+    for i0 in 0..=levels(0) {
+        for i1 in 0..=levels(1) {
+            for i2 in 0..=levels(2) {
+                for i3 in 0..=levels(3) {
+                    let idx = [i0, i1, i2, i3];
+                    let t: [f64; 4] = std::array::from_fn(|k| h[k] * p.max_rotor_thrust * idx[k] as f64 / n as f64);
+                    for w in feasibility::steady_rates(&p, &t) {
+                        best = best.max(t.iter().sum::<f64>() * feasibility::cos_tilt(w));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+/// How many of the TEST sample's infeasible cases could touch down below the crash speed at all:
+/// with no steady state, the best a law can do in a steady descent is the most lift a steady
+/// state gives ([`most_steady_lift`]); the shortfall from m g against the translational drag
+/// (0.25 N s/m) sets the terminal sink rate. Only a shortfall under 0.25 N (1 m/s) can touch down
+/// without a crash (from 10 m, any braking would need a thrust surplus that does not exist).
+const TEST_LANDABLE: usize = 3;
+
+#[test]
+#[ignore = "about 2 s in release"]
+fn landing_bound_of_the_infeasible_test_cases() {
+    let p = airframe::PAPER_002;
+    let weight = p.mass * p.gravity;
+    let mut landable = 0;
+    println!("| case | most steady lift | shortfall | terminal sink rate |");
+    println!("| --- | --- | --- | --- |");
+    for c in test_double_rotor_cases().iter().filter(|c| !feasible(c.final_health())) {
+        let lift = most_steady_lift(c.final_health());
+        let sink = (weight - lift).max(0.0) / p.translational_drag[2];
+        landable += usize::from(sink < 1.0);
+        println!("| {} | {lift:.2} N | {:.2} N | {sink:.1} m/s |", c.name, weight - lift);
+    }
+    println!("TEST infeasible: {landable} could touch down below 1 m/s in a steady descent");
+    assert_eq!(landable, TEST_LANDABLE);
+}
+
+/// `CASE=<index of dev_cases> [NOGYRO=1]` or `RAND=<index of dev_double_rotor_cases>`: prints the trace of one DEV case (for debugging).
 #[test]
 #[ignore = "debugging: CASE=n"]
 fn debug_trace() {
-    let Some(i) = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok()) else { return };
-    let mut c = dev_cases()[i].clone();
+    let rand = std::env::var("RAND").ok().and_then(|c| c.parse::<usize>().ok());
+    let case = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok());
+    let mut c = match (rand, case) {
+        (Some(i), _) => dev_double_rotor_cases()[i].clone(),
+        (None, Some(i)) => dev_cases()[i].clone(),
+        _ => return,
+    };
     let single = std::env::var("SINGLE").is_ok();
     if single {
         c.rotors = vec![(5.0, 0, 0.0)];
@@ -508,8 +569,13 @@ fn debug_trace() {
     if let Some((t, Gyro::Scale(..))) = c.gyro {
         plant.push(("gyro_fault_time".into(), t));
     }
+    if let Some(seed) = c.noise {
+        plant.extend(NOISE.iter().map(|(n, v)| (n.to_string(), *v)));
+        plant.push(("noise_seed".into(), seed as f64));
+    }
     let plant: Vec<(&str, f64)> = plant.iter().map(|(n, v)| (n.as_str(), *v)).collect();
     let mut l = Loop::<QuadFaultTolerant>::new(&plant, &[("position_ref[3]", ALTITUDE), ("max_rotor_thrust", t_max)]);
+    l.plant.set("wind[1]", c.wind[0]).set("wind[2]", c.wind[1]);
     if let Some((_, Gyro::Scale(k, v))) = c.gyro {
         l.plant.set(&format!("gyro_scale[{}]", k + 1), v);
     }
@@ -538,8 +604,11 @@ fn debug_trace() {
         if (near && n % 2 == 0) || n % 100 == 0 {
             let p = l.plant.get_array::<3>("position");
             println!(
-                "{t:.3} z {:.2} h {:.2?} res {:.2?} det {} lost {} mode {} gfd {:?} att {:.2?} cmd {:.2?} k {:.2?}",
+                "{t:.3} z {:.2} w {:.2?} thr {:.2?} de {:.2} h {:.2?} res {:.2?} det {} lost {} mode {} gfd {:?} att {:.2?} cmd {:.2?} k {:.2?}",
                 p[2],
+                l.plant.get_array::<3>("body_rate"),
+                l.plant.get_array::<4>("rotor_thrust"),
+                l.ctrl.get("thrust_direction_error"),
                 l.ctrl.get_array::<4>("rotor_health_estimate"),
                 l.ctrl.get_array::<3>("residual"),
                 l.ctrl.get("detected_rotor"),
