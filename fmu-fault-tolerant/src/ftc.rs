@@ -35,7 +35,13 @@
 //!    usable in both directions): with constant ω the Euler equations give
 //!    the torque `τ_s` that bias makes, and `[p, q] = A⁻¹ τ_s` with
 //!    `A = [[d_x, c_y], [−c_x, d_y]]`, `c = r (J_z − J) + h_r`; the spin axis
-//!    is `h_t = [p, q]/r`. Faded in between 5 and 10 rad/s of spin.
+//!    is `h_t = [p, q]/r`. Faded in between 5 and 10 rad/s of spin. With a neighbour of the
+//!    lost rotor weakened (on the estimate, [`ThreeRotorControl::rotor_limit`]) the target is
+//!    instead the spin axis of the relaxed hover with the largest margin on every rotor's limit
+//!    (the feasibility oracle's criterion and equations, `crates/feasibility`, searched
+//!    allocation-free when the estimate moves; the pair next to the loss then makes unequal
+//!    thrust, the tilt absorbing it), its steady offset integrated out; when that hover has no
+//!    margin, the one that lifts most (the model's emergency landing).
 //! 4. Allocation: `[ΣT, τ_x, τ_y]` over the three remaining rotors (a 3×3
 //!    inverse per lost rotor; yaw is free). Torque before thrust (Sun et
 //!    al.'s priority): the total thrust is moved into the interval where the
@@ -138,6 +144,16 @@ const MAX_WEAKENED_TILT: f64 = 0.4;
 /// Share of what a rotor next to the lost one can make that the equilibrium asks of it (chosen on
 /// the DEV sample of tests/double_faults.rs).
 const EQUILIBRIUM_SHARE: f64 = 0.9;
+/// Largest spin-axis tilt the weakened-neighbour equilibrium may ask for (rad).
+const MAX_EQUILIBRIUM_TILT: f64 = 0.6;
+/// Integral gain of the spin axis' offset, in units of the attitude loop's ω_n² (1/s), and the
+/// integral's clamp (rad s).
+const DIRECTION_INTEGRAL: f64 = 0.7;
+const DIRECTION_INTEGRAL_LIMIT: f64 = 0.2;
+/// Rotor-limit change (N) after which the weakened-neighbour equilibrium is recomputed.
+const EQUILIBRIUM_REFRESH: f64 = 0.1;
+/// Divisions of the thrust-share simplex of the weakened-neighbour equilibrium's search.
+const EQUILIBRIUM_GRID: usize = 24;
 /// Altitude below which a landing cuts the motors (m): the touch-down,
 /// within the measurement noise.
 pub const TOUCHDOWN_ALTITUDE: f64 = 0.02;
@@ -190,6 +206,17 @@ pub struct ThreeRotorControl {
     /// The thrust (N) each rotor can make: max_rotor_thrust times its effectiveness (estimated,
     /// or told); the allocation keeps within it and the relaxed-hover target is built on it.
     pub rotor_limit: [f64; 4],
+    /// The relaxed-hover equilibrium flown with a weakened neighbour of the lost rotor
+    /// ([`ThreeRotorControl::weakened_equilibrium`]): its thrusts (N), the lost rotor and the
+    /// rotor limits it was computed for (recomputed when they move by more than
+    /// EQUILIBRIUM_REFRESH).
+    equilibrium: [f64; 4],
+    equilibrium_for: (usize, [f64; 4]),
+    /// Its margin (N, the least headroom of a rotor): negative when no steady state exists on the
+    /// rotor limits; then `equilibrium` is the steady state that lifts most within them.
+    pub equilibrium_margin: f64,
+    /// Integral of the spin axis' offset from its target (rad s), with a weakened neighbour.
+    direction_integral: [f64; 2],
 }
 
 /// Online estimate of the coupling `c = a r + b h_r` of the roll/pitch rates (a = J_z − J_x,
@@ -284,6 +311,10 @@ impl ThreeRotorControl {
             landed: false,
             coupling: CouplingEstimate::new(a0, false),
             rotor_limit: [t_max0; 4],
+            equilibrium: [0.0; 4],
+            equilibrium_for: (4, [0.0; 4]),
+            equilibrium_margin: f64::INFINITY,
+            direction_integral: [0.0; 2],
         })
     }
 
@@ -363,6 +394,8 @@ impl ThreeRotorControl {
         self.integral_xy = [0.0; 2];
         self.integral_z = 0.0;
         self.landed = false;
+        self.equilibrium_for.0 = 4;
+        self.equilibrium_margin = f64::INFINITY;
     }
 
     /// The torque the rotor model says the rotors make now (thrust estimates through the
@@ -384,6 +417,12 @@ impl ThreeRotorControl {
     pub fn update(&mut self, lost: usize, m: &Measurement, reference: Vec3, dt: f64, indi: Option<&Indi>) -> FtOutput {
         let gyro = m.gyro;
         let rot = self.predicted_rotation(m, dt);
+        if self.weakened_neighbour(lost) {
+            self.refresh_equilibrium(lost);
+        } else {
+            self.equilibrium_for.0 = 4;
+            self.equilibrium_margin = f64::INFINITY;
+        }
 
         // --- position loop → desired thrust vector (world)
         let Some(f) = self.thrust_vector(m, reference, dt) else {
@@ -424,9 +463,22 @@ impl ThreeRotorControl {
             None => (tau_z_est - d[2] * r) / j[2],
         };
         let (wn, zeta) = (g.attitude_frequency, g.attitude_damping);
+        // With a weakened neighbour, the spin axis' steady offset from its target (the
+        // equilibrium's model error) is integrated out (DIRECTION_INTEGRAL, faded in with the spin).
+        let weakened = self.equilibrium_for.0 == lost;
+        if weakened && dt > 0.0 {
+            let fade = ((r.abs() - BIAS_FADE.0) / (BIAS_FADE.1 - BIAS_FADE.0)).clamp(0.0, 1.0);
+            for k in 0..2 {
+                self.direction_integral[k] = (self.direction_integral[k] + fade * (n[k] - h_t[k]) * dt)
+                    .clamp(-DIRECTION_INTEGRAL_LIMIT, DIRECTION_INTEGRAL_LIMIT);
+            }
+        } else {
+            self.direction_integral = [0.0; 2];
+        }
+        let ki = DIRECTION_INTEGRAL * wn * wn;
         let nu = [
-            -wn * wn * (n[0] - h_t[0]) - 2.0 * zeta * wn * n_dot[0],
-            -wn * wn * (n[1] - h_t[1]) - 2.0 * zeta * wn * n_dot[1],
+            -wn * wn * (n[0] - h_t[0]) - ki * self.direction_integral[0] - 2.0 * zeta * wn * n_dot[0],
+            -wn * wn * (n[1] - h_t[1]) - ki * self.direction_integral[1] - 2.0 * zeta * wn * n_dot[1],
         ];
         let nz = n[2].max(0.3);
         // ḧ_x = (ṅ×ω)_x + n_y ṙ − n_z q̇ ;  ḧ_y = (ṅ×ω)_y + n_z ṗ − n_x ṙ
@@ -677,25 +729,41 @@ impl ThreeRotorControl {
         let bias = g.opposite_rotor_thrust.min(self.rotor_limit[o]);
         let weight = p.mass * p.gravity;
         let mut tau_s = [0.0, 0.0];
-        let mut carried = 0.0;
-        for i in self.remaining[lost] {
-            if i != o {
-                let share = 0.5 * (weight - bias);
-                let t = if self.rotor_limit[i] < p.max_rotor_thrust {
-                    share.min(EQUILIBRIUM_SHARE * self.rotor_limit[i]).max(0.0)
-                } else {
-                    share
-                };
-                carried += t;
-                tau_s[0] += t * pos[i][1];
-                tau_s[1] -= t * pos[i][0];
+        if self.weakened_neighbour(lost)
+            && self.equilibrium_for.0 == lost
+            && let Some(w) = self.steady_rates(&self.equilibrium)
+        {
+            // A weakened neighbour: the spin axis of the best relaxed hover on the rotor limits
+            // (body axes), faded in with the spin.
+            let n = norm(w).max(1e-9) * w[2].signum();
+            let mut h_t = [fade * w[0] / n, fade * w[1] / n];
+            let tilt = (h_t[0] * h_t[0] + h_t[1] * h_t[1]).sqrt();
+            if tilt > MAX_EQUILIBRIUM_TILT {
+                h_t = [h_t[0] * MAX_EQUILIBRIUM_TILT / tilt, h_t[1] * MAX_EQUILIBRIUM_TILT / tilt];
             }
+            return h_t;
         }
-        let t_o = (weight - carried).clamp(bias, self.rotor_limit[o].max(bias));
-        tau_s[0] += t_o * pos[o][1];
-        tau_s[1] -= t_o * pos[o][0];
+        let max_tilt = {
+            let mut carried = 0.0;
+            for i in self.remaining[lost] {
+                if i != o {
+                    let share = 0.5 * (weight - bias);
+                    let t = if self.rotor_limit[i] < p.max_rotor_thrust {
+                        share.min(EQUILIBRIUM_SHARE * self.rotor_limit[i]).max(0.0)
+                    } else {
+                        share
+                    };
+                    carried += t;
+                    tau_s[0] += t * pos[i][1];
+                    tau_s[1] -= t * pos[i][0];
+                }
+            }
+            let t_o = (weight - carried).clamp(bias, self.rotor_limit[o].max(bias));
+            tau_s[0] += t_o * pos[o][1];
+            tau_s[1] -= t_o * pos[o][0];
+            if t_o > bias + 1e-9 { MAX_WEAKENED_TILT } else { MAX_TARGET_TILT }
+        };
         let tau_s = [fade * tau_s[0], fade * tau_s[1]];
-        let max_tilt = if t_o > bias + 1e-9 { MAX_WEAKENED_TILT } else { MAX_TARGET_TILT };
         let det = d[0] * d[1] + c_x * c_y;
         let mut h_t = [0.0, 0.0];
         if det.abs() > 1e-9 && r.abs() > 1e-3 {
@@ -708,6 +776,155 @@ impl ThreeRotorControl {
             }
         }
         h_t
+    }
+
+    /// Whether a neighbour of the lost rotor is weakened so far that the single-loss equilibrium
+    /// (the neighbours sharing the weight) would ask more than EQUILIBRIUM_SHARE of what it can
+    /// make.
+    fn weakened_neighbour(&self, lost: usize) -> bool {
+        let p = &self.airframe;
+        let o = (lost + 2) % 4;
+        let share = 0.5 * (p.mass * p.gravity - self.gains.opposite_rotor_thrust.min(self.rotor_limit[o]));
+        self.remaining[lost].iter().any(|&i| {
+            i != o && self.rotor_limit[i] < p.max_rotor_thrust && EQUILIBRIUM_SHARE * self.rotor_limit[i] < share
+        })
+    }
+
+    /// Recomputes [`ThreeRotorControl::weakened_equilibrium`] when the lost rotor or a rotor
+    /// limit has changed (by more than EQUILIBRIUM_REFRESH) since the last time.
+    fn refresh_equilibrium(&mut self, lost: usize) {
+        let (l, lim) = self.equilibrium_for;
+        if l == lost && (0..4).all(|i| (lim[i] - self.rotor_limit[i]).abs() <= EQUILIBRIUM_REFRESH) {
+            return;
+        }
+        (self.equilibrium, self.equilibrium_margin) = self.weakened_equilibrium(lost);
+        self.equilibrium_for = (lost, self.rotor_limit);
+    }
+
+    /// The rates `[p, q, r]` at which thrusts `t` are in rotational equilibrium on the assumed
+    /// airframe (J_x = J_y: `r = τ_z / D_z`, then the 2×2 of the x and y Euler equations; the
+    /// oracle's model, `crates/feasibility`), None if singular.
+    fn steady_rates(&self, t: &[f64; 4]) -> Option<Vec3> {
+        let p = &self.airframe;
+        let b = p.layout.allocation(p.arm_length, p.yaw_moment_coefficient);
+        let tau: [f64; 3] = std::array::from_fn(|k| (0..4).map(|i| b[k + 1][i] * t[i]).sum());
+        let speed: f64 = (0..4).map(|i| -SPIN[i] * self.rotor_speed(t[i])).sum();
+        let h = p.rotor_inertia * speed;
+        let [jx, jy, jz] = p.inertia;
+        let [dx, dy, dz] = p.rotational_damping;
+        if dz <= 0.0 {
+            return None;
+        }
+        let r = tau[2] / dz;
+        let (c1, c2) = ((jz - jy) * r + h, (jz - jx) * r + h);
+        let det = dx * dy + c1 * c2;
+        if det.abs() < 1e-12 || !det.is_finite() {
+            return None;
+        }
+        Some([(tau[0] * dy - c1 * tau[1]) / det, (dx * tau[1] + c2 * tau[0]) / det, r])
+    }
+
+    /// The vertical force `ΣT cos tilt − m g` of thrusts `S d` at their equilibrium rates.
+    fn lift_excess(&self, lost: usize, d: [f64; 3], s: f64) -> Option<f64> {
+        let mut t = [0.0; 4];
+        for (k, &i) in self.remaining[lost].iter().enumerate() {
+            t[i] = s * d[k];
+        }
+        let w = self.steady_rates(&t)?;
+        let n = norm(w);
+        let cos = if n > 0.0 { w[2].abs() / n } else { 1.0 };
+        Some(s * cos - self.airframe.mass * self.airframe.gravity)
+    }
+
+    /// Along thrust direction `d` (shares of the three rotors left): the smallest total `S ≥ m g`
+    /// that carries the weight at its equilibrium (a scan up to 2 m g and bisection), and the
+    /// margin `min (limit − S dₖ)` (N) there.
+    fn along(&self, lost: usize, d: [f64; 3]) -> Option<(f64, f64)> {
+        let weight = self.airframe.mass * self.airframe.gravity;
+        let steps = 16;
+        let mut prev = (weight, self.lift_excess(lost, d, weight)?);
+        if prev.1 >= 0.0 {
+            return Some((weight, self.margin_of(lost, d, weight)));
+        }
+        for k in 1..=steps {
+            let s = weight * (1.0 + k as f64 / steps as f64);
+            let f = self.lift_excess(lost, d, s)?;
+            if f >= 0.0 {
+                let (mut a, mut b) = (prev.0, s);
+                for _ in 0..20 {
+                    let m = 0.5 * (a + b);
+                    if self.lift_excess(lost, d, m)? >= 0.0 { b = m } else { a = m }
+                }
+                return Some((b, self.margin_of(lost, d, b)));
+            }
+            prev = (s, f);
+        }
+        None
+    }
+
+    fn margin_of(&self, lost: usize, d: [f64; 3], s: f64) -> f64 {
+        let rem = self.remaining[lost];
+        (0..3).map(|k| self.rotor_limit[rem[k]] - s * d[k]).fold(f64::INFINITY, f64::min)
+    }
+
+    /// The relaxed-hover equilibrium with the largest margin on the rotor limits (the
+    /// feasibility oracle's criterion, `crates/feasibility`, on the law's assumed airframe and
+    /// its estimate of each rotor): a grid over the simplex of thrust shares, then a finer grid
+    /// round the best point. Returns the thrusts (N, rotors 1..4) and the margin (N, the least
+    /// headroom); with a negative margin (no steady state on the limits) the thrusts are instead
+    /// the steady state within the limits that lifts most (what the emergency landing flies).
+    /// Allocation-free; about 10⁴ evaluations of the closed-form equilibrium, done only when the
+    /// estimate moves.
+    fn weakened_equilibrium(&self, lost: usize) -> ([f64; 4], f64) {
+        let n = EQUILIBRIUM_GRID;
+        let rem = self.remaining[lost];
+        // Best margin; and, in case there is none, the most lift at the limits (S d within them).
+        let mut best: Option<(f64, [f64; 3], f64)> = None;
+        let mut lift: Option<(f64, [f64; 3], f64)> = None;
+        let consider =
+            |d: [f64; 3], best: &mut Option<(f64, [f64; 3], f64)>, lift: &mut Option<(f64, [f64; 3], f64)>| {
+                if d.iter().any(|&x| x < 0.0) {
+                    return;
+                }
+                if let Some((s, m)) = self.along(lost, d)
+                    && best.is_none_or(|b| m > b.0)
+                {
+                    *best = Some((m, d, s));
+                }
+                let s_max = (0..3)
+                    .map(|k| if d[k] > 0.0 { self.rotor_limit[rem[k]] / d[k] } else { f64::INFINITY })
+                    .fold(f64::INFINITY, f64::min);
+                if s_max.is_finite()
+                    && let Some(f) = self.lift_excess(lost, d, s_max)
+                    && lift.is_none_or(|b| f > b.0)
+                {
+                    *lift = Some((f, d, s_max));
+                }
+            };
+        for i in 0..=n {
+            for j in 0..=n - i {
+                let d = [i as f64 / n as f64, j as f64 / n as f64, (n - i - j) as f64 / n as f64];
+                consider(d, &mut best, &mut lift);
+            }
+        }
+        let h = 1.0 / n as f64;
+        for d0 in [best.map(|b| b.1), lift.map(|b| b.1)].into_iter().flatten() {
+            for a in -4..=4 {
+                for b in -4..=4 {
+                    let (x, y) = (d0[0] + 0.25 * h * a as f64, d0[1] + 0.25 * h * b as f64);
+                    consider([x, y, 1.0 - x - y], &mut best, &mut lift);
+                }
+            }
+        }
+        let margin = best.map_or(f64::NEG_INFINITY, |b| b.0);
+        let chosen = if margin >= 0.0 { best } else { lift.map(|(f, d, s)| (f.min(0.0), d, s)) };
+        let mut t = [0.0; 4];
+        if let Some((_, d, s)) = chosen {
+            for (k, &i) in rem.iter().enumerate() {
+                t[i] = s * d[k];
+            }
+        }
+        (t, margin)
     }
 
     /// `[ΣT, τx, τy]` over the three rotors left, torque before thrust (Sun et al.'s priority):
@@ -792,6 +1009,41 @@ impl ThreeRotorControl {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The weakened-neighbour equilibrium is the feasibility oracle's best steady state
+    /// (`crates/feasibility`, the same model and criterion): margins within 0.05 N and thrusts
+    /// within 0.5 N (measured 0.33 N on the rotor opposite the loss at 64 %: the margin is set by
+    /// the neighbours, flat in that rotor's thrust) on PAPER_002, a neighbour of the lost rotor at 64 %, 71 %, 86 % and 81 %; and
+    /// a negative margin where the oracle finds none (55 %).
+    #[test]
+    fn the_weakened_neighbour_equilibrium_is_the_oracles() {
+        let airframe = airframe::PAPER_002;
+        let mut law = ThreeRotorControl::new(FtGains::DEFAULT, airframe.clone()).unwrap();
+        let t_max = airframe.max_rotor_thrust;
+        for e in [
+            [1.0, 0.0, 0.64, 1.0],
+            [1.0, 0.0, 0.71, 1.0],
+            [0.86, 0.0, 1.0, 1.0],
+            [1.0, 1.0, 0.81, 0.0],
+            [1.0, 0.0, 0.55, 1.0],
+        ] {
+            let lost = (0..4).find(|&i| e[i] == 0.0).unwrap();
+            law.rotor_limit = e.map(|x: f64| x * t_max);
+            let (t, margin) = law.weakened_equilibrium(lost);
+            let v = feasibility::verdict(&airframe, e);
+            assert_eq!(margin >= 0.0, v.feasible, "{e:?}: margin {margin} N, oracle {v:?}");
+            assert!(
+                (margin - v.margin * t_max).abs() < 0.05,
+                "{e:?}: margin {margin} N, oracle {} N",
+                v.margin * t_max
+            );
+            if v.feasible {
+                for i in 0..4 {
+                    assert!((t[i] - v.thrusts[i]).abs() < 0.5, "{e:?}: thrusts {t:?}, oracle {:?}", v.thrusts);
+                }
+            }
+        }
+    }
 
     /// A free precession with a known coupling: four rotors at hover thrust (no torque, no rotor
     /// momentum: h_r = 0, so only a = J_z − J is seen), a constant spin r, and the roll/pitch rate

@@ -104,6 +104,11 @@ pub const SIGN_CONFIRM: f64 = 0.02;
 
 /// See [`FtLaw::hysteresis`] (chosen on the DEV sample of tests/double_faults.rs).
 pub const LOSS_HYSTERESIS: f64 = 0.1;
+/// Not told, on three rotors: the equilibrium margin (N) below which the estimate leaves no
+/// steady state, and how long it must stay there (s) before the emergency landing latches (chosen
+/// on the DEV sample of tests/double_faults.rs).
+pub const EMERGENCY_MARGIN: f64 = 0.2;
+pub const EMERGENCY_CONFIRM: f64 = 0.3;
 
 /// The FMI model.
 pub type QuadFaultTolerant = Sampled<FtLaw>;
@@ -136,6 +141,9 @@ pub struct FtLaw {
     /// Not told: no steady state on what is left (two adjacent rotors lost, or the rotors left
     /// too weak for the law that would fly them): the emergency landing, latched.
     emergency: bool,
+    /// Not told, on three rotors: since when the three-rotor law's equilibrium on the estimate of
+    /// every rotor has had no steady state (margin below -EMERGENCY_MARGIN).
+    infeasible_since: Option<f64>,
     /// Time since initialization (s).
     clock: f64,
     last_ft: FtOutput,
@@ -166,6 +174,7 @@ impl ControlLaw for FtLaw {
             lost: None,
             second_lost: None,
             emergency: false,
+            infeasible_since: None,
             clock: 0.0,
             last_ft: FtOutput::default(),
             inverted: [false; 3],
@@ -211,6 +220,7 @@ impl ControlLaw for FtLaw {
         self.lost = None;
         self.second_lost = None;
         self.emergency = false;
+        self.infeasible_since = None;
         self.weakened_since = None;
         self.clock = 0.0;
         self.inverted = [false; 3];
@@ -418,6 +428,18 @@ impl FtLaw {
                 }
             }
             (Some(a), None) => {
+                // A weakened neighbour too weak for any relaxed hover (the law's equilibrium
+                // search on the estimate, ftc::ThreeRotorControl::weakened_equilibrium) for
+                // EMERGENCY_CONFIRM: the emergency landing, on the steady state that lifts most.
+                if parts.ftc.equilibrium_margin < -EMERGENCY_MARGIN {
+                    let since = *self.infeasible_since.get_or_insert(self.clock);
+                    if self.clock - since >= EMERGENCY_CONFIRM {
+                        self.emergency = true;
+                        return;
+                    }
+                } else {
+                    self.infeasible_since = None;
+                }
                 let o = (a + 2) % 4;
                 if let Some(k) = (0..4).find(|&k| k != a && k != o && weak(k)) {
                     // Two adjacent rotors below the four-rotor limit: the weaker is flown

@@ -14,7 +14,17 @@
 //! `PAIR_FIT` (0.25), `PAIR_SETTLE` (0.3 s), `PRIOR_TIME` (0.5 s), `REFINE_AGREEMENT` (1.5),
 //! `REFINE_SLACK` (0.2 N), `model::LOSS_HYSTERESIS` (0.1), `SIGN_WINDOW` (0.1 s), `SIGN_MOTION`
 //! (0.1 rad), `SIGN_CONFIRM` (0.02 s), `ftc::EQUILIBRIUM_SHARE` (0.9; 0.8 and 0.95 measured
-//! worse on DEV random, 11 and 12 of 35) and `MAX_WEAKENED_TILT` (0.4; 0.3 and 0.6 worse).
+//! worse on DEV random, 11 and 12 of 35) and `MAX_WEAKENED_TILT` (0.4; 0.3 and 0.6 worse; since
+//! the weakened-neighbour equilibrium below, only a fallback). With a weakened neighbour of the
+//! lost rotor the three-rotor law now steers to the oracle's best relaxed hover on its estimate
+//! of every rotor (`ftc::ThreeRotorControl::weakened_equilibrium`), integrating out the spin
+//! axis' steady offset: `ftc::MAX_EQUILIBRIUM_TILT` (0.6; 0.4 and 0.5 gave the same 13/27 on DEV
+//! random before the integral), `DIRECTION_INTEGRAL` (0.7 ω_n²; DEV random 0.3: 14, 0.5: 15,
+//! 1.0: 14, 2.0: 13 of 27), `DIRECTION_INTEGRAL_LIMIT` (0.2 rad s; 0.1 and 0.4: 14 of 27), and
+//! the emergency landing when that equilibrium has no margin on the estimate:
+//! `model::EMERGENCY_MARGIN` (0.2 N) and `EMERGENCY_CONFIRM` (0.3 s), set once, not varied
+//! (`EQUILIBRIUM_GRID` 24 and `EQUILIBRIUM_REFRESH` 0.1 N are numerics: the search matches the
+//! oracle, ftc's unit test).
 //! The TEST sample was only run to record its counts.
 //!
 //! Measured (equality asserted below):
@@ -27,17 +37,31 @@
 //!   but the rotor is declared lost and flown on three rotors (4 failures: the torque residual of
 //!   the dead axis makes the loss look larger; sizing it from the thrust residual alone broke
 //!   partial_loss and was not kept).
-//! * DEV random double rotor faults (classified by the oracle): 13/27 feasible (16/27 without a
-//!   crash), 0/9 infeasible touched down without a crash. (With the interim thrust-sum rule that
+//! * DEV random double rotor faults (classified by the oracle): 15/27 feasible (17/27 without a
+//!   crash), 0/9 infeasible touched down without a crash. (Before the weakened-neighbour
+//!   equilibrium and its integral: 13/27 (16/27), 0/9; with the interim thrust-sum rule that
 //!   preceded the oracle: 13/35, 0/1.)
-//! * TEST random double rotor faults (classified by the oracle): 12/21 feasible (15/21 without a
+//! * TEST random double rotor faults (classified by the oracle): 14/21 feasible (16/21 without a
 //!   crash), 0/15 infeasible touched down without a crash — the targets (95 % and 90 %)
-//!   are not met. (With the interim rule: 12/35, 0/1; the oracle moves 14 cases to infeasible: a
-//!   neighbour of a lost rotor weakened to about 0.6 or less; 0.64 and above stay feasible.) What
-//!   fails among the feasible is a weakened neighbour of a lost rotor (partial then an adjacent
-//!   complete loss, or the reverse): until the spin builds up (J_z/D_z is 4 s) the pair next to
-//!   the lost rotor must make equal thrust, so the weakened one caps the pair, the vehicle sinks
-//!   and its attitude diverges. The infeasible ones fall (flight_mode 3 does not land them).
+//!   are not met. (Before the weakened-neighbour equilibrium: 12/21 (15/21), 0/15; with the
+//!   interim rule: 12/35, 0/1; the oracle moves 14 cases to infeasible: a neighbour of a lost
+//!   rotor weakened to about 0.6 or less; 0.64 and above stay feasible.) The seven feasible
+//!   failures are all a weakened neighbour of a lost rotor. Three are partial first (rotor 4 at
+//!   0.75 and 0.68 then rotor 1 lost: crash; rotor 3 at 0.88 then rotor 4: 2.5 m low, no crash):
+//!   until the spin builds up (J_z/D_z is 4 s) the pair next to the lost rotor must make equal
+//!   thrust, so the weakened one caps the pair at 2 e T_max (below m g for e < 0.92) and the
+//!   vehicle sinks while the attitude diverges. Three are complete first with the partial fault
+//!   1.1-1.7 s later, before the spin has built up (rotor 1 lost, rotor 2 at 0.76: 7.4 m low, no
+//!   crash; rotor 4 lost, rotor 3 at 0.67, and rotor 3 lost, rotor 4 at 0.81: crash, the latter
+//!   flown on two rotors, the partial fault taken for the opposite rotor). One is complete first,
+//!   3.2 s apart (rotor 4 lost, rotor 1 at 0.64): flown on two rotors, crash.
+//! * The infeasible ones cannot land in general: [`landing_bound_of_the_infeasible_test_cases`]
+//!   finds the most lift any steady state gives within the rotor limits; only 3 of the 15 fall
+//!   short of m g by less than 0.25 N (a terminal sink rate under 1 m/s against the 0.25 N s/m
+//!   drag), the others sink at 1.4-44 m/s at best. The law lands none of the 15: 9 enter the
+//!   emergency landing (flight_mode 3) and touch down at 6.4-11.7 m/s; the three the bound
+//!   leaves touch down at 3.3, 7.9 and 8.0 m/s (two of them partial first: the same spin-up
+//!   shortfall).
 //! * TEST gyro: 37/42 (42/42 without a crash). The five that score false: four with a partial
 //!   rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: flown on three rotors by design,
 //!   which counts as a rotor declared lost; three of them hold the 1 m band), and a dead pitch
@@ -454,7 +478,7 @@ fn dev_sample() {
 
 /// Survivors measured on [`dev_double_rotor_cases`]: (feasible scored, feasible, infeasible
 /// scored, infeasible).
-const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (13, 27, 0, 9);
+const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (15, 27, 0, 9);
 
 #[test]
 #[ignore = "about 20 s in release: scripts/test.sh runs it"]
@@ -465,7 +489,7 @@ fn dev_sample_double_rotor_faults() {
 }
 
 /// Survivors measured on [`test_double_rotor_cases`].
-const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (12, 21, 0, 15);
+const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (14, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
 const TEST_GYRO_MEASURED: (usize, usize, usize, usize) = (37, 42, 0, 0);
 
