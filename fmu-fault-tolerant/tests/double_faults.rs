@@ -50,7 +50,12 @@
 //!   0.75 and 0.68 then rotor 1 lost: crash; rotor 3 at 0.88 then rotor 4: 2.5 m low, no crash):
 //!   until the spin builds up (J_z/D_z is 4 s) the pair next to the lost rotor must make equal
 //!   thrust, so the weakened one caps the pair at 2 e T_max (below m g for e < 0.92) and the
-//!   vehicle sinks while the attitude diverges. Three are complete first with the partial fault
+//!   vehicle sinks while the attitude diverges. An estimate of the least sink (the pair at
+//!   e T_max, the opposite rotor off, the spin at its fastest, J_z ṙ = 2 k e T_max − D_z r, until
+//!   10 rad/s, below which the law's equilibrium is not faded in; drag neglected): e = 0.88:
+//!   3.0 s, 1.8 m (measured 2.5 m); e = 0.75: 3.9 s, 13 m (crash); so within the 1 m band these
+//!   need a spin before the second fault, whose sense depends on which rotor fails next (a
+//!   neighbour of the weakened one or its opposite: opposite senses), not tried. Three are complete first with the partial fault
 //!   1.1-1.7 s later, before the spin has built up (rotor 1 lost, rotor 2 at 0.76: 7.4 m low, no
 //!   crash; rotor 4 lost, rotor 3 at 0.67, and rotor 3 lost, rotor 4 at 0.81: crash, the latter
 //!   flown on two rotors, the partial fault taken for the opposite rotor). One is complete first,
