@@ -14,7 +14,17 @@
 //! `PAIR_FIT` (0.25), `PAIR_SETTLE` (0.3 s), `PRIOR_TIME` (0.5 s), `REFINE_AGREEMENT` (1.5),
 //! `REFINE_SLACK` (0.2 N), `model::LOSS_HYSTERESIS` (0.1), `SIGN_WINDOW` (0.1 s), `SIGN_MOTION`
 //! (0.1 rad), `SIGN_CONFIRM` (0.02 s), `ftc::EQUILIBRIUM_SHARE` (0.9; 0.8 and 0.95 measured
-//! worse on DEV random, 11 and 12 of 35) and `MAX_WEAKENED_TILT` (0.4; 0.3 and 0.6 worse).
+//! worse on DEV random, 11 and 12 of 35) and `MAX_WEAKENED_TILT` (0.4; 0.3 and 0.6 worse; since
+//! the weakened-neighbour equilibrium below, only a fallback). With a weakened neighbour of the
+//! lost rotor the three-rotor law now steers to the oracle's best relaxed hover on its estimate
+//! of every rotor (`ftc::ThreeRotorControl::weakened_equilibrium`), integrating out the spin
+//! axis' steady offset: `ftc::MAX_EQUILIBRIUM_TILT` (0.6; 0.4 and 0.5 gave the same 13/27 on DEV
+//! random before the integral), `DIRECTION_INTEGRAL` (0.7 ω_n²; DEV random 0.3: 14, 0.5: 15,
+//! 1.0: 14, 2.0: 13 of 27), `DIRECTION_INTEGRAL_LIMIT` (0.2 rad s; 0.1 and 0.4: 14 of 27), and
+//! the emergency landing when that equilibrium has no margin on the estimate:
+//! `model::EMERGENCY_MARGIN` (0.2 N) and `EMERGENCY_CONFIRM` (0.3 s), set once, not varied
+//! (`EQUILIBRIUM_GRID` 24 and `EQUILIBRIUM_REFRESH` 0.1 N are numerics: the search matches the
+//! oracle, ftc's unit test).
 //! The TEST sample was only run to record its counts.
 //!
 //! Measured (equality asserted below):
@@ -27,13 +37,36 @@
 //!   but the rotor is declared lost and flown on three rotors (4 failures: the torque residual of
 //!   the dead axis makes the loss look larger; sizing it from the thrust residual alone broke
 //!   partial_loss and was not kept).
-//! * DEV random double rotor faults: 13/35 feasible (16/35 without a crash), 0/1 infeasible.
-//! * TEST random double rotor faults: 12/35 feasible (15/35 without a crash), 0/1 infeasible —
-//!   the issue's targets (95 % and 90 %) are not met. What fails is a weakened neighbour of a lost
-//!   rotor (partial then an adjacent complete loss, or the reverse): until the spin builds up
-//!   (J_z/D_z is 4 s) the pair next to the lost rotor must make equal thrust, so the weakened one
-//!   caps the pair, the vehicle sinks and its attitude diverges. Two adjacent rotors lost fall.
-//!   (The classification counts these as feasible from the thrust sum alone.)
+//! * DEV random double rotor faults (classified by the oracle): 15/27 feasible (17/27 without a
+//!   crash), 0/9 infeasible touched down without a crash. (Before the weakened-neighbour
+//!   equilibrium and its integral: 13/27 (16/27), 0/9; with the interim thrust-sum rule that
+//!   preceded the oracle: 13/35, 0/1.)
+//! * TEST random double rotor faults (classified by the oracle): 14/21 feasible (16/21 without a
+//!   crash), 0/15 infeasible touched down without a crash — the issue's targets (95 % and 90 %)
+//!   are not met. (Before the weakened-neighbour equilibrium: 12/21 (15/21), 0/15; with the
+//!   interim rule: 12/35, 0/1; the oracle moves 14 cases to infeasible: a neighbour of a lost
+//!   rotor weakened to about 0.6 or less; 0.64 and above stay feasible.) The seven feasible
+//!   failures are all a weakened neighbour of a lost rotor. Three are partial first (rotor 4 at
+//!   0.75 and 0.68 then rotor 1 lost: crash; rotor 3 at 0.88 then rotor 4: 2.5 m low, no crash):
+//!   until the spin builds up (J_z/D_z is 4 s) the pair next to the lost rotor must make equal
+//!   thrust, so the weakened one caps the pair at 2 e T_max (below m g for e < 0.92) and the
+//!   vehicle sinks while the attitude diverges. An estimate of the least sink (the pair at
+//!   e T_max, the opposite rotor off, the spin at its fastest, J_z ṙ = 2 k e T_max − D_z r, until
+//!   10 rad/s, below which the law's equilibrium is not faded in; drag neglected): e = 0.88:
+//!   3.0 s, 1.8 m (measured 2.5 m); e = 0.75: 3.9 s, 13 m (crash); so within the 1 m band these
+//!   need a spin before the second fault, whose sense depends on which rotor fails next (a
+//!   neighbour of the weakened one or its opposite: opposite senses), not tried. Three are complete first with the partial fault
+//!   1.1-1.7 s later, before the spin has built up (rotor 1 lost, rotor 2 at 0.76: 7.4 m low, no
+//!   crash; rotor 4 lost, rotor 3 at 0.67, and rotor 3 lost, rotor 4 at 0.81: crash, the latter
+//!   flown on two rotors, the partial fault taken for the opposite rotor). One is complete first,
+//!   3.2 s apart (rotor 4 lost, rotor 1 at 0.64): flown on two rotors, crash.
+//! * The infeasible ones cannot land in general: [`landing_bound_of_the_infeasible_test_cases`]
+//!   finds the most lift any steady state gives within the rotor limits; only 3 of the 15 fall
+//!   short of m g by less than 0.25 N (a terminal sink rate under 1 m/s against the 0.25 N s/m
+//!   drag), the others sink at 1.4-44 m/s at best. The law lands none of the 15: 9 enter the
+//!   emergency landing (flight_mode 3) and touch down at 6.4-11.7 m/s; the three the bound
+//!   leaves touch down at 3.3, 7.9 and 8.0 m/s (two of them partial first: the same spin-up
+//!   shortfall).
 //! * TEST gyro: 37/42 (42/42 without a crash). The five that score false: four with a partial
 //!   rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: flown on three rotors by design,
 //!   which counts as a rotor declared lost; three of them hold the 1 m band), and a dead pitch
@@ -43,9 +76,8 @@
 //!   yaw -1 needs nothing (the yaw loop is slow).
 //!
 //! Survival: no crash, altitude within 1 m of the reference from the first fault on, horizontal
-//! error < 1 m at the end. Feasibility (until the oracle `crates/feasibility` lands on main):
-//! feasible = not two adjacent rotors fully lost, the healthy-thrust sum over the remaining
-//! rotors >= 1.05 m g and, for two opposite rotors lost, each remaining >= m g / 2 ([`feasible`]).
+//! error < 1 m at the end. Feasibility: the oracle `crates/feasibility` ([`feasible`]): a steady
+//! static or relaxed hover exists with the final rotor effectiveness on the airframe flown.
 //! An infeasible case scores a controlled touch-down: no crash. A gyro case scores survival and
 //! no rotor declared lost.
 //!
@@ -100,25 +132,14 @@ impl Case {
     }
 }
 
-/// The classification the issue prescribes until the feasibility oracle lands (see the module).
+/// The oracle's classification (`crates/feasibility`): a steady (static or relaxed) hover exists
+/// for the airframe the plant flies (PAPER_002 with `max_rotor_thrust` 9.5 N, as [`fly`] sets it,
+/// built as `quadsim/src/feasible.rs` builds it) and the rotor effectiveness once both faults
+/// have happened.
 fn feasible(h: [f64; 4]) -> bool {
-    let t_max = 9.5;
-    let mg = 4.0 * airframe::PAPER_002.hover_thrust_per_rotor();
-    let lost: Vec<usize> = (0..4).filter(|&i| h[i] == 0.0).collect();
-    if lost.len() >= 3 {
-        return false;
-    }
-    if lost.len() == 2 && (lost[1] - lost[0]) % 2 == 1 {
-        return false;
-    }
-    let sum: f64 = h.iter().map(|e| e * t_max).sum();
-    if sum < 1.05 * mg {
-        return false;
-    }
-    if lost.len() == 2 {
-        return (0..4).filter(|i| !lost.contains(i)).all(|i| h[i] * t_max >= 0.5 * mg);
-    }
-    true
+    let mut p = airframe::Params::paper_002();
+    p.max_rotor_thrust = 9.5;
+    feasibility::verdict(&p, h).feasible
 }
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -129,6 +150,8 @@ struct Flight {
     final_altitude: f64,
     rotor_declared: bool,
     flight_mode: i32,
+    /// The plant's touch-down speed (full speed, m/s), 0 if it never touched down.
+    touchdown_speed: f64,
 }
 
 fn fly(c: &Case) -> Flight {
@@ -175,6 +198,7 @@ fn fly(c: &Case) -> Flight {
         l.ctrl.set("position_ref[1]", x_ref);
         l.step(h);
         let p = l.plant.get_array::<3>("position");
+        f.touchdown_speed = l.plant.get("touchdown_speed");
         if l.plant.get("crashed") != 0.0 {
             f.crashed = true;
             break;
@@ -400,15 +424,17 @@ fn test_gyro_cases() -> Vec<Case> {
 
 /// Flies every case, prints its row; (scored, crashed) per case.
 fn table(cases: &[Case]) -> Vec<(u8, bool)> {
-    println!("| case | feasible | scored | crashed | altitude dev. | final error | final z | rotor declared | mode |");
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!(
+        "| case | feasible | scored | crashed | altitude dev. | final error | final z | rotor declared | mode | touch-down speed |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     cases
         .iter()
         .map(|c| {
             let f = fly(c);
             let s = scored(c, &f);
             println!(
-                "| {} | {} | {} | {} | {:.2} m | {:.2} m | {:.2} m | {} | {} |",
+                "| {} | {} | {} | {} | {:.2} m | {:.2} m | {:.2} m | {} | {} | {:.2} m/s |",
                 c.name,
                 feasible(c.final_health()),
                 s,
@@ -417,7 +443,8 @@ fn table(cases: &[Case]) -> Vec<(u8, bool)> {
                 f.final_error,
                 f.final_altitude,
                 f.rotor_declared,
-                f.flight_mode
+                f.flight_mode,
+                f.touchdown_speed
             );
             (u8::from(s), f.crashed)
         })
@@ -456,7 +483,7 @@ fn dev_sample() {
 
 /// Survivors measured on [`dev_double_rotor_cases`]: (feasible scored, feasible, infeasible
 /// scored, infeasible).
-const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (13, 35, 0, 1);
+const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (15, 27, 0, 9);
 
 #[test]
 #[ignore = "about 20 s in release: scripts/test.sh runs it"]
@@ -467,7 +494,7 @@ fn dev_sample_double_rotor_faults() {
 }
 
 /// Survivors measured on [`test_double_rotor_cases`].
-const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (12, 35, 0, 1);
+const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (14, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
 const TEST_GYRO_MEASURED: (usize, usize, usize, usize) = (37, 42, 0, 0);
 
@@ -487,12 +514,67 @@ fn test_sample_gyro_faults() {
     assert_eq!(summary("TEST gyro", &cases, &got), TEST_GYRO_MEASURED);
 }
 
-/// `CASE=<index of dev_cases> [NOGYRO=1]`: prints the trace of one DEV case (for debugging).
+/// The most vertical force a steady state (static or relaxed hover, the oracle's equations:
+/// `feasibility::steady_rates`) gives within the rotor limits, over a grid of the thrusts of the
+/// rotors left (41 levels each), N.
+fn most_steady_lift(h: [f64; 4]) -> f64 {
+    let mut p = airframe::Params::paper_002();
+    p.max_rotor_thrust = 9.5;
+    let n = 40;
+    let mut best: f64 = 0.0;
+    let levels = |i: usize| if h[i] > 0.0 { n } else { 0 };
+    for i0 in 0..=levels(0) {
+        for i1 in 0..=levels(1) {
+            for i2 in 0..=levels(2) {
+                for i3 in 0..=levels(3) {
+                    let idx = [i0, i1, i2, i3];
+                    let t: [f64; 4] = std::array::from_fn(|k| h[k] * p.max_rotor_thrust * idx[k] as f64 / n as f64);
+                    for w in feasibility::steady_rates(&p, &t) {
+                        best = best.max(t.iter().sum::<f64>() * feasibility::cos_tilt(w));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+/// How many of the TEST sample's infeasible cases could touch down below the crash speed at all:
+/// with no steady state, the best a law can do in a steady descent is the most lift a steady
+/// state gives ([`most_steady_lift`]); the shortfall from m g against the translational drag
+/// (0.25 N s/m) sets the terminal sink rate. Only a shortfall under 0.25 N (1 m/s) can touch down
+/// without a crash (from 10 m, any braking would need a thrust surplus that does not exist).
+const TEST_LANDABLE: usize = 3;
+
+#[test]
+#[ignore = "about 2 s in release"]
+fn landing_bound_of_the_infeasible_test_cases() {
+    let p = airframe::PAPER_002;
+    let weight = p.mass * p.gravity;
+    let mut landable = 0;
+    println!("| case | most steady lift | shortfall | terminal sink rate |");
+    println!("| --- | --- | --- | --- |");
+    for c in test_double_rotor_cases().iter().filter(|c| !feasible(c.final_health())) {
+        let lift = most_steady_lift(c.final_health());
+        let sink = (weight - lift).max(0.0) / p.translational_drag[2];
+        landable += usize::from(sink < 1.0);
+        println!("| {} | {lift:.2} N | {:.2} N | {sink:.1} m/s |", c.name, weight - lift);
+    }
+    println!("TEST infeasible: {landable} could touch down below 1 m/s in a steady descent");
+    assert_eq!(landable, TEST_LANDABLE);
+}
+
+/// `CASE=<index of dev_cases> [NOGYRO=1]` or `RAND=<index of dev_double_rotor_cases>`: prints the trace of one DEV case (for debugging).
 #[test]
 #[ignore = "debugging: CASE=n"]
 fn debug_trace() {
-    let Some(i) = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok()) else { return };
-    let mut c = dev_cases()[i].clone();
+    let rand = std::env::var("RAND").ok().and_then(|c| c.parse::<usize>().ok());
+    let case = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok());
+    let mut c = match (rand, case) {
+        (Some(i), _) => dev_double_rotor_cases()[i].clone(),
+        (None, Some(i)) => dev_cases()[i].clone(),
+        _ => return,
+    };
     let single = std::env::var("SINGLE").is_ok();
     if single {
         c.rotors = vec![(5.0, 0, 0.0)];
@@ -516,8 +598,13 @@ fn debug_trace() {
     if let Some((t, Gyro::Scale(..))) = c.gyro {
         plant.push(("gyro_fault_time".into(), t));
     }
+    if let Some(seed) = c.noise {
+        plant.extend(NOISE.iter().map(|(n, v)| (n.to_string(), *v)));
+        plant.push(("noise_seed".into(), seed as f64));
+    }
     let plant: Vec<(&str, f64)> = plant.iter().map(|(n, v)| (n.as_str(), *v)).collect();
     let mut l = Loop::<QuadFaultTolerant>::new(&plant, &[("position_ref[3]", ALTITUDE), ("max_rotor_thrust", t_max)]);
+    l.plant.set("wind[1]", c.wind[0]).set("wind[2]", c.wind[1]);
     if let Some((_, Gyro::Scale(k, v))) = c.gyro {
         l.plant.set(&format!("gyro_scale[{}]", k + 1), v);
     }
@@ -546,8 +633,11 @@ fn debug_trace() {
         if (near && n % 2 == 0) || n % 100 == 0 {
             let p = l.plant.get_array::<3>("position");
             println!(
-                "{t:.3} z {:.2} h {:.2?} res {:.2?} det {} lost {} mode {} gfd {:?} att {:.2?} cmd {:.2?} k {:.2?}",
+                "{t:.3} z {:.2} w {:.2?} thr {:.2?} de {:.2} h {:.2?} res {:.2?} det {} lost {} mode {} gfd {:?} att {:.2?} cmd {:.2?} k {:.2?}",
                 p[2],
+                l.plant.get_array::<3>("body_rate"),
+                l.plant.get_array::<4>("rotor_thrust"),
+                l.ctrl.get("thrust_direction_error"),
                 l.ctrl.get_array::<4>("rotor_health_estimate"),
                 l.ctrl.get_array::<3>("residual"),
                 l.ctrl.get("detected_rotor"),
