@@ -240,8 +240,10 @@ def load_verdicts(suite: dict) -> dict:
     return doc["verdicts"]
 
 
-def oracle(suite_cases: list[dict], jobs: int | None = None) -> dict:
-    """`quadsim feasible --batch` on the cases: {id: {"feasible", "mode", "margin", "effectiveness"}}."""
+def oracle(suite_cases: list[dict], jobs: int | None = None, descent: bool = False) -> dict:
+    """`quadsim feasible --batch` on the cases: {id: {"feasible", "mode", "margin", "effectiveness"}};
+    `descent`: also, for a case without a steady hover, "descent" (the most lift a steady state gives
+    and the slowest steady sink it leaves, m/s)."""
     with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as f:
         f.write("\n".join(json.dumps({"id": c["id"], "scenario": c["scenario"]}) for c in suite_cases) + "\n")
         path = f.name
@@ -262,6 +264,8 @@ def oracle(suite_cases: list[dict], jobs: int | None = None) -> dict:
         out[r["id"]] = {"feasible": v["feasible"], "mode": v["mode"],
                         "margin": None if margin is None else float(f"{margin:.4g}"),
                         "effectiveness": r["effectiveness"]}
+        if descent and "descent" in r:
+            out[r["id"]]["descent"] = r["descent"]
     return out
 
 

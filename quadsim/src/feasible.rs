@@ -71,9 +71,21 @@ pub fn effectiveness(s: &Scenario) -> [f64; 4] {
     e
 }
 
-/// `{"effectiveness", "verdict"}` of a scenario.
+/// Grid levels per rotor of the descent bound ([`feasibility::most_steady_lift`]).
+pub const DESCENT_LEVELS: usize = 40;
+
+/// `{"effectiveness", "verdict"}` of a scenario; without a steady hover also `"descent"`: the most
+/// lift a steady state gives within the limits and the slowest steady sink it leaves (m/s), to hold
+/// against the plant's `crash_speed`.
 pub fn of(s: &Scenario) -> Result<serde_json::Value, String> {
     let e = effectiveness(s);
-    let v = feasibility::verdict(&params(s)?, e);
-    Ok(serde_json::json!({"effectiveness": e, "verdict": v}))
+    let p = params(s)?;
+    let v = feasibility::verdict(&p, e);
+    if v.feasible {
+        return Ok(serde_json::json!({"effectiveness": e, "verdict": v}));
+    }
+    let lift = feasibility::most_steady_lift(&p, e, DESCENT_LEVELS);
+    let sink = feasibility::steady_sink(&p, lift);
+    Ok(serde_json::json!({"effectiveness": e, "verdict": v,
+        "descent": {"most_steady_lift_n": lift, "slowest_sink_m_s": sink}}))
 }

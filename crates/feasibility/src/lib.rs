@@ -699,6 +699,45 @@ pub fn verdict_with(p: &Params, effectiveness: [f64; 4], opts: &Options) -> Verd
     }
 }
 
+/// The most vertical lift (N) a steady state gives within the rotor limits, `max Σ Tᵢ cos tilt` over
+/// thrusts `Tᵢ ∈ [0, eᵢ T_max]` on a grid of `levels + 1` values per rotor in use and every steady body
+/// rate [`steady_rates`] gives for them. With no steady hover (a negative margin) this is what a law
+/// can hold at best in a steady descent: the rest of the weight goes into the translational drag,
+/// [`steady_sink`]. A grid, so a lower bound on the true maximum (finer with `levels`).
+pub fn most_steady_lift(p: &Params, e: [f64; 4], levels: usize) -> f64 {
+    let e = e.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 });
+    let n = levels.max(1);
+    let top = |i: usize| if e[i] > 0.0 { n } else { 0 };
+    let mut best: f64 = 0.0;
+    for i0 in 0..=top(0) {
+        for i1 in 0..=top(1) {
+            for i2 in 0..=top(2) {
+                for i3 in 0..=top(3) {
+                    let idx = [i0, i1, i2, i3];
+                    let t: [f64; 4] = std::array::from_fn(|k| e[k] * p.max_rotor_thrust * idx[k] as f64 / n as f64);
+                    let sum: f64 = t.iter().sum();
+                    if sum <= best {
+                        continue;
+                    }
+                    for w in steady_rates(p, &t) {
+                        best = best.max(sum * cos_tilt(w));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+/// The steady vertical descent (m/s, ≥ 0) that a vertical `lift` (N) leaves: the rest of the weight
+/// over the translational drag on z; with [`most_steady_lift`], the slowest steady descent within the
+/// rotor limits (0 when a steady hover exists). Against the plant's `crash_speed` it says whether any
+/// law can touch down without a crash in a steady descent (a transient could brake only with a thrust
+/// surplus, which a case without steady hover does not have).
+pub fn steady_sink(p: &Params, lift: f64) -> f64 {
+    ((p.mass * p.gravity - lift) / p.translational_drag[2]).max(0.0)
+}
+
 /// The smallest `max_rotor_thrust` in `[lo, hi]` (N) at which airframe `p` with effectiveness `e` has a
 /// feasible steady hover, by bisection to `tol` (N); `None` if even `hi` is infeasible. Assumes feasibility
 /// is monotone in `T_max` (the rotor speed at a given thrust, `Ω_max √(T/T_max)`, also changes with it).

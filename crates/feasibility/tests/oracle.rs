@@ -14,7 +14,10 @@
 //! and the vertical equation is (Σ T) |r| / √(r² + p² + q²) = m g.
 
 use airframe::{PAPER_001, PAPER_002, Params};
-use feasibility::{Mode, Options, Verdict, min_max_rotor_thrust, residual, steady_rates, verdict, verdict_with};
+use feasibility::{
+    Mode, Options, Verdict, min_max_rotor_thrust, most_steady_lift, residual, steady_rates, steady_sink, verdict,
+    verdict_with,
+};
 
 const MG: f64 = 1.776 * 9.81;
 
@@ -308,4 +311,24 @@ fn nothing_left_and_too_weak() {
     assert!(!v.feasible && v.mode == Mode::None);
     let v = verdict(&Params { max_rotor_thrust: 4.0, ..PAPER_002 }, [1.0; 4]);
     assert!(!v.feasible && v.binding.contains("below the weight"), "{v:?}");
+}
+
+/// The descent bound. Healthy, by hand: four equal thrusts at T_max balance every torque (ω = 0,
+/// level), so the most lift is 4 T_max and the sink 0. A single loss has a steady hover, so its most
+/// lift is at least the weight. Two adjacent rotors lost have none (the oracle's verdict above): the
+/// most steady lift falls short of the weight, by more than the 0.25 N the translational drag gives at
+/// the crash speed (1 m/s), so no steady descent touches down without a crash.
+#[test]
+fn the_slowest_steady_descent() {
+    let p = PAPER_002;
+    let weight = p.mass * p.gravity;
+    let healthy = most_steady_lift(&p, [1.0; 4], 10);
+    assert!((healthy - 4.0 * p.max_rotor_thrust).abs() < 1e-9, "{healthy}");
+    assert_eq!(steady_sink(&p, healthy), 0.0);
+    let single = most_steady_lift(&p, [0.0, 1.0, 1.0, 1.0], 40);
+    assert!(single >= weight, "a single loss has a steady hover: {single}");
+    let adjacent = most_steady_lift(&p, [0.0, 0.0, 1.0, 1.0], 40);
+    let sink = steady_sink(&p, adjacent);
+    println!("rotors 1, 2 lost: most steady lift {adjacent:.3} N of {weight:.3} N, slowest steady sink {sink:.2} m/s");
+    assert!(sink > 1.0, "{sink}");
 }
