@@ -192,6 +192,38 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         }
     }
 
+    // --- one read per FMU and step: the connection's values and the record's ---------------
+    // The plant's fmi2GetReal reads the outputs the controller takes, then the recorded ones it
+    // does not take; the controller's reads motor_cmd (to the plant), then the recorded rest. The
+    // record reads them at the same communication point, before any step: in co-simulation the
+    // outputs change only in doStep (no output of this project's FMUs depends directly on an
+    // input), so once is enough for both.
+    let mut p_vrs = p2c_from.clone();
+    let plant_slot: Vec<usize> = rec_plant_real.iter().map(|&vr| slot_of(&mut p_vrs, vr)).collect();
+    let mut c_vrs = c2p_from.clone();
+    let ctrl_slot: Vec<usize> = rec_ctrl.iter().map(|&vr| slot_of(&mut c_vrs, vr)).collect();
+    let nu = c2p_from.len();
+    // Everything a record row takes, in one buffer: [plant reals | controller reals | plant
+    // Booleans (0/1) | reference x, y, z, yaw | fault values | commands as set].
+    let (o_p, o_c) = (0, p_vrs.len());
+    let o_b = o_c + c_vrs.len();
+    let o_r = o_b + rec_plant_bool.len();
+    let o_f = o_r + 4;
+    let o_u = o_f + fault_names.len();
+    let scratch_len = o_u + nu;
+    let gather: Vec<usize> = sources
+        .iter()
+        .map(|src| match *src {
+            Source::PlantReal(i) => o_p + plant_slot[i],
+            Source::PlantBoolean(i) => o_b + i,
+            Source::ControllerReal(i) => o_c + ctrl_slot[i],
+            Source::Reference(slot) => o_r + slot,
+            Source::Fault(k) => o_f + k,
+            Source::Command(j) => o_u + j,
+        })
+        .collect();
+    let record_faults = options.record_all && !fault_names.is_empty();
+
     // --- initialization ----------------------------------------------------------------------
     let plant_start = s.plant_start_values();
     let number = |name: &str| -> Result<f64, FmuError> {
@@ -203,7 +235,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let hover = number("mass")? * number("gravity")? / (4.0 * number("max_rotor_thrust")?);
     let capacity = (t_end / s.step).ceil() as usize + 2;
     let mut time = Vec::with_capacity(capacity);
-    let mut columns: Vec<Vec<f64>> = names.iter().map(|_| Vec::with_capacity(capacity)).collect();
+    // The record's columns at their full length from the start (zeroed pages cost nothing until
+    // written): a step stores its value at its index, and they are cut to the steps flown after.
+    let mut columns: Vec<Vec<f64>> = gather.iter().map(|_| vec![0.0; capacity]).collect();
 
     let mut p = plant.instantiate("plant")?;
     let mut c = controller.instantiate("controller")?;
@@ -240,19 +274,27 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         c.initialize(controller, &c_start, &c_init, 0.0, t_end)?;
 
         // --- the loop: no allocation from here on ----------------------------------------------
-        let mut u = vec![0.0; c2p_from.len()];
+        let mut scratch = vec![0.0; scratch_len];
         let mut c_set_values = vec![0.0; c_set_vrs.len()];
-        let mut rec_p = vec![0.0; rec_plant_real.len()];
+        let mut u_mapped = vec![0.0; nu];
         let mut rec_b = vec![0_i32; rec_plant_bool.len()];
-        let mut rec_c = vec![0.0; rec_ctrl.len()];
         let mut progress = Progress::new(&controller.model_identifier, t_end, options.progress);
+        let mut reference_row = 0_usize;
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
-            p.get_reals(&p2c_from, &mut c_set_values[..ny])?;
-            let r = reference.at(t);
-            for (k, slot) in ref_slots.iter().enumerate() {
-                c_set_values[ny + k] = r[*slot];
+            let (plant_out, rest) = scratch.split_at_mut(o_c);
+            let (ctrl_out, rest) = rest.split_at_mut(o_b - o_c);
+            let (bools, rest) = rest.split_at_mut(o_r - o_b);
+            let (r_out, rest) = rest.split_at_mut(4);
+            let (fault_out, u_out) = rest.split_at_mut(o_u - o_f);
+
+            p.get_reals(&p_vrs, plant_out)?;
+            let r = reference.at_forward(t, &mut reference_row);
+            r_out.copy_from_slice(&r);
+            c_set_values[..ny].copy_from_slice(&plant_out[..ny]);
+            for (v, slot) in c_set_values[ny..].iter_mut().zip(&ref_slots) {
+                *v = r[*slot];
             }
             if mapped {
                 for (v, (a, b)) in c_set_values.iter_mut().zip(&in_affine) {
@@ -260,37 +302,37 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 }
             }
             c.set_reals(&c_set_vrs, &c_set_values)?;
-            c.get_reals(&c2p_from, &mut u)?;
-            if mapped {
-                for (v, (a, b)) in u.iter_mut().zip(&out_affine) {
-                    *v = *a * *v + *b;
+            c.get_reals(&c_vrs, ctrl_out)?;
+            let u: &[f64] = if mapped {
+                for ((v, x), (a, b)) in u_mapped.iter_mut().zip(&ctrl_out[..nu]).zip(&out_affine) {
+                    *v = *a * *x + *b;
                 }
-            }
-            faults.advance(t);
-            p.set_reals(&c2p_to, &u)?;
+                &u_mapped
+            } else {
+                &ctrl_out[..nu]
+            };
+            let faults_changed = faults.advance(t);
+            p.set_reals(&c2p_to, u)?;
             if !faults.active_vrs.is_empty() {
                 p.set_reals(&faults.active_vrs, &faults.active_values)?;
             }
 
-            if !rec_plant_real.is_empty() {
-                p.get_reals(&rec_plant_real, &mut rec_p)?;
-            }
             if !rec_plant_bool.is_empty() {
                 p.get_booleans(&rec_plant_bool, &mut rec_b)?;
+                for (v, b) in bools.iter_mut().zip(&rec_b) {
+                    *v = f64::from(u8::from(*b != 0));
+                }
             }
-            if !rec_ctrl.is_empty() {
-                c.get_reals(&rec_ctrl, &mut rec_c)?;
+            if record_faults && (faults_changed || steps == 0) {
+                for (k, v) in fault_out.iter_mut().enumerate() {
+                    *v = faults.value(k).unwrap_or(f64::NAN);
+                }
             }
+            u_out.copy_from_slice(u);
+            let k = time.len();
             time.push(t);
-            for (col, src) in columns.iter_mut().zip(&sources) {
-                col.push(match *src {
-                    Source::PlantReal(i) => rec_p[i],
-                    Source::PlantBoolean(i) => f64::from(u8::from(rec_b[i] != 0)),
-                    Source::ControllerReal(i) => rec_c[i],
-                    Source::Reference(slot) => r[slot],
-                    Source::Fault(k) => faults.value(k).unwrap_or(f64::NAN),
-                    Source::Command(j) => u[j],
-                });
+            for (col, &i) in columns.iter_mut().zip(&gather) {
+                col[k] = scratch[i];
             }
             progress.update(t);
 
@@ -304,23 +346,26 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                     progress.finish();
                     return Ok((format!("{}.doStep discarded at t={t:.6} s", controller.model_identifier), steps));
                 }
-                c.get_reals(&c2p_from, &mut u)?;
+                let u = &mut u_mapped;
+                c.get_reals(&c2p_from, u)?;
                 if mapped {
                     for (v, (a, b)) in u.iter_mut().zip(&out_affine) {
                         *v = *a * *v + *b;
                     }
                 }
-                p.set_reals(&c2p_to, &u)?;
+                p.set_reals(&c2p_to, u)?;
                 if p.do_step(t, h)? == StepOutcome::Discarded {
                     progress.finish();
                     return Ok((format!("{}.doStep discarded at t={t:.6} s", plant.model_identifier), steps));
                 }
             } else {
-                for (slave, label) in [(&mut c, &controller.model_identifier), (&mut p, &plant.model_identifier)] {
-                    if slave.do_step(t, h)? == StepOutcome::Discarded {
-                        progress.finish();
-                        return Ok((format!("{label}.doStep discarded at t={t:.6} s"), steps));
-                    }
+                if c.do_step(t, h)? == StepOutcome::Discarded {
+                    progress.finish();
+                    return Ok((format!("{}.doStep discarded at t={t:.6} s", controller.model_identifier), steps));
+                }
+                if p.do_step(t, h)? == StepOutcome::Discarded {
+                    progress.finish();
+                    return Ok((format!("{}.doStep discarded at t={t:.6} s", plant.model_identifier), steps));
                 }
             }
             t += h;
@@ -330,6 +375,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let _ = c.terminate();
     let _ = p.terminate();
     let (stop_reason, steps) = result?;
+    for col in &mut columns {
+        col.truncate(time.len());
+    }
     Ok(Record {
         controller: controller.model_identifier.clone(),
         names,
@@ -338,6 +386,14 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         stop_reason,
         wall_s: wall.elapsed().as_secs_f64(),
         steps,
+    })
+}
+
+/// The index of `vr` in `vrs`, appended if it is not there yet.
+fn slot_of(vrs: &mut Vec<u32>, vr: u32) -> usize {
+    vrs.iter().position(|&v| v == vr).unwrap_or_else(|| {
+        vrs.push(vr);
+        vrs.len() - 1
     })
 }
 
@@ -603,8 +659,18 @@ impl FaultSchedule {
         }
     }
 
-    /// Applies the events due at `t` (times never go back).
-    fn advance(&mut self, t: f64) {
+    /// Applies the events due at `t` (times never go back); whether any was.
+    #[inline]
+    fn advance(&mut self, t: f64) -> bool {
+        // The common case inline: no event due.
+        match self.events.get(self.next) {
+            Some(&(te, _)) if t >= te - 1e-9 => self.apply(t),
+            _ => false,
+        }
+    }
+
+    #[inline(never)]
+    fn apply(&mut self, t: f64) -> bool {
         let mut changed = false;
         while self.next < self.events.len() && t >= self.events[self.next].0 - 1e-9 {
             for &(slot, x) in &self.events[self.next].1 {
@@ -624,6 +690,7 @@ impl FaultSchedule {
                 }
             }
         }
+        changed
     }
 
     /// The value of slot `k` if an event has set it.

@@ -471,7 +471,11 @@ impl Scenario {
             }
             Reference::Table { .. } => Shape::Rows(std::borrow::Cow::Borrowed(&self.table)),
         };
-        Trajectory { shape }
+        let monotone = match &shape {
+            Shape::Rows(rows) => rows.windows(2).all(|w| w[0][0] <= w[1][0]),
+            _ => false,
+        };
+        Trajectory { shape, monotone }
     }
 }
 
@@ -480,6 +484,8 @@ impl Scenario {
 #[derive(Debug, Clone)]
 pub struct Trajectory<'a> {
     shape: Shape<'a>,
+    /// Rows whose times never decrease (no NaN): [`Trajectory::at_forward`] may walk them.
+    monotone: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -529,6 +535,27 @@ impl Trajectory<'_> {
                 let arg = omega * t + phase;
                 [center[0] + radius * arg.sin(), center[1] + radius * arg.cos(), center[2], 0.0]
             }
+        }
+    }
+
+    /// [`Trajectory::at`] for times that never go back (the closed loop): `row` is the row a
+    /// previous call stopped at (0 at first), so a steps reference or a table walks forward
+    /// from it instead of a binary search. The same row, hence the same value, as `at(t)`: the
+    /// last row with time <= t + 1e-12, else the first (a table whose times are not sorted, which
+    /// a file may be, takes `at`'s search).
+    #[inline]
+    pub fn at_forward(&self, t: f64, row: &mut usize) -> [f64; 4] {
+        match &self.shape {
+            Shape::Rows(rows) if self.monotone => {
+                let mut k = *row;
+                while k + 1 < rows.len() && rows[k + 1][0] <= t + 1e-12 {
+                    k += 1;
+                }
+                *row = k;
+                let r = rows[k];
+                [r[1], r[2], r[3], r[4]]
+            }
+            _ => self.at(t),
         }
     }
 }
@@ -588,6 +615,21 @@ mod tests {
     }
 
     const MINIMAL: &str = r#"{"name": "n", "duration": 1, "step": 0.01, "reference": {"kind": "hold"}}"#;
+
+    #[test]
+    fn walking_the_reference_forward_gives_what_the_search_gives() {
+        let text = r#"{"name": "n", "duration": 3, "step": 0.01, "reference": {"kind": "steps", "steps": [
+            {"time": 1.0, "position": [1, 0, 5]}, {"time": 0.0, "position": [0, 0, 5]},
+            {"time": 1.0, "position": [2, 0, 5], "yaw": 0.5}, {"time": 2.5, "position": [3, 1, 5]}]}}"#;
+        let s = parse(text).unwrap();
+        let r = s.trajectory();
+        for probes in [s.time_grid(), vec![0.5, 1.0 - 1e-13, 1.0, 2.5 + 5e-13, 10.0]] {
+            let mut row = 0;
+            for t in probes {
+                assert_eq!(r.at_forward(t, &mut row), r.at(t), "t = {t}");
+            }
+        }
+    }
 
     #[test]
     fn the_time_grid_ends_on_the_duration_with_a_shortened_last_step() {
