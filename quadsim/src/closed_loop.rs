@@ -235,9 +235,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let hover = number("mass")? * number("gravity")? / (4.0 * number("max_rotor_thrust")?);
     let capacity = (t_end / s.step).ceil() as usize + 2;
     let mut time = Vec::with_capacity(capacity);
-    // The record's columns at their full length from the start (zeroed pages cost nothing until
-    // written): a step stores its value at its index, and they are cut to the steps flown after.
-    let mut columns: Vec<Vec<f64>> = gather.iter().map(|_| vec![0.0; capacity]).collect();
+    let mut columns: Vec<Vec<f64>> = gather.iter().map(|_| Vec::with_capacity(capacity)).collect();
 
     let mut p = plant.instantiate("plant")?;
     let mut c = controller.instantiate("controller")?;
@@ -329,10 +327,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 }
             }
             u_out.copy_from_slice(u);
-            let k = time.len();
             time.push(t);
             for (col, &i) in columns.iter_mut().zip(&gather) {
-                col[k] = scratch[i];
+                col.push(scratch[i]);
             }
             progress.update(t);
 
@@ -375,9 +372,6 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let _ = c.terminate();
     let _ = p.terminate();
     let (stop_reason, steps) = result?;
-    for col in &mut columns {
-        col.truncate(time.len());
-    }
     Ok(Record {
         controller: controller.model_identifier.clone(),
         names,

@@ -43,7 +43,7 @@ use crate::Model;
 use crate::codec::{self, fnv1a64};
 pub use crate::instance::Func;
 use crate::instance::{CallState, Core, Incoming, Instance};
-use crate::log::{ALL_CATEGORIES, CATEGORIES, Log, Sink};
+use crate::log::{ALL_CATEGORIES, CATEGORIES, Category, Log, Sink};
 use crate::vars::VarType;
 
 pub use crate::types::*;
@@ -166,7 +166,10 @@ fn with_handle<M: Model>(
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: as above; the reference lives only for this call.
         let h = unsafe { &mut *handle };
-        h.instance.log.call(format_args!("{}", func.name()));
+        // The enabled test before the message is put together (logCalls is off on every step).
+        if h.instance.log.is_enabled(Category::Calls) {
+            h.instance.log.call(format_args!("{}", func.name()));
+        }
         if let Err(status) = h.instance.check_state(func) {
             return status;
         }

@@ -147,6 +147,15 @@ struct Access {
     set_states: u16,
 }
 
+/// [`Access::lo`], [`Access::hi`] and [`Access::real_set_states`] of one value reference: the
+/// whole test of `fmi2SetReal`'s fast path, 24 bytes.
+#[derive(Clone, Copy, Debug)]
+struct RealSet {
+    lo: f64,
+    hi: f64,
+    states: u16,
+}
+
 /// Why a variable of this causality and variability cannot be set in `state`, if it cannot
 /// (FMI 2.0.4 §2.2.7 and §3.2.3, Table 'Variability × causality').
 fn not_settable(causality: Causality, variability: Variability, state: CallState) -> Option<&'static str> {
@@ -225,6 +234,10 @@ pub struct Instance<M: Model> {
     access: Box<[Access]>,
     /// Consecutive output value references `[start, end)`.
     output_runs: Runs,
+    /// Per value reference: [`Access::real_plain`], dense (the read fast path's one load).
+    real_plain: Box<[bool]>,
+    /// Per value reference: what the Real write fast path tests, compact.
+    real_set: Box<[RealSet]>,
     /// Co-Simulation: a step ended since the state and derivative rows were last written.
     local_rows_pending: bool,
 }
@@ -233,6 +246,8 @@ impl<M: Model> Instance<M> {
     pub fn new(log: Log, ctx: Context) -> Self {
         let core = Core::new(&ctx);
         let (access, output_runs) = access_table(&core.vars);
+        let real_plain = access.iter().map(|a| a.real_plain).collect();
+        let real_set = access.iter().map(|a| RealSet { lo: a.lo, hi: a.hi, states: a.real_set_states }).collect();
         Instance {
             log,
             core,
@@ -243,6 +258,8 @@ impl<M: Model> Instance<M> {
             indicators: Vec::new(),
             access,
             output_runs,
+            real_plain,
+            real_set,
             local_rows_pending: false,
         }
     }
@@ -278,7 +295,19 @@ impl<M: Model> Instance<M> {
     }
 
     /// The call-sequence check every function runs first.
+    #[inline]
     pub fn check_state(&mut self, func: Func) -> Result<(), Status> {
+        let allowed = func.allowed_states();
+        // The common case inline: a function allowed in this state (and not Model Exchange only).
+        if allowed & ME_ONLY == 0 && allowed & self.core.state as u16 != 0 {
+            return Ok(());
+        }
+        self.check_state_in_full(func)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn check_state_in_full(&mut self, func: Func) -> Result<(), Status> {
         let allowed = func.allowed_states();
         if allowed & ME_ONLY != 0 && !self.model_exchange {
             self.log.error(format_args!(
@@ -392,8 +421,12 @@ impl<M: Model> Instance<M> {
         out: &mut [T],
         convert: impl Fn(f64) -> T,
     ) -> Status {
-        self.refresh_initial_outputs();
-        if let Err(s) = self.refresh_model_exchange(func) {
+        if self.core.state == CallState::InitializationMode {
+            self.refresh_initial_outputs();
+        }
+        if self.model_exchange
+            && let Err(s) = self.refresh_model_exchange(func)
+        {
             return s;
         }
         // The common case first: a known value reference of the asked type, not a state or
@@ -533,13 +566,17 @@ impl<M: Model> Instance<M> {
     pub fn set_reals(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
         let state = self.core.state as u16;
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
-        let access = &self.access;
+        let table = &self.real_set[..];
+        let n = table.len();
         // Every value checked before any is stored (a refused call changes nothing); no early
-        // exit, so the loop is branch-free but for the bounds checks.
+        // exit, so the loop is branch-free but for the one bounds check.
         let mut all_plain = !before_run;
         for (&vr, &x) in vrs.iter().zip(values) {
-            all_plain &=
-                access.get(vr as usize).is_some_and(|a| (a.real_set_states & state != 0) & (x >= a.lo) & (x <= a.hi));
+            let vr = vr as usize;
+            all_plain &= vr < n && {
+                let a = &table[vr];
+                (a.states & state != 0) & (x >= a.lo) & (x <= a.hi)
+            };
         }
         if !all_plain {
             return self.set(func, vrs, |i| Incoming::Real(values[i]));
@@ -556,24 +593,30 @@ impl<M: Model> Instance<M> {
     /// Co-Simulation (Model Exchange evaluates on demand). Anything else takes [`Instance::get`].
     pub fn get_reals(&mut self, func: Func, vrs: &[u32], out: &mut [f64]) -> Status {
         if self.core.state != CallState::InitializationMode && !self.model_exchange {
-            let access = &self.access;
-            let vars = &self.core.vars;
-            let mut done = 0;
+            // One pass without an early exit: every value copied, whether all are plain Reals
+            // one flag, whether all are finite one sum (x · 0 is ±0 for a finite x, NaN for ±∞
+            // and NaN). A call that is not all plain and finite is answered by the full loop
+            // below, from an output cleared first, so nothing non-finite leaves even then.
+            let values = self.core.vars.values();
+            let n = self.real_plain.len().min(values.len());
+            let (plain, values) = (&self.real_plain[..n], &values[..n]);
+            let mut all = vrs.len() == out.len();
+            let mut zeros = 0.0;
             for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
                 let vr = vr as usize;
-                if !access.get(vr).is_some_and(|a| a.real_plain) {
-                    break;
+                if vr < n {
+                    let x = values[vr];
+                    *slot = x;
+                    zeros += x * 0.0;
+                    all &= plain[vr];
+                } else {
+                    all = false;
                 }
-                let x = vars.raw(vr);
-                if !x.is_finite() {
-                    break;
-                }
-                *slot = x;
-                done += 1;
             }
-            if done == vrs.len().min(out.len()) {
+            if all && zeros == 0.0 {
                 return Status::Ok;
             }
+            out.fill(0.0);
         }
         self.get(func, VarType::Real, vrs, out, |x| x)
     }

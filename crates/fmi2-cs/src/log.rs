@@ -83,6 +83,7 @@ impl Log {
         &self.instance_name
     }
 
+    #[inline]
     pub fn is_enabled(&self, category: Category) -> bool {
         self.enabled[category as usize]
     }

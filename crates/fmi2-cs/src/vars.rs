@@ -452,25 +452,30 @@ impl Vars {
         }
     }
 
+    #[inline]
     pub fn table(&self) -> &'static [Variable] {
         self.table
     }
 
+    #[inline]
     pub fn len(&self) -> usize {
         self.values.len()
     }
 
+    #[inline]
     pub fn is_empty(&self) -> bool {
         self.values.is_empty()
     }
 
     /// Row and element of a value reference, or `None` if unknown.
+    #[inline]
     pub fn locate(&self, vr: u32) -> Option<(usize, usize)> {
         let vr = vr as usize;
         let g = *self.row_of.get(vr)? as usize;
         Some((g, vr - self.offsets[g]))
     }
 
+    #[inline]
     pub fn vr_of(&self, row: impl Into<usize>) -> usize {
         self.offsets[row.into()]
     }
@@ -483,15 +488,18 @@ impl Vars {
         }
     }
 
+    #[inline]
     pub fn raw(&self, vr: usize) -> f64 {
         self.values[vr]
     }
 
     /// The stored values of the value references `range`.
+    #[inline]
     pub fn values_of(&self, range: std::ops::Range<usize>) -> &[f64] {
         &self.values[range]
     }
 
+    #[inline]
     pub fn set_raw(&mut self, vr: usize, value: f64, by_master: bool) {
         self.values[vr] = value;
         if by_master {
@@ -509,11 +517,13 @@ impl Vars {
         }
     }
 
+    #[inline]
     pub fn is_explicit(&self, vr: usize) -> bool {
         self.explicit[vr]
     }
 
     /// All values of a row.
+    #[inline]
     pub fn get(&self, row: impl Into<usize>) -> &[f64] {
         let g = row.into();
         let o = self.offsets[g];
@@ -521,12 +531,14 @@ impl Vars {
     }
 
     /// Element 0 of a row (the value of a scalar).
+    #[inline]
     pub fn scalar(&self, row: impl Into<usize>) -> f64 {
         self.values[self.offsets[row.into()]]
     }
 
     /// A row as a fixed-size array; panics (caught at the C boundary) on a
     /// length mismatch, which is a programming error in the model.
+    #[inline]
     pub fn array<const N: usize>(&self, row: impl Into<usize>) -> [f64; N] {
         let s = self.get(row);
         let mut a = [0.0; N];
@@ -534,10 +546,12 @@ impl Vars {
         a
     }
 
+    #[inline]
     pub fn flag(&self, row: impl Into<usize>) -> bool {
         self.scalar(row) != 0.0
     }
 
+    #[inline]
     pub fn integer(&self, row: impl Into<usize>) -> i32 {
         self.scalar(row) as i32
     }
@@ -616,24 +630,29 @@ impl Vars {
     }
 
     /// Value references of every output, in order.
+    #[inline]
     pub fn output_vrs(&self) -> &[u32] {
         &self.outputs
     }
 
     /// Value references of the continuous states, in state-vector order.
+    #[inline]
     pub fn state_vrs(&self) -> &[u32] {
         &self.states
     }
 
     /// Value references of the state derivatives, in state-vector order.
+    #[inline]
     pub fn derivative_vrs(&self) -> &[u32] {
         &self.derivatives
     }
 
+    #[inline]
     pub fn values(&self) -> &[f64] {
         &self.values
     }
 
+    #[inline]
     pub fn explicit_flags(&self) -> &[bool] {
         &self.explicit
     }
