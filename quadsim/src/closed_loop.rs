@@ -46,13 +46,16 @@ pub const RECORD: [&str; 9] = [
 pub const RECORD_FOR_METRICS: [&str; 7] =
     ["position", "attitude", "crashed", "position_ref", "yaw_ref", "motor_cmd", "detection_time"];
 
-/// What a run recorded: `time[k]` and `columns[j][k]` for `names[j]`.
+/// What a run recorded: `time[k]` and [`Record::column_at`]`(j)[k]` for `names[j]`.
 #[derive(Debug, Clone)]
 pub struct Record {
     pub controller: String,
     pub names: Vec<String>,
     pub time: Vec<f64>,
-    pub columns: Vec<Vec<f64>>,
+    /// Column `j` is `data[j * stride..][..time.len()]` (one buffer for the run, written by
+    /// index at each communication point).
+    data: Vec<f64>,
+    stride: usize,
     /// Why the run ended before `duration` (a discarded step), empty otherwise.
     pub stop_reason: String,
     /// Wall time of the stepping loop, initialization included, s.
@@ -61,9 +64,66 @@ pub struct Record {
 }
 
 impl Record {
+    /// A record of `columns` (each as long as `time`) for `names`, as a CSV file gives it.
+    pub fn from_columns(controller: String, names: Vec<String>, time: Vec<f64>, columns: &[Vec<f64>]) -> Self {
+        let stride = time.len();
+        let mut data = Vec::with_capacity(stride * columns.len());
+        for c in columns {
+            data.extend(c.iter().copied().chain(std::iter::repeat(f64::NAN)).take(stride));
+        }
+        Record { controller, names, time, data, stride, stop_reason: String::new(), wall_s: 0.0, steps: 0 }
+    }
+
     /// The column of `name`.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names.iter().position(|n| n == name).map(|j| self.columns[j].as_slice())
+        self.names.iter().position(|n| n == name).map(|j| self.column_at(j))
+    }
+
+    /// The column of `names[j]`.
+    pub fn column_at(&self, j: usize) -> &[f64] {
+        &self.data[j * self.stride..][..self.time.len()]
+    }
+
+    /// Every column, in the order of `names`.
+    pub fn columns(&self) -> impl ExactSizeIterator<Item = &[f64]> {
+        (0..self.names.len()).map(|j| self.column_at(j))
+    }
+}
+
+/// The record's buffer while a run fills it: `width` columns of `stride` rows.
+struct Columns {
+    data: Vec<f64>,
+    stride: usize,
+    /// `(j * stride, scratch index)` of every column.
+    plan: Vec<(usize, usize)>,
+}
+
+impl Columns {
+    fn new(gather: &[usize], stride: usize) -> Self {
+        let mut c = Columns { data: Vec::new(), stride: 0, plan: Vec::new() };
+        c.resize(gather, stride.max(1));
+        c
+    }
+
+    /// Room for `stride` rows, what was written kept.
+    #[cold]
+    fn resize(&mut self, gather: &[usize], stride: usize) {
+        let mut data = vec![0.0; stride * gather.len()];
+        for j in 0..gather.len() {
+            let old = &self.data[j * self.stride..][..self.stride];
+            data[j * stride..][..self.stride].copy_from_slice(old);
+        }
+        self.data = data;
+        self.stride = stride;
+        self.plan = gather.iter().enumerate().map(|(j, &i)| (j * stride, i)).collect();
+    }
+
+    /// Row `k` from `scratch`.
+    #[inline]
+    fn write(&mut self, k: usize, scratch: &[f64]) {
+        for &(base, i) in &self.plan {
+            self.data[base + k] = scratch[i];
+        }
     }
 }
 
@@ -235,7 +295,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let hover = number("mass")? * number("gravity")? / (4.0 * number("max_rotor_thrust")?);
     let capacity = (t_end / s.step).ceil() as usize + 2;
     let mut time = Vec::with_capacity(capacity);
-    let mut columns: Vec<Vec<f64>> = gather.iter().map(|_| Vec::with_capacity(capacity)).collect();
+    let mut columns = Columns::new(&gather, capacity);
 
     let mut p = plant.instantiate("plant")?;
     let mut c = controller.instantiate("controller")?;
@@ -327,10 +387,12 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 }
             }
             u_out.copy_from_slice(u);
-            time.push(t);
-            for (col, &i) in columns.iter_mut().zip(&gather) {
-                col.push(scratch[i]);
+            let k = time.len();
+            if k == columns.stride {
+                columns.resize(&gather, 2 * k);
             }
+            columns.write(k, &scratch);
+            time.push(t);
             progress.update(t);
 
             let Some(h) = crate::scenario::next_step(t, t_end, s.step) else {
@@ -376,7 +438,8 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         controller: controller.model_identifier.clone(),
         names,
         time,
-        columns,
+        data: columns.data,
+        stride: columns.stride,
         stop_reason,
         wall_s: wall.elapsed().as_secs_f64(),
         steps,

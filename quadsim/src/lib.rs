@@ -82,7 +82,7 @@ pub fn write_csv(path: &Path, r: &Record) -> std::io::Result<()> {
     writeln!(w)?;
     for k in 0..r.time.len() {
         write!(w, "{:?}", r.time[k])?;
-        for c in &r.columns {
+        for c in r.columns() {
             write!(w, ",{:?}", c[k])?;
         }
         writeln!(w)?;

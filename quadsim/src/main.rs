@@ -313,15 +313,12 @@ fn read_record(path: &Path) -> Result<quadsim::Record, String> {
             col.push(number(c)?);
         }
     }
-    Ok(quadsim::Record {
-        controller: String::new(),
-        names: header[1..].iter().map(|n| n.to_string()).collect(),
+    Ok(quadsim::Record::from_columns(
+        String::new(),
+        header[1..].iter().map(|n| n.to_string()).collect(),
         time,
-        columns,
-        stop_reason: String::new(),
-        wall_s: 0.0,
-        steps: 0,
-    })
+        &columns,
+    ))
 }
 
 /// One run's line; without `timing`, no wall_s and real_time_factor (the only fields that
