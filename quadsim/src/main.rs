@@ -258,13 +258,14 @@ fn feasible(args: &[String]) -> Result<(), String> {
                     let Some((n, line)) = lines.get(i) else { break };
                     let origin = format!("{file}: line {}", n + 1);
                     let answer = (|| -> Result<serde_json::Value, (serde_json::Value, String)> {
-                        let v: serde_json::Value = serde_json::from_str(line)
+                        let mut v: serde_json::Value = serde_json::from_str(line)
                             .map_err(|e| (serde_json::Value::Null, format!("{origin}: not valid JSON ({e})")))?;
                         let id = v.get("id").cloned().unwrap_or(serde_json::Value::Null);
-                        let sc =
-                            v.get("scenario").ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
-                        let text = serde_json::to_vec(sc).expect("a JSON value serializes");
-                        let s = Scenario::from_slice(&text, &format!("{origin}: scenario"), Path::new("."))
+                        let sc = v
+                            .get_mut("scenario")
+                            .map(serde_json::Value::take)
+                            .ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
+                        let s = Scenario::from_value(sc, &format!("{origin}: scenario"), Path::new("."))
                             .map_err(|e| (id.clone(), e.to_string()))?;
                         let mut out = quadsim::feasible::of(&s).map_err(|e| (id.clone(), e))?;
                         out["id"] = id;
@@ -436,12 +437,15 @@ fn case(
     mapping: Option<&quadsim::Mapping>,
     timing: bool,
 ) -> Result<serde_json::Value, (serde_json::Value, String)> {
-    let v: serde_json::Value =
+    let mut v: serde_json::Value =
         serde_json::from_str(line).map_err(|e| (serde_json::Value::Null, format!("{origin}: not valid JSON ({e})")))?;
     let id = v.get("id").cloned().unwrap_or(serde_json::Value::Null);
-    let scenario = v.get("scenario").ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
-    let text = serde_json::to_vec(scenario).expect("a JSON value serializes");
-    let s = Scenario::from_slice(&text, &format!("{origin}: scenario"), Path::new("."))
+    // The scenario taken out of the line's value (read once; no text in between).
+    let scenario = v
+        .get_mut("scenario")
+        .map(serde_json::Value::take)
+        .ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
+    let s = Scenario::from_value(scenario, &format!("{origin}: scenario"), Path::new("."))
         .map_err(|e| (id.clone(), e.to_string()))?;
     let name = s.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
     let controller = controller(controllers, &name).map_err(|e| (id.clone(), e))?;

@@ -254,7 +254,6 @@ impl Scenario {
 
     /// Parses and checks scenario text; `origin` names it in errors, `dir` resolves a table's CSV.
     pub fn from_slice(text: &[u8], origin: &str, dir: &Path) -> Result<Self, ScenarioError> {
-        let err = |field: &str, msg: &str| ScenarioError(format!("{origin}: {field}: {msg}"));
         // First as a plain JSON value: a syntax error is reported with its line and column,
         // before the field-by-field reading names the field.
         let value: Value = serde_json::from_slice(text).map_err(|e| {
@@ -265,6 +264,13 @@ impl Scenario {
                 strip_position(&e.to_string())
             ))
         })?;
+        Self::from_value(value, origin, dir)
+    }
+
+    /// [`Scenario::from_slice`] for a scenario already read as a JSON value (a campaign's case
+    /// line): the same checks and messages, without writing it out and reading it again.
+    pub fn from_value(value: Value, origin: &str, dir: &Path) -> Result<Self, ScenarioError> {
+        let err = |field: &str, msg: &str| ScenarioError(format!("{origin}: {field}: {msg}"));
         let mut s: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
             let field = if path == "." { "(top level)".to_owned() } else { path };
