@@ -137,6 +137,7 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
 
 /// Rules 1 and 3 for every function that takes a component: tag check,
 /// call-sequence check, panic boundary.
+#[inline(always)]
 fn with_instance<M: Model>(
     c: Fmi2Component,
     func: Func,
@@ -146,7 +147,9 @@ fn with_instance<M: Model>(
 }
 
 /// [`with_instance`] for the FMU-state functions, which also need the
-/// instance's list of live states.
+/// instance's list of live states. Inline into each exported function, so its body is not a
+/// closure called through a pointer.
+#[inline(always)]
 fn with_handle<M: Model>(
     c: Fmi2Component,
     func: Func,

@@ -568,15 +568,18 @@ impl<M: Model> Instance<M> {
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
         let table = &self.real_set[..];
         let n = table.len();
-        // Every value checked before any is stored (a refused call changes nothing); no early
-        // exit, so the loop is branch-free but for the one bounds check.
+        // Every value checked before any is stored (a refused call changes nothing); the first
+        // value that is not plain ends the check (the full path below answers the call).
         let mut all_plain = !before_run;
         for (&vr, &x) in vrs.iter().zip(values) {
             let vr = vr as usize;
-            all_plain &= vr < n && {
+            if !(vr < n && {
                 let a = &table[vr];
-                (a.states & state != 0) & (x >= a.lo) & (x <= a.hi)
-            };
+                a.states & state != 0 && x >= a.lo && x <= a.hi
+            }) {
+                all_plain = false;
+                break;
+            }
         }
         if !all_plain {
             return self.set(func, vrs, |i| Incoming::Real(values[i]));
