@@ -760,12 +760,15 @@ impl<M: Model> Instance<M> {
 
     pub fn do_step(&mut self, current: f64, step: f64) -> Status {
         let expected = self.core.time;
-        if !current.is_finite() || (current - expected).abs() > time_tolerance(expected) {
+        // Comparisons rather than is_finite (which compiles to integer classification here):
+        // NaN fails every `<=`, ±∞ fails `<= f64::MAX`.
+        let current_finite = current.abs() <= f64::MAX;
+        if !current_finite || (current - expected).abs() > time_tolerance(expected) {
             self.log
                 .error(format_args!("fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"));
             return Status::Error;
         }
-        if !(step > 0.0 && step.is_finite()) {
+        if !(step > 0.0 && step <= f64::MAX) {
             self.log.error(format_args!("fmi2DoStep: communicationStepSize {step} must be positive"));
             return Status::Error;
         }
