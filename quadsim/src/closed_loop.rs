@@ -42,6 +42,10 @@ pub const RECORD: [&str; 9] = [
     "yaw_ref",
 ];
 
+/// The signals of [`RECORD`] that [`crate::Metrics`] reads ([`Options::metrics_only`]).
+pub const RECORD_OF_RUN_FOR_METRICS: [&str; 6] =
+    ["position", "attitude", "motor_cmd", "crashed", "position_ref", "yaw_ref"];
+
 /// What a run without [`Options::record_all`] records: the signals [`crate::Metrics`] reads.
 pub const RECORD_FOR_METRICS: [&str; 7] =
     ["position", "attitude", "crashed", "position_ref", "yaw_ref", "motor_cmd", "detection_time"];
@@ -138,6 +142,9 @@ pub struct Options<'a> {
     /// Record every signal of [`RECORD`] and the scheduled fault inputs (off: only
     /// [`RECORD_FOR_METRICS`]); either way at every communication point.
     pub record_all: bool,
+    /// With [`Options::record_all`]: record only [`RECORD_OF_RUN_FOR_METRICS`] (what the metrics
+    /// read of it, for a run whose record is not written out; the metrics come out the same).
+    pub metrics_only: bool,
 }
 
 /// Where a recorded column's values come from at each step.
@@ -194,7 +201,11 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let mut names: Vec<String> = Vec::new();
     let mut sources: Vec<Source> = Vec::new();
     let (mut rec_plant_real, mut rec_plant_bool, mut rec_ctrl) = (Vec::new(), Vec::new(), Vec::new());
-    let record: &[&str] = if options.record_all { &RECORD } else { &RECORD_FOR_METRICS };
+    let record: &[&str] = match (options.record_all, options.metrics_only) {
+        (true, false) => &RECORD,
+        (true, true) => &RECORD_OF_RUN_FOR_METRICS,
+        (false, _) => &RECORD_FOR_METRICS,
+    };
     for &base in record {
         for n in plant.array(base) {
             let v = plant.var(&n)?;
@@ -245,7 +256,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             sources.push(Source::Reference(ref_slots[k]));
         }
     }
-    if options.record_all {
+    if options.record_all && !options.metrics_only {
         for (k, n) in fault_names.iter().enumerate() {
             names.push(n.clone());
             sources.push(Source::Fault(k));
@@ -282,7 +293,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             Source::Command(j) => o_u + j,
         })
         .collect();
-    let record_faults = options.record_all && !fault_names.is_empty();
+    let record_faults = options.record_all && !options.metrics_only && !fault_names.is_empty();
 
     // --- initialization ----------------------------------------------------------------------
     let plant_start = s.plant_start_values();

@@ -128,6 +128,8 @@ fn run(args: &[String]) -> Result<(), String> {
     let out = f.values.get("--out").map(PathBuf::from).unwrap_or_else(|| Path::new("studies/out").join(&s.name));
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut table = serde_json::Map::new();
+    // Without the CSV only what the metrics read of the record is recorded.
+    let csv = !f.switches.iter().any(|s| s == "--no-csv");
     for (label, run) in &runs {
         let controller_arg = run.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
         let controller = Fmu::load(&quadsim::resolve_fmu(&controller_arg)).map_err(|e| e.to_string())?;
@@ -135,12 +137,12 @@ fn run(args: &[String]) -> Result<(), String> {
             run,
             &plant,
             &controller,
-            Options { progress: !quiet, record_all: true, mapping: mapping.as_ref() },
+            Options { progress: !quiet, record_all: true, metrics_only: !csv, mapping: mapping.as_ref() },
         )
         .map_err(|e| e.to_string())?;
         let metrics = Metrics::of(run, &record);
         let label = if label.is_empty() { record.controller.clone() } else { label.clone() };
-        if !f.switches.iter().any(|s| s == "--no-csv") {
+        if csv {
             let csv = out.join(format!("{}.csv", label.replace([' ', '/'], "_")));
             quadsim::write_csv(&csv, &record).map_err(|e| format!("{}: {e}", csv.display()))?;
         }

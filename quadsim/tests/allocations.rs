@@ -41,7 +41,7 @@ fn the_stepping_loop_allocates_nothing() {
         let id = &entry.identifier;
         let controller = Fmu::load(&dir.join(&entry.file)).unwrap();
         for (what, s) in [("hold", &mut hold), ("steps", &mut steps)] {
-            for record_all in [false, true] {
+            for (record_all, metrics_only) in [(false, false), (true, false), (true, true)] {
                 let mut count = |duration: f64| {
                     s.duration = duration;
                     let before = ALLOCATOR.allocations();
@@ -49,7 +49,7 @@ fn the_stepping_loop_allocates_nothing() {
                         s,
                         &plant,
                         &controller,
-                        Options { progress: false, record_all, ..Options::default() },
+                        Options { progress: false, record_all, metrics_only, ..Options::default() },
                     )
                     .unwrap();
                     assert_eq!(r.stop_reason, "");
