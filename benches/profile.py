@@ -51,14 +51,15 @@ there, so every function that is not inlined has its (demangled) name:
   runner loop row). Any of its functions that a build does not inline and the loop calls (picked
   by the module paths, by the FMI call in the name) count too: their inclusive cost minus the
   libraries' functions they call.
-* recording: the record's own reads (`fmi2GetBoolean` of `crashed`, and the second `fmi2GetReal` of
-  each FMU), both sides of the ABI. `quadsim run` records every signal of `RECORD` (and the fault
-  inputs, from the runner's own values), also with `--no-csv`. The loop reads plant outputs twice
-  (connection, record) and the controller's twice, through the same function, so callgrind sees one
-  function: the libraries' cost is split in proportion to the values each read passes (counted from
-  the model descriptions as quadsim/src/closed_loop.rs selects them); the importer's per call (its
-  inlined lines: by the FMI calls of a step, every call taken as the same path). The record's Vec
-  pushes are inlined into the loop and stay in the next row.
+* recording: the record's own reads, both sides of the ABI: `fmi2GetBoolean` of `crashed`, and
+  its share of each FMU's `fmi2GetReal`. `quadsim run --no-csv` records what the metrics read of
+  `RECORD` (`RECORD_OF_RUN_FOR_METRICS`; with the CSV, all of `RECORD` and the fault inputs). The loop reads each FMU once
+  per step, the connection's values and then the recorded ones the connection does not take
+  (quadsim/src/closed_loop.rs), so the record's share of the libraries' cost is in proportion to
+  those values (counted from the model descriptions as closed_loop.rs selects them); no call is the
+  record's alone, so the importer's instructions of the getters stay in the importer row but for
+  `fmi2GetBoolean` (inlined lines: by the FMI calls of a step, every call taken as the same path).
+  Writing a record row (into one column-major buffer) is the loop's own, in the next row.
 * runner loop: the rest of `quadsim::closed_loop::run`'s loop (its closure): the reference
   (`Trajectory::at`), the fault schedule, the record's pushes, the progress bar check; without line
   tables also the inlined importer.
@@ -93,9 +94,9 @@ SCENARIO = ROOT / "scenarios" / "rotor_loss_12s.json"
 DOC = ROOT / "docs" / "benchmarks.md"
 BEGIN, END = "<!-- profile:begin -->", "<!-- profile:end -->"
 SHORT = 0.01  # s: the run whose cost is subtracted
-# quadsim/src/closed_loop.rs RECORD (`quadsim run` records all of it: Options::record_all, with --no-csv too)
-RECORD = ["position", "velocity", "attitude", "body_rate", "motor_cmd", "rotor_thrust", "crashed",
-          "position_ref", "yaw_ref"]
+# quadsim/src/closed_loop.rs RECORD_OF_RUN_FOR_METRICS: what `quadsim run --no-csv` records (the part of
+# RECORD the metrics read; Options::metrics_only)
+RECORD = ["position", "attitude", "motor_cmd", "crashed", "position_ref", "yaw_ref"]
 MODEL_DO_STEP = r"as fmi2_cs::Model>::do_step$"
 INSTANCE_DO_STEP = r"^fmi2_cs::instance::Instance<M>::do_step$"
 # the stepping loop (quadsim::closed_loop::run's closure; the other closure of that name is not
@@ -160,8 +161,13 @@ def value_counts(plant: Path, controller: Path) -> dict:
     rec_p = [n for n, c, k in pv if c == "output" and k == "Real" and base(n) in RECORD]
     rec_b = [n for n, c, k in pv if c == "output" and k == "Boolean" and base(n) in RECORD]
     rec_c = [n for n, c, k in cv if c == "output" and k == "Real" and base(n) in RECORD and n not in rec_p]
+    # one read per FMU and step serves the connection and the record: the connection's values, then the
+    # recorded ones it does not take
+    rec_p_only = [n for n in rec_p if n not in p2c]
+    rec_c_only = [n for n in rec_c if n not in c2p]
     return {"p2c": len(p2c), "c2p": len(c2p), "rec_plant_real": len(rec_p), "rec_plant_bool": len(rec_b),
-            "rec_ctrl_real": len(rec_c), "ctrl_set": len(c_in)}
+            "rec_ctrl_real": len(rec_c), "ctrl_set": len(c_in), "rec_plant_only": len(rec_p_only),
+            "rec_ctrl_only": len(rec_c_only)}
 
 
 def callgrind(quadsim: Path, plant: Path, controller: Path, out_dir: Path, tag: str,
@@ -259,12 +265,14 @@ class Parts:
 def closed_loop_table(long: dict, short: dict, n_long: int, n_short: int, counts: dict) -> tuple[list, dict]:
     n = n_long - n_short
     d = {k: (long[k] - short[k]) / n for k in long}
-    # the record's share of the libraries' fmi2GetReal, by values passed
-    rec_p = counts["rec_plant_real"] / (counts["rec_plant_real"] + counts["p2c"])
-    rec_c = counts["rec_ctrl_real"] / (counts["rec_ctrl_real"] + counts["c2p"])
-    # the FMI calls of a step (4 fmi2GetReal, 2 of them the record's; 1 or 2 fmi2SetReal on the plant)
+    # the record's share of the libraries' fmi2GetReal (one call per FMU and step for the connection and
+    # the record): by the values only the record asks for
+    rec_p = counts["rec_plant_only"] / (counts["rec_plant_only"] + counts["p2c"])
+    rec_c = counts["rec_ctrl_only"] / (counts["rec_ctrl_only"] + counts["c2p"])
+    # the FMI calls of a step (2 fmi2GetReal, shared by connection and record, so none of them is the
+    # record's alone; 1 or 2 fmi2SetReal on the plant)
     get_calls = d["plant_get_calls"] + d["ctrl_get_calls"]
-    rec_get_calls = 2.0 if counts["rec_ctrl_real"] else 1.0
+    rec_get_calls = 0.0
     rec_calls = rec_get_calls + d["plant_getb_calls"]
     fmi_calls = (d["plant_dostep_calls"] + d["ctrl_dostep_calls"] + d["plant_set_calls"] + d["ctrl_set_calls"]
                  + get_calls + d["plant_getb_calls"])
@@ -357,9 +365,11 @@ def render(rows, summary, fmu_rows, scenario_rel: str, valgrind: str, counts: di
         f"{summary['dosteps']:,.0f} = **{summary['ratio_dosteps']:.2f}**; "
         f"total / (plant model + controller law) = {summary['ratio_models']:.2f}.",
         f"Values per call in the loop (from the model descriptions): controller `fmi2SetReal` {counts['ctrl_set']}, "
-        f"plant `fmi2GetReal` {counts['p2c']} (connection) and {counts['rec_plant_real']} (record), controller "
-        f"`fmi2GetReal` {counts['c2p']} and {counts['rec_ctrl_real']}, plant `fmi2GetBoolean` "
-        f"{counts['rec_plant_bool']}.",
+        f"plant `fmi2GetReal` {counts['p2c'] + counts['rec_plant_only']} in one call ({counts['p2c']} for the "
+        f"connection, {counts['rec_plant_only']} more for the record), controller `fmi2GetReal` "
+        f"{counts['c2p'] + counts['rec_ctrl_only']} in one call ({counts['c2p']} for the connection, "
+        f"{counts['rec_ctrl_real']} recorded, {counts['rec_ctrl_only']} of them not connected), plant "
+        f"`fmi2GetBoolean` {counts['rec_plant_bool']}.",
         "",
         "One `fmi2DoStep` of each FMU of `dist/` (mean over the calls of the same job; each controller flies "
         "the plant, the plant's row is from the QuadPID run; a controller that crashes flies another trajectory), "
