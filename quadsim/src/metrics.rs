@@ -120,7 +120,11 @@ impl Metrics {
         if n == 0 {
             return None;
         }
-        let t_last = r.time[n - 1];
+        // Every column cut to the record's length up front: the loop below indexes them without
+        // a bounds check each.
+        let (time, px, py, pz) = (&r.time[..n], &px[..n], &py[..n], &pz[..n]);
+        let (rx, ry, rz, roll, pitch, crashed) = (&rx[..n], &ry[..n], &rz[..n], &roll[..n], &pitch[..n], &crashed[..n]);
+        let t_last = time[n - 1];
         let late_from = t_last - (t_last / 2.0).min(10.0);
         let (mut sum, mut sum_sq, mut max, mut late_sum, mut late_n) = (0.0, 0.0, 0.0_f64, 0.0, 0_usize);
         let (mut peak_tilt, mut any_flying, mut crashed_at) = (0.0_f64, false, None);
@@ -130,13 +134,13 @@ impl Metrics {
             sum += e;
             sum_sq += e * e;
             max = max.max(e);
-            if r.time[k] >= late_from {
+            if time[k] >= late_from {
                 late_sum += e;
                 late_n += 1;
             }
             last = e;
             if crashed[k] != 0.0 {
-                crashed_at.get_or_insert(r.time[k]);
+                crashed_at.get_or_insert(time[k]);
             } else {
                 any_flying = true;
                 let tilt = (roll[k].cos() * pitch[k].cos()).clamp(-1.0, 1.0).acos().to_degrees();
@@ -206,15 +210,20 @@ impl Metrics {
     fn effort(&mut self, r: &Record) {
         let cols: Vec<&[f64]> = (1..=4).filter_map(|i| r.column(&format!("motor_cmd[{i}]"))).collect();
         let n = r.time.len();
-        if cols.len() != 4 || n == 0 {
+        let [c1, c2, c3, c4] = cols.as_slice() else { return };
+        if n == 0 {
             return;
         }
+        // Cut to the record's length up front (no bounds check per value); the same sums in the
+        // same order.
+        let cols = [&c1[..n], &c2[..n], &c3[..n], &c4[..n]];
         let (mut sum, mut saturated) = (0.0, 0_usize);
         for k in 0..n {
             let mut sat = false;
             for c in &cols {
-                sum += c[k];
-                sat |= c[k] <= SATURATION_TOLERANCE || c[k] >= 1.0 - SATURATION_TOLERANCE;
+                let x = c[k];
+                sum += x;
+                sat |= x <= SATURATION_TOLERANCE || x >= 1.0 - SATURATION_TOLERANCE;
             }
             saturated += usize::from(sat);
         }
