@@ -128,6 +128,8 @@ fn run(args: &[String]) -> Result<(), String> {
     let out = f.values.get("--out").map(PathBuf::from).unwrap_or_else(|| Path::new("studies/out").join(&s.name));
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut table = serde_json::Map::new();
+    // Without the CSV only what the metrics read of the record is recorded.
+    let csv = !f.switches.iter().any(|s| s == "--no-csv");
     for (label, run) in &runs {
         let controller_arg = run.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
         let controller = Fmu::load(&quadsim::resolve_fmu(&controller_arg)).map_err(|e| e.to_string())?;
@@ -135,12 +137,12 @@ fn run(args: &[String]) -> Result<(), String> {
             run,
             &plant,
             &controller,
-            Options { progress: !quiet, record_all: true, mapping: mapping.as_ref() },
+            Options { progress: !quiet, record_all: true, metrics_only: !csv, mapping: mapping.as_ref() },
         )
         .map_err(|e| e.to_string())?;
         let metrics = Metrics::of(run, &record);
         let label = if label.is_empty() { record.controller.clone() } else { label.clone() };
-        if !f.switches.iter().any(|s| s == "--no-csv") {
+        if csv {
             let csv = out.join(format!("{}.csv", label.replace([' ', '/'], "_")));
             quadsim::write_csv(&csv, &record).map_err(|e| format!("{}: {e}", csv.display()))?;
         }
@@ -258,13 +260,14 @@ fn feasible(args: &[String]) -> Result<(), String> {
                     let Some((n, line)) = lines.get(i) else { break };
                     let origin = format!("{file}: line {}", n + 1);
                     let answer = (|| -> Result<serde_json::Value, (serde_json::Value, String)> {
-                        let v: serde_json::Value = serde_json::from_str(line)
+                        let mut v: serde_json::Value = serde_json::from_str(line)
                             .map_err(|e| (serde_json::Value::Null, format!("{origin}: not valid JSON ({e})")))?;
                         let id = v.get("id").cloned().unwrap_or(serde_json::Value::Null);
-                        let sc =
-                            v.get("scenario").ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
-                        let text = serde_json::to_vec(sc).expect("a JSON value serializes");
-                        let s = Scenario::from_slice(&text, &format!("{origin}: scenario"), Path::new("."))
+                        let sc = v
+                            .get_mut("scenario")
+                            .map(serde_json::Value::take)
+                            .ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
+                        let s = Scenario::from_value(sc, &format!("{origin}: scenario"), Path::new("."))
                             .map_err(|e| (id.clone(), e.to_string()))?;
                         let mut out = quadsim::feasible::of(&s).map_err(|e| (id.clone(), e))?;
                         out["id"] = id;
@@ -313,15 +316,12 @@ fn read_record(path: &Path) -> Result<quadsim::Record, String> {
             col.push(number(c)?);
         }
     }
-    Ok(quadsim::Record {
-        controller: String::new(),
-        names: header[1..].iter().map(|n| n.to_string()).collect(),
+    Ok(quadsim::Record::from_columns(
+        String::new(),
+        header[1..].iter().map(|n| n.to_string()).collect(),
         time,
-        columns,
-        stop_reason: String::new(),
-        wall_s: 0.0,
-        steps: 0,
-    })
+        &columns,
+    ))
 }
 
 /// One run's line; without `timing`, no wall_s and real_time_factor (the only fields that
@@ -439,12 +439,15 @@ fn case(
     mapping: Option<&quadsim::Mapping>,
     timing: bool,
 ) -> Result<serde_json::Value, (serde_json::Value, String)> {
-    let v: serde_json::Value =
+    let mut v: serde_json::Value =
         serde_json::from_str(line).map_err(|e| (serde_json::Value::Null, format!("{origin}: not valid JSON ({e})")))?;
     let id = v.get("id").cloned().unwrap_or(serde_json::Value::Null);
-    let scenario = v.get("scenario").ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
-    let text = serde_json::to_vec(scenario).expect("a JSON value serializes");
-    let s = Scenario::from_slice(&text, &format!("{origin}: scenario"), Path::new("."))
+    // The scenario taken out of the line's value (read once; no text in between).
+    let scenario = v
+        .get_mut("scenario")
+        .map(serde_json::Value::take)
+        .ok_or_else(|| (id.clone(), format!("{origin}: scenario: missing")))?;
+    let s = Scenario::from_value(scenario, &format!("{origin}: scenario"), Path::new("."))
         .map_err(|e| (id.clone(), e.to_string()))?;
     let name = s.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
     let controller = controller(controllers, &name).map_err(|e| (id.clone(), e))?;

@@ -43,7 +43,7 @@ use crate::Model;
 use crate::codec::{self, fnv1a64};
 pub use crate::instance::Func;
 use crate::instance::{CallState, Core, Incoming, Instance};
-use crate::log::{ALL_CATEGORIES, CATEGORIES, Log, Sink};
+use crate::log::{ALL_CATEGORIES, CATEGORIES, Category, Log, Sink};
 use crate::vars::VarType;
 
 pub use crate::types::*;
@@ -137,6 +137,7 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
 
 /// Rules 1 and 3 for every function that takes a component: tag check,
 /// call-sequence check, panic boundary.
+#[inline(always)]
 fn with_instance<M: Model>(
     c: Fmi2Component,
     func: Func,
@@ -146,7 +147,9 @@ fn with_instance<M: Model>(
 }
 
 /// [`with_instance`] for the FMU-state functions, which also need the
-/// instance's list of live states.
+/// instance's list of live states. Inline into each exported function, so its body is not a
+/// closure called through a pointer.
+#[inline(always)]
 fn with_handle<M: Model>(
     c: Fmi2Component,
     func: Func,
@@ -166,7 +169,10 @@ fn with_handle<M: Model>(
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: as above; the reference lives only for this call.
         let h = unsafe { &mut *handle };
-        h.instance.log.call(format_args!("{}", func.name()));
+        // The enabled test before the message is put together (logCalls is off on every step).
+        if h.instance.log.is_enabled(Category::Calls) {
+            h.instance.log.call(format_args!("{}", func.name()));
+        }
         if let Err(status) = h.instance.check_state(func) {
             return status;
         }
