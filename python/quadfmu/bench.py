@@ -401,9 +401,11 @@ def _fly_dask(todo: list[dict], controller: Path, mapping: dict | None, schedule
 
 
 def fly(controller: Path, out: Path, suite_cases: list[dict], *, jobs: int | None = None,
-        mapping: dict | None = None, scheduler: str | None = None, quiet: bool = False) -> list[dict]:
+        mapping: dict | None = None, scheduler: str | None = None, quiet: bool = False,
+        fresh: bool = False) -> list[dict]:
     """Flies every case not yet in out/results.jsonl (appended line by line; a rerun resumes, a
-    torn last line is dropped) and returns the rows of `suite_cases`."""
+    torn last line is dropped) and returns the rows of `suite_cases`. `fresh`: the results already
+    in `out` are discarded first (needed when they are of another FMU, suite or mapping)."""
     import hashlib
 
     out.mkdir(parents=True, exist_ok=True)
@@ -412,8 +414,11 @@ def fly(controller: Path, out: Path, suite_cases: list[dict], *, jobs: int | Non
     stamp = {"suite_version": load_suite()["version"], "fmu_sha256": hashlib.sha256(controller.read_bytes()).hexdigest(),
              "mapping": mapping}
     stamp_file = out / "stamp.json"
+    if fresh:
+        log.unlink(missing_ok=True)
     if log.exists() and stamp_file.exists() and json.loads(stamp_file.read_text()) != stamp:
-        raise BenchError(f"{out} holds results of another suite version, FMU or mapping: remove it or give --out")
+        raise BenchError(f"{out} holds results of another suite version, FMU or mapping (a rebuilt FMU is another "
+                         f"FMU): pass --fresh to start over there, or give another --out")
     stamp_file.write_text(json.dumps(stamp) + "\n")
     done = load_log(log)
     todo = [c for c in suite_cases if c["id"] not in done]
@@ -780,6 +785,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="fly the six shipped controllers on the whole suite, rewrite bench/results and docs/benchmark.md")
     ap.add_argument("--verdicts", action="store_true",
                     help="rerun the feasibility oracle (quadsim feasible) on every case, rewrite bench/verdicts.json")
+    ap.add_argument("--fresh", action="store_true",
+                    help="discard the results already in OUT/<controller> instead of resuming them (a rerun resumes "
+                         "only the same FMU, suite and mapping)")
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args(argv)
     suite = load_suite()
@@ -817,7 +825,7 @@ def main(argv: list[str] | None = None) -> int:
                 if not a.quiet:
                     sys.stderr.write(f"{name}\n")
                 rows = fly(fmu_dir / f"{name}.fmu", a.out / name, all_cases, jobs=a.jobs, quiet=a.quiet,
-                           scheduler=a.scheduler)
+                           scheduler=a.scheduler, fresh=a.fresh)
                 card = scorecard(name, rows, suite, a.split)
                 (RESULTS / f"{name}.json").write_text(json.dumps(card, indent=None, separators=(",", ":")) + "\n")
                 if not a.quiet:
@@ -833,7 +841,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise BenchError(f"{fmu}: no such FMU (nor {path})")
             t0 = time.perf_counter()
             rows = fly(path, a.out / path.stem, all_cases, jobs=a.jobs, mapping=mapping, scheduler=a.scheduler,
-                       quiet=a.quiet)
+                       quiet=a.quiet, fresh=a.fresh)
             wall = time.perf_counter() - t0
             card = scorecard(path.stem, rows, suite, a.split)
             if a.limit:

@@ -163,13 +163,14 @@ def run(s: dict, controller: master.Model, plant: master.Model, progress: bool =
         controller_parameters=controller_parameters(s, variant if variant else None),
         reference=reference_with_progress, plant_inputs=plant_events(s) or None,
         record=["position", "velocity", "attitude", "body_rate", "motor_cmd", "rotor_thrust", "crashed",
-                "position_ref", "yaw_ref"])
+                "position_ref", "yaw_ref", "detection_time"])
 
 
 def metrics(s: dict, r: master.Result) -> dict:
     """``quadsim metrics`` of the run: position error (mean, RMS, max, late mean, final), peak
     tilt, crash, the outcome (survived / landed / lost / crashed); for a "steps" reference the step response of the axis that moves most; for a
-    rotor fault the altitude lost after it and the error 5 s after it. NaN where the runner
+    rotor fault the altitude lost after it and the error 5 s after it; a controller's detection
+    time where it reports one. NaN where the runner
     writes null (no crash: ``crashed_at_s`` is None)."""
     # motor_cmd when recorded: the control effort and saturation metrics (as the runner's).
     names = ["position", "position_ref", "attitude", *(["motor_cmd"] if "motor_cmd" in r else [])]
@@ -180,6 +181,8 @@ def metrics(s: dict, r: master.Result) -> dict:
             columns[f"{n}[{k + 1}]"] = a[:, k]
     columns["yaw_ref"] = np.asarray(r["yaw_ref"], dtype=float)
     columns["crashed"] = np.asarray(r["crashed"], dtype=bool).astype(float)
+    if "detection_time" in r:
+        columns["detection_time"] = np.asarray(r["detection_time"], dtype=float)
     with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
         f.write(",".join(columns) + "\n")
         rows = np.column_stack(list(columns.values()))

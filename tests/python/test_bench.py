@@ -120,6 +120,19 @@ if cut < len(lines):
     assert len(lines) == 6 and all(json.loads(line) for line in lines)
 
 
+def test_results_of_another_fmu_are_refused_unless_fresh(suite_cases, tmp_path):
+    """A rerun resumes only the same FMU (and suite, mapping): another FMU's results in the folder
+    are refused with the way out named, and --fresh discards them."""
+    short = [{**c, "scenario": {**c["scenario"], "duration": 0.5}} for c in suite_cases[:2]]
+    out = tmp_path / "out"
+    bench.fly(DIST / "QuadPID.fmu", out, short, quiet=True)
+    with pytest.raises(bench.BenchError, match="--fresh"):
+        bench.fly(DIST / "QuadFuzzyPID.fmu", out, short, quiet=True)
+    rows = bench.fly(DIST / "QuadFuzzyPID.fmu", out, short, quiet=True, fresh=True)
+    assert [r["id"] for r in rows] == [c["id"] for c in short]
+    assert len((out / "results.jsonl").read_text().splitlines()) == 2
+
+
 def test_a_torn_last_line_is_dropped_and_the_case_runs_again(suite_cases, tmp_path):
     short = [{**c, "scenario": {**c["scenario"], "duration": 1.0}} for c in suite_cases[:3]]
     out = tmp_path / "out"
