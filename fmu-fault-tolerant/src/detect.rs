@@ -77,6 +77,14 @@ pub const REFINE_AGREEMENT: f64 = 1.5;
 /// ... plus this much (N): the noise.
 pub const REFINE_SLACK: f64 = 0.2;
 
+/// A failed roll or pitch gyro axis leaves two rotors with the same column in the weighted fit
+/// (on the plus layout the pair on that axis: roll 2 and 4, pitch 1 and 3): they are told apart
+/// by the sign of that axis' torque residual taken from the gyro FDI's attitude-derived rate and
+/// low-passed over SLOW_FILTER (s), once it exceeds SLOW_MIN (N); until then neither is judged
+/// (chosen on the DEV sample of tests/double_faults.rs, dev_gyro_rotor_cases).
+pub const SLOW_FILTER: f64 = 0.2;
+pub const SLOW_MIN: f64 = 0.3;
+
 /// Time constant of the pre-declaration estimate of each rotor (s; chosen on the DEV sample).
 pub const PRIOR_TIME: f64 = 0.5;
 
@@ -87,6 +95,10 @@ pub struct Detector {
     columns: [Vec3; 4],
     last_gyro: Vec3,
     last_reading: Vec3,
+    /// The gyro FDI's rate (a failed axis from the attitude) at the last fresh reading.
+    last_rate: Vec3,
+    /// Roll and pitch torque residual (/l, N) from the FDI's rate, low-passed over SLOW_FILTER.
+    slow: [f64; 2],
     /// Weights of the residual's components in the fit: 0 for a failed gyro axis.
     weights: Vec3,
     /// Thrust commands (N) of the last samples, most recent first.
@@ -131,6 +143,8 @@ impl Detector {
             columns,
             last_gyro: [0.0; 3],
             last_reading: [f64::NAN; 3],
+            last_rate: [0.0; 3],
+            slow: [0.0; 2],
             weights: [1.0; 3],
             history: [[hover; 4]; DELAYS],
             models: [[hover; 4]; DELAYS],
@@ -183,13 +197,15 @@ impl Detector {
     /// command: `accel_z` is the body-z specific force.
     /// `failed`: the gyro axes the gyro FDI declared failed; their torque residual is left out
     /// of the fit (a rotor is then judged on the other torque axis and the thrust).
-    pub fn update(&mut self, gyro: Vec3, failed: [bool; 3], accel_z: f64, dt: f64, time: f64) {
+    /// `rate`: the gyro FDI's rate (a failed axis taken from the attitude), for [`SLOW_FILTER`].
+    pub fn update(&mut self, gyro: Vec3, rate: Vec3, failed: [bool; 3], accel_z: f64, dt: f64, time: f64) {
         self.since_fresh += dt;
         let fresh = gyro != self.last_reading;
         self.last_reading = gyro;
         self.weights = [f64::from(u8::from(!failed[0])), f64::from(u8::from(!failed[1])), 1.0];
         if !self.have_last {
             self.last_gyro = gyro;
+            self.last_rate = rate;
             self.last_models = self.models;
             self.have_last = true;
             self.since_fresh = 0.0;
@@ -207,6 +223,12 @@ impl Detector {
         for k in 0..3 {
             self.residual[k] += alpha * (rho[k] - self.residual[k]);
         }
+        let slow = self.slow_residual(rate, best_d, elapsed);
+        let alpha = 1.0 - (-elapsed / SLOW_FILTER).exp();
+        for k in 0..2 {
+            self.slow[k] += alpha * (slow[k] - self.slow[k]);
+        }
+        self.last_rate = rate;
         self.last_gyro = gyro;
         self.last_models = self.models;
         self.since_fresh = 0.0;
@@ -269,6 +291,45 @@ impl Detector {
             }
         }
         (rho, best_d)
+    }
+
+    /// The roll and pitch torque residual (/l, N) from the FDI's rate (no gyroscopic term) against
+    /// rotor model `m`.
+    fn slow_residual(&self, rate: Vec3, m: usize, elapsed: f64) -> [f64; 2] {
+        let p = &self.airframe;
+        let b = p.layout.allocation(p.arm_length, p.yaw_moment_coefficient);
+        let t_avg: [f64; 4] = std::array::from_fn(|i| 0.5 * (self.models[m][i] + self.last_models[m][i]));
+        std::array::from_fn(|k| {
+            let modelled: f64 = (0..4).map(|i| b[k + 1][i] * t_avg[i]).sum();
+            let w_mid = 0.5 * (rate[k] + self.last_rate[k]);
+            let measured = p.inertia[k] * (rate[k] - self.last_rate[k]) / elapsed + p.rotational_damping[k] * w_mid;
+            (measured - modelled) / p.arm_length
+        })
+    }
+
+    /// With a failed roll or pitch axis, rotor `i` may share its weighted column with another:
+    /// Some(the one of the two the slow residual points to, or None while it is too small to
+    /// tell); Some(i) when `i` is not ambiguous.
+    fn disambiguate(&self, i: usize) -> Option<usize> {
+        let w = self.weights;
+        let ci = self.columns[i];
+        for k in 0..2 {
+            if w[k] != 0.0 || ci[k] == 0.0 {
+                continue;
+            }
+            let twin = (0..4).find(|&j| {
+                let cj = self.columns[j];
+                j != i && (0..3).all(|a| (w[a] * (cj[a] - ci[a])).abs() < 1e-9)
+            });
+            if let Some(j) = twin {
+                if self.slow[k].abs() < SLOW_MIN {
+                    return None;
+                }
+                // A loss of rotor n makes the residual -δ c_n.
+                return Some(if ci[k] * self.slow[k] < 0.0 { i } else { j });
+            }
+        }
+        Some(i)
     }
 
     /// The thrust (N) rotor `i` would have lost to explain the filtered residual alone.
@@ -415,6 +476,16 @@ impl Detector {
                 best = Some((i, lost, fit));
             }
         }
+        // Two rotors a failed gyro axis leaves alike, not yet told apart: the estimates are held
+        // (a rotor weakened before the gyro failed keeps its compensation, the reflex is not
+        // restarted).
+        let best = match best {
+            Some((i, lost, fit)) => match self.disambiguate(i) {
+                Some(j) => Some((j, lost, fit)),
+                None => return,
+            },
+            None => None,
+        };
         self.health = [1.0; 4];
         let Some((i, lost, _)) = best else {
             self.candidate = None;

@@ -105,6 +105,15 @@ pub const SIGN_WINDOW: f64 = 0.1;
 pub const SIGN_MOTION: f64 = 0.1;
 pub const SIGN_CONFIRM: f64 = 0.02;
 
+/// Not told: a roll or pitch gyro axis whose angle (its Euler rate integrated, high-passed over
+/// SIGN_WINDOW) differs from the measured attitude's (the same high-pass) by more than
+/// SUSPECT_ANGLE (rad) is left out of the rotor detector's torque fit for SUSPECT_HOLD (s), before
+/// the gyro FDI has declared it (a dead axis in hover: the FDI has had no motion to judge it by,
+/// and the detector's torque residual of that axis is then the law's own command; chosen on the
+/// DEV sample of tests/double_faults.rs).
+pub const SUSPECT_ANGLE: f64 = 0.04;
+pub const SUSPECT_HOLD: f64 = 0.3;
+
 /// See [`FtLaw::hysteresis`] (chosen on the DEV sample of tests/double_faults.rs).
 pub const LOSS_HYSTERESIS: f64 = 0.1;
 /// Not told, on three rotors: the equilibrium margin (N) below which the estimate leaves no
@@ -158,6 +167,8 @@ pub struct FtLaw {
     /// gyro implies integrated with the same leak (both the attitude through the same high-pass).
     attitude_lp: [f64; 2],
     gyro_angle: [f64; 2],
+    /// Roll and pitch: how long more the axis stays suspected (SUSPECT_ANGLE), s.
+    suspect_for: [f64; 2],
 }
 
 impl ControlLaw for FtLaw {
@@ -184,6 +195,7 @@ impl ControlLaw for FtLaw {
             inverted_for: [0.0; 3],
             attitude_lp: [0.0; 2],
             gyro_angle: [0.0; 2],
+            suspect_for: [0.0; 2],
         }
     }
 
@@ -230,6 +242,7 @@ impl ControlLaw for FtLaw {
         self.inverted_for = [0.0; 3];
         self.attitude_lp = [0.0; 2];
         self.gyro_angle = [0.0; 2];
+        self.suspect_for = [0.0; 2];
         Ok(())
     }
 
@@ -255,7 +268,17 @@ impl ControlLaw for FtLaw {
         if dt > 0.0 {
             // The reading itself: the detector differentiates between fresh readings of the
             // master (a corrected rate would change at every sample).
-            parts.detector.update(m.gyro_reading, m.gyro_failed, accel[2], dt, time);
+            // Suspected only while the FDI has declared no axis (one torque axis is always kept).
+            let mut failed = m.gyro_failed;
+            if !m.gyro_failed.iter().any(|&f| f) {
+                for k in 0..2 {
+                    failed[k] |= self.suspect_for[k] > 0.0;
+                }
+                if failed[0] && failed[1] {
+                    failed = [false; 3];
+                }
+            }
+            parts.detector.update(m.gyro_reading, m.gyro, failed, accel[2], dt, time);
         }
         let flight = self.judge(&parts, told_health, time);
         if self.lost.is_none() {
@@ -329,6 +352,11 @@ impl FtLaw {
                 self.gyro_angle[k] = a * self.gyro_angle[k] + e[k] * dt;
                 let hp = m.attitude[k] - self.attitude_lp[k];
                 let against = hp * hp > SIGN_MOTION * SIGN_MOTION && self.gyro_angle[k] * hp < -0.5 * hp * hp;
+                self.suspect_for[k] = if (hp - self.gyro_angle[k]).abs() > SUSPECT_ANGLE && !self.inverted[k] {
+                    SUSPECT_HOLD
+                } else {
+                    (self.suspect_for[k] - dt).max(0.0)
+                };
                 if !self.inverted[k] && judge {
                     self.inverted_for[k] = if against { self.inverted_for[k] + dt } else { 0.0 };
                     self.inverted[k] = self.inverted_for[k] >= SIGN_CONFIRM && !m.gyro_failed[k];

@@ -25,18 +25,30 @@
 //! `model::EMERGENCY_MARGIN` (0.2 N) and `EMERGENCY_CONFIRM` (0.3 s), set once, not varied
 //! (`EQUILIBRIUM_GRID` 24 and `EQUILIBRIUM_REFRESH` 0.1 N are numerics: the search matches the
 //! oracle, ftc's unit test).
+//! A failed roll or pitch gyro axis and a partial loss of a rotor on that axis (the DEV list
+//! [`dev_gyro_rotor_cases`], own noise seeds from [`DEV_GYRO_ROTOR_SEED`]): `detect::SLOW_FILTER`
+//! (0.2 s; 0.05 s measured the same), `detect::SLOW_MIN` (0.3 N; 0.6 the same) and
+//! `model::SUSPECT_ANGLE` (0.04 rad; 0.02 the same, 0.01 cost DEV random 15 -> 13 of 27),
+//! `SUSPECT_HOLD` (0.3 s, set once).
 //! The TEST sample was only run to record its counts.
 //!
 //! Measured (equality asserted below):
-//! * DEV, the cases: 24/32. Every dead or stuck roll, pitch or yaw gyro with a 1 m step,
+//! * DEV, the cases: 28/32. Every dead or stuck roll, pitch or yaw gyro with a 1 m step,
 //!   rotor 1 at 50 % then a dead roll, pitch or yaw gyro, gyro scale -1 and 0.5 on each axis, a
 //!   yaw gyro dying in the spin after a loss, the rotor opposite a later loss at 50 % (two-rotor
 //!   law, 0.68 m), two adjacent partial losses (0.08 m): survive. A neighbour of a later loss at
 //!   80 % first: crashes, every rotor (4 failures). A dead roll or pitch gyro (in hover the gyro
 //!   FDI has no motion to judge it by) and then a rotor on that axis at 60 %: survives (0.06 m)
-//!   but the rotor is declared lost and flown on three rotors (4 failures: the torque residual of
-//!   the dead axis makes the loss look larger; sizing it from the thrust residual alone broke
-//!   partial_loss and was not kept).
+//!   on four rotors (24/32 before: the rotor was declared lost, the dead axis' torque residual,
+//!   the law's own command, making the loss look larger; now that axis is left out of the fit
+//!   while its gyro angle disagrees with the attitude, `model::SUSPECT_ANGLE`).
+//! * DEV, a stuck or dead roll or pitch gyro and a partial loss on that axis, either order
+//!   ([`dev_gyro_rotor_cases`], the three examples first): 27/27 (15/27 before: with the
+//!   axis out of the fit the two rotors on it have the same column, the isolation took the first,
+//!   rotor 2 or 1, so a loss of rotor 4 or 3 was compensated on the wrong rotor and the reflex
+//!   cut the weakened one; they are now told apart by the sign of that axis' torque residual
+//!   from the FDI's attitude-derived rate, `detect::SLOW_FILTER`, `SLOW_MIN`, and the estimates
+//!   held until it tells).
 //! * DEV random double rotor faults (classified by the oracle): 15/27 feasible (17/27 without a
 //!   crash), 0/9 infeasible touched down without a crash. (Before the weakened-neighbour
 //!   equilibrium and its integral: 13/27 (16/27), 0/9; with the interim thrust-sum rule that
@@ -67,13 +79,14 @@
 //!   emergency landing (flight_mode 3) and touch down at 6.4-11.7 m/s; the three the bound
 //!   leaves touch down at 3.3, 7.9 and 8.0 m/s (two of them partial first: the same spin-up
 //!   shortfall).
-//! * TEST gyro: 37/42 (42/42 without a crash). The five that score false: four with a partial
+//! * TEST gyro: 37/42 (41/42 without a crash). The five that score false: four with a partial
 //!   rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: flown on three rotors by design,
-//!   which counts as a rotor declared lost; three of them hold the 1 m band), and a dead pitch
-//!   gyro followed by rotor 3 at 68 % (flown on two rotors, flight_mode 2, it sinks to 1.9 m
-//!   without a crash; most likely because, the pitch axis left out of the fit, rotors 1 and 3
-//!   cannot be told apart). Scale -1 on roll and pitch and 0.3-0.7 on every axis survive;
-//!   yaw -1 needs nothing (the yaw loop is slow).
+//!   which counts as a rotor declared lost; three of them hold the 1 m band), and a roll gyro
+//!   stuck at -0.29 rad/s 1.9 s after rotor 2 at 79 %, with a step: crash, flight_mode 3 (new
+//!   with the rotor pair told apart, not investigated: TEST is not tuned on). The dead pitch gyro
+//!   followed by rotor 3 at 68 % (before: flown on two rotors, rotors 1 and 3 not told apart)
+//!   now survives on four. (Before: 37/42, 42/42 without a crash.) Scale -1 on roll and pitch and
+//!   0.3-0.7 on every axis survive; yaw -1 needs nothing (the yaw loop is slow).
 //!
 //! Survival: no crash, altitude within 1 m of the reference from the first fault on, horizontal
 //! error < 1 m at the end. Feasibility: the oracle `crates/feasibility` ([`feasible`]): a steady
@@ -106,8 +119,9 @@ struct Case {
     /// (time, rotor 0-based, effectiveness from then on).
     rotors: Vec<(f64, usize, f64)>,
     gyro: Option<(f64, Gyro)>,
-    /// A step of the x reference to 1 m at this time.
+    /// A step of the x reference to `step_size` at this time.
     step: Option<f64>,
+    step_size: f64,
     noise: Option<u64>,
     wind: [f64; 2],
     end: f64,
@@ -115,7 +129,7 @@ struct Case {
 
 impl Case {
     fn new(name: String) -> Self {
-        Case { name, rotors: vec![], gyro: None, step: None, noise: None, wind: [0.0; 2], end: 14.0 }
+        Case { name, rotors: vec![], gyro: None, step: None, step_size: 1.0, noise: None, wind: [0.0; 2], end: 14.0 }
     }
     fn first_fault(&self) -> f64 {
         self.rotors.iter().map(|r| r.0).chain(self.gyro.map(|g| g.0)).fold(f64::INFINITY, f64::min)
@@ -194,7 +208,7 @@ fn fly(c: &Case) -> Flight {
                 l.plant.set(&format!("rotor_effectiveness[{}]", i + 1), health[i]);
             }
         }
-        let x_ref = if c.step.is_some_and(|ts| t >= ts - 1e-9) { 1.0 } else { 0.0 };
+        let x_ref = if c.step.is_some_and(|ts| t >= ts - 1e-9) { c.step_size } else { 0.0 };
         l.ctrl.set("position_ref[1]", x_ref);
         l.step(h);
         let p = l.plant.get_array::<3>("position");
@@ -292,7 +306,7 @@ fn dev_cases() -> Vec<Case> {
 
 /// Survivors measured on [`dev_cases`], in order (1 = scored).
 const DEV_MEASURED: &[u8] =
-    &[1, 0, 1, 1, 0, 1, 1, 0, 1, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1];
+    &[1, 0, 1, 1, 0, 1, 1, 0, 1, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1];
 
 /// The DEV sample's seed for random double rotor faults (tuned on).
 const DEV_SEED: u64 = 0x27_0001;
@@ -493,6 +507,66 @@ fn dev_sample_double_rotor_faults() {
     assert_eq!(summary("DEV double rotor", &cases, &got), DEV_DOUBLE_MEASURED);
 }
 
+/// The DEV sample's seed for the gyro-then-rotor cases' noise (tuned on).
+const DEV_GYRO_ROTOR_SEED: u64 = 0x27_0004;
+
+/// DEV (tuned on): a stuck or dead roll or pitch gyro and a partial loss of a rotor on that axis
+/// (roll: rotors 2 and 4, pitch: 1 and 3), in either order, 2.9 s apart, in hover and during a
+/// 3 m x step; the three examples first. Noise on (seeds from [`DEV_GYRO_ROTOR_SEED`]),
+/// no wind.
+fn dev_gyro_rotor_cases() -> Vec<Case> {
+    let mut rng = Rng(DEV_GYRO_ROTOR_SEED);
+    let mut v = Vec::new();
+    let mut push = |name: String, g: Gyro, tg: f64, r: usize, e: f64, tr: f64, step: bool, v: &mut Vec<Case>| {
+        let mut c = Case::new(name);
+        c.gyro = Some((tg, g));
+        c.rotors = vec![(tr, r, e)];
+        if step {
+            c.step = Some(tg.max(tr) + 1.0);
+            c.step_size = 3.0;
+        }
+        c.noise = Some(rng.next() % 1000 + 1);
+        c.end = tg.max(tr) + 8.0;
+        v.push(c);
+    };
+    push("roll stuck -0.21 at 3.1 s, rotor 4 at 0.68 at 6 s".into(), Gyro::Stuck(0, -0.21), 3.1, 3, 0.68, 6.0, false, &mut v);
+    push("pitch stuck 0.21 at 3.1 s, rotor 3 at 0.67 at 6 s".into(), Gyro::Stuck(1, 0.21), 3.1, 2, 0.67, 6.0, false, &mut v);
+    push("roll stuck 0.16 at 3.1 s, rotor 4 at 0.62 at 6 s, 3 m step".into(), Gyro::Stuck(0, 0.16), 3.1, 3, 0.62, 6.0, true, &mut v);
+    for (k, rotors) in [(0, [1, 3]), (1, [0, 2])] {
+        let axis = ["roll", "pitch"][k];
+        for r in rotors {
+            for (gname, g) in [("dead", Gyro::Dead(k)), ("stuck 0.2", Gyro::Stuck(k, 0.2)), ("stuck -0.2", Gyro::Stuck(k, -0.2))] {
+                for gyro_first in [true, false] {
+                    let step = gyro_first == matches!(g, Gyro::Stuck(_, x) if x > 0.0);
+                    let (tg, tr) = if gyro_first { (3.0, 5.9) } else { (5.9, 3.0) };
+                    let e = if gyro_first { 0.65 } else { 0.7 };
+                    let name = format!(
+                        "{axis} gyro {gname} at {tg} s, rotor {} at {e} at {tr} s{}",
+                        r + 1,
+                        if step { ", 3 m step" } else { "" }
+                    );
+                    push(name, g, tg, r, e, tr, step, &mut v);
+                }
+            }
+        }
+    }
+    v
+}
+
+/// Scored (of [`dev_gyro_rotor_cases`]), in order.
+const DEV_GYRO_ROTOR_MEASURED: &[u8] = &[1; 27];
+
+#[test]
+#[ignore = "about 20 s in release"]
+fn dev_sample_gyro_rotor() {
+    let cases = dev_gyro_rotor_cases();
+    let got = table(&cases);
+    summary("DEV gyro + rotor", &cases, &got);
+    let got: Vec<u8> = got.iter().map(|g| g.0).collect();
+    println!("scored {} of {}: {got:?}", got.iter().map(|&g| g as usize).sum::<usize>(), got.len());
+    assert_eq!(got, DEV_GYRO_ROTOR_MEASURED, "DEV gyro + rotor survivors changed");
+}
+
 /// Survivors measured on [`test_double_rotor_cases`].
 const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (14, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
@@ -570,7 +644,9 @@ fn landing_bound_of_the_infeasible_test_cases() {
 fn debug_trace() {
     let rand = std::env::var("RAND").ok().and_then(|c| c.parse::<usize>().ok());
     let case = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok());
+    let gr = std::env::var("GR").ok().and_then(|c| c.parse::<usize>().ok());
     let mut c = match (rand, case) {
+        _ if gr.is_some() => dev_gyro_rotor_cases()[gr.unwrap_or(0)].clone(),
         (Some(i), _) => dev_double_rotor_cases()[i].clone(),
         (None, Some(i)) => dev_cases()[i].clone(),
         _ => return,
@@ -593,6 +669,11 @@ fn debug_trace() {
     }
     if let Some((t, Gyro::Dead(k))) = c.gyro {
         plant.push((format!("gyro_axis_fault[{}]", k + 1), 1.0));
+        plant.push(("gyro_axis_fault_time".into(), t));
+    }
+    if let Some((t, Gyro::Stuck(k, v))) = c.gyro {
+        plant.push((format!("gyro_axis_fault[{}]", k + 1), 2.0));
+        plant.push((format!("gyro_stuck_value[{}]", k + 1), v));
         plant.push(("gyro_axis_fault_time".into(), t));
     }
     if let Some((t, Gyro::Scale(..))) = c.gyro {
@@ -618,7 +699,7 @@ fn debug_trace() {
                 l.plant.set(&format!("rotor_effectiveness[{}]", i + 1), health[i]);
             }
         }
-        let x_ref = if c.step.is_some_and(|ts| t >= ts - 1e-9) { 1.0 } else { 0.0 };
+        let x_ref = if c.step.is_some_and(|ts| t >= ts - 1e-9) { c.step_size } else { 0.0 };
         l.ctrl.set("position_ref[1]", x_ref);
         l.step(0.005);
         n += 1;
