@@ -529,13 +529,42 @@ fn dev_gyro_rotor_cases() -> Vec<Case> {
         c.end = tg.max(tr) + 8.0;
         v.push(c);
     };
-    push("roll stuck -0.21 at 3.1 s, rotor 4 at 0.68 at 6 s".into(), Gyro::Stuck(0, -0.21), 3.1, 3, 0.68, 6.0, false, &mut v);
-    push("pitch stuck 0.21 at 3.1 s, rotor 3 at 0.67 at 6 s".into(), Gyro::Stuck(1, 0.21), 3.1, 2, 0.67, 6.0, false, &mut v);
-    push("roll stuck 0.16 at 3.1 s, rotor 4 at 0.62 at 6 s, 3 m step".into(), Gyro::Stuck(0, 0.16), 3.1, 3, 0.62, 6.0, true, &mut v);
+    push(
+        "roll stuck -0.21 at 3.1 s, rotor 4 at 0.68 at 6 s".into(),
+        Gyro::Stuck(0, -0.21),
+        3.1,
+        3,
+        0.68,
+        6.0,
+        false,
+        &mut v,
+    );
+    push(
+        "pitch stuck 0.21 at 3.1 s, rotor 3 at 0.67 at 6 s".into(),
+        Gyro::Stuck(1, 0.21),
+        3.1,
+        2,
+        0.67,
+        6.0,
+        false,
+        &mut v,
+    );
+    push(
+        "roll stuck 0.16 at 3.1 s, rotor 4 at 0.62 at 6 s, 3 m step".into(),
+        Gyro::Stuck(0, 0.16),
+        3.1,
+        3,
+        0.62,
+        6.0,
+        true,
+        &mut v,
+    );
     for (k, rotors) in [(0, [1, 3]), (1, [0, 2])] {
         let axis = ["roll", "pitch"][k];
         for r in rotors {
-            for (gname, g) in [("dead", Gyro::Dead(k)), ("stuck 0.2", Gyro::Stuck(k, 0.2)), ("stuck -0.2", Gyro::Stuck(k, -0.2))] {
+            for (gname, g) in
+                [("dead", Gyro::Dead(k)), ("stuck 0.2", Gyro::Stuck(k, 0.2)), ("stuck -0.2", Gyro::Stuck(k, -0.2))]
+            {
                 for gyro_first in [true, false] {
                     let step = gyro_first == matches!(g, Gyro::Stuck(_, x) if x > 0.0);
                     let (tg, tr) = if gyro_first { (3.0, 5.9) } else { (5.9, 3.0) };
