@@ -67,7 +67,19 @@
 //!   10 rad/s, below which the law's equilibrium is not faded in; drag neglected): e = 0.88:
 //!   3.0 s, 1.8 m (measured 2.5 m); e = 0.75: 3.9 s, 13 m (crash); so within the 1 m band these
 //!   need a spin before the second fault, whose sense depends on which rotor fails next (a
-//!   neighbour of the weakened one or its opposite: opposite senses), not tried. Three are complete first with the partial fault
+//!   neighbour of the weakened one or its opposite: opposite senses). A pre-spin was tried on
+//!   DEV and not kept: on four rotors, once one rotor's estimate (the detector's pre-declaration
+//!   estimate, low-passed over PRIOR_TIME) stayed in 0.75-0.92 for 0.3 s with no rotor declared
+//!   and no gyro axis failed or suspected, the yaw loop gave way to a yaw-rate loop (gain 2/s) in
+//!   the sense of that rotor and its opposite (the pair a neighbour's loss leaves to carry the
+//!   weight). At 8 rad/s asked (11 and 14 the same: on four rotors it reached 6.3 rad/s, the
+//!   weakened rotor saturated, its neighbours near idle) the four DEV "80 % then a neighbour
+//!   lost" cases no longer crash but sink 2.1 m (5 rad/s: 3.9 m), DEV random 15 -> 16 of 27
+//!   (17 -> 19 without a crash), the DEV gyro lists unchanged; but it spins the vehicle at
+//!   7.8-7.9 rad/s after a single partial loss of 0.8-0.9, which partial_loss's
+//!   `partial_losses_not_told_fly_on_four_rotors_while_they_can` forbids (no spin on four rotors),
+//!   and a range down to 0.62 (no gating on gyro faults) broke the adjacent partial losses (4 DEV
+//!   issue cases) and 8 of the 27 DEV gyro + rotor cases. Three are complete first with the partial fault
 //!   1.1-1.7 s later, before the spin has built up (rotor 1 lost, rotor 2 at 0.76: 7.4 m low, no
 //!   crash; rotor 4 lost, rotor 3 at 0.67, and rotor 3 lost, rotor 4 at 0.81: crash, the latter
 //!   flown on two rotors, the partial fault taken for the opposite rotor). One is complete first,
