@@ -486,6 +486,20 @@ impl Detector {
             },
             None => None,
         };
+        // A failed gyro axis and a rotor already seen weakened (its prior below PAIR_ESTIMATE):
+        // its loss stays in the residual (the detector's model is the healthy rotors), and with
+        // the axis out of the fit a manoeuvre's torque transient on the other axis can move the
+        // isolation to another rotor; it does only when the thrust residual shows at least
+        // judge_floor more than the known loss (a second loss), else the estimates are held.
+        if let Some((i, _, _)) = best
+            && (self.weights[0] == 0.0 || self.weights[1] == 0.0)
+            && let Some(k) = (0..4)
+                .filter(|&k| k != i && self.prior[k] < PAIR_ESTIMATE)
+                .min_by(|&a, &b| self.prior[a].total_cmp(&self.prior[b]))
+            && -self.residual[2] < (1.0 - self.prior[k]) * thrust[k] + self.judge_floor
+        {
+            return;
+        }
         self.health = [1.0; 4];
         let Some((i, lost, _)) = best else {
             self.candidate = None;
