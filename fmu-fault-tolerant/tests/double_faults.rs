@@ -646,49 +646,25 @@ fn test_sample_gyro_faults() {
     assert_eq!(summary("TEST gyro", &cases, &got), TEST_GYRO_MEASURED);
 }
 
-/// The most vertical force a steady state (static or relaxed hover, the oracle's equations:
-/// `feasibility::steady_rates`) gives within the rotor limits, over a grid of the thrusts of the
-/// rotors left (41 levels each), N.
-fn most_steady_lift(h: [f64; 4]) -> f64 {
-    let mut p = airframe::Params::paper_002();
-    p.max_rotor_thrust = 9.5;
-    let n = 40;
-    let mut best: f64 = 0.0;
-    let levels = |i: usize| if h[i] > 0.0 { n } else { 0 };
-    for i0 in 0..=levels(0) {
-        for i1 in 0..=levels(1) {
-            for i2 in 0..=levels(2) {
-                for i3 in 0..=levels(3) {
-                    let idx = [i0, i1, i2, i3];
-                    let t: [f64; 4] = std::array::from_fn(|k| h[k] * p.max_rotor_thrust * idx[k] as f64 / n as f64);
-                    for w in feasibility::steady_rates(&p, &t) {
-                        best = best.max(t.iter().sum::<f64>() * feasibility::cos_tilt(w));
-                    }
-                }
-            }
-        }
-    }
-    best
-}
-
 /// How many of the TEST sample's infeasible cases could touch down below the crash speed at all:
 /// with no steady state, the best a law can do in a steady descent is the most lift a steady
-/// state gives ([`most_steady_lift`]); the shortfall from m g against the translational drag
-/// (0.25 N s/m) sets the terminal sink rate. Only a shortfall under 0.25 N (1 m/s) can touch down
-/// without a crash (from 10 m, any braking would need a thrust surplus that does not exist).
+/// state gives (`feasibility::most_steady_lift`, 40 levels per rotor); the shortfall from m g
+/// against the translational drag (0.25 N s/m) sets the terminal sink rate
+/// (`feasibility::steady_sink`). Only a shortfall under 0.25 N (1 m/s) can touch down without a
+/// crash in a steady descent (a transient flare at touch-down is not bounded by this).
 const TEST_LANDABLE: usize = 3;
 
 #[test]
 #[ignore = "about 2 s in release"]
 fn landing_bound_of_the_infeasible_test_cases() {
-    let p = airframe::PAPER_002;
+    let p = airframe::Params { max_rotor_thrust: 9.5, ..airframe::PAPER_002 };
     let weight = p.mass * p.gravity;
     let mut landable = 0;
     println!("| case | most steady lift | shortfall | terminal sink rate |");
     println!("| --- | --- | --- | --- |");
     for c in test_double_rotor_cases().iter().filter(|c| !feasible(c.final_health())) {
-        let lift = most_steady_lift(c.final_health());
-        let sink = (weight - lift).max(0.0) / p.translational_drag[2];
+        let lift = feasibility::most_steady_lift(&p, c.final_health(), 40);
+        let sink = feasibility::steady_sink(&p, lift);
         landable += usize::from(sink < 1.0);
         println!("| {} | {lift:.2} N | {:.2} N | {sink:.1} m/s |", c.name, weight - lift);
     }
