@@ -172,6 +172,13 @@ impl Metrics {
         let (mut sum, mut sum_sq, mut max, mut late_sum, mut late_n) = (0.0, 0.0, 0.0_f64, 0.0, 0_usize);
         let (mut peak_tilt, mut any_flying, mut crashed_at) = (0.0_f64, false, None);
         let mut last = 0.0;
+        // The tilt's cosine `c = cos(roll) cos(pitch)` only raises the peak below the smallest
+        // one so far, `min_c`. With `a = max(|roll|, |pitch|)`, `a² ≤ 1/2`: `c ≥ (1 − roll²/2)(1 −
+        // pitch²/2) ≥ 1 − a²`, and the computed c is within 4e-16 of it; so `a² ≤ skip_a2 =
+        // (1 − min_c)/2 − 1e-15` proves `c > min_c` by more than the rounding: such a sample
+        // cannot move the peak and its two cosines and arccosine are skipped (the others are
+        // computed as before, so the peak is the same bits).
+        let (mut min_c, mut skip_a2) = (1.0_f64, -1.0_f64);
         for k in 0..n {
             let e = ((px[k] - rx[k]).powi(2) + (py[k] - ry[k]).powi(2) + (pz[k] - rz[k]).powi(2)).sqrt();
             sum += e;
@@ -186,8 +193,16 @@ impl Metrics {
                 crashed_at.get_or_insert(time[k]);
             } else {
                 any_flying = true;
-                let tilt = (roll[k].cos() * pitch[k].cos()).clamp(-1.0, 1.0).acos().to_degrees();
-                peak_tilt = peak_tilt.max(tilt);
+                let a = roll[k].abs().max(pitch[k].abs());
+                // (a NaN sample leaves the peak alone either way: f64::max drops the NaN)
+                if a * a > skip_a2 {
+                    let c = (roll[k].cos() * pitch[k].cos()).clamp(-1.0, 1.0);
+                    peak_tilt = peak_tilt.max(c.acos().to_degrees());
+                    if c < min_c {
+                        min_c = c;
+                        skip_a2 = 0.5 * (1.0 - min_c) - 1e-15;
+                    }
+                }
             }
         }
         let mut m = Self {
