@@ -182,6 +182,11 @@ pub struct NoiseStd {
     accelerometer: f64,
 }
 
+impl NoiseStd {
+    /// Every standard deviation 0 (the default): no draws.
+    const OFF: NoiseStd = NoiseStd { position: 0.0, velocity: 0.0, attitude: 0.0, gyro: 0.0, accelerometer: 0.0 };
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QuadrotorPlant {
     pub params: Params,
@@ -501,21 +506,37 @@ impl QuadrotorPlant {
         vars.put(const { P::TouchdownSpeed.vr() }, [self.touchdown_speed]);
         vars.put(const { P::Crashed.vr() }, [f64::from(u8::from(self.crashed))]);
 
-        let fault =
-            GyroFault { bias: v3(vars, P::GyroBias), drift: v3(vars, P::GyroDrift), scale: v3(vars, P::GyroScale) };
+        // The gyro fault inputs by their constant value references (no row lookup); the healthy
+        // defaults (scale 1, bias 0, drift 0) leave the rate as it is.
+        let fault = GyroFault {
+            bias: vars.take(const { P::GyroBias.vr() }),
+            drift: vars.take(const { P::GyroDrift.vr() }),
+            scale: vars.take(const { P::GyroScale.vr() }),
+        };
         let sensed = self.gyro_axis_fault.sensed_rate(s.body_rate, time);
-        let gyro_true = sensors::gyro_reading(sensed, &fault, time, self.gyro_fault_time);
+        let gyro_true = if fault == GyroFault::NONE {
+            sensed
+        } else {
+            sensors::gyro_reading(sensed, &fault, time, self.gyro_fault_time)
+        };
         let accel_world =
             if self.on_ground { [0.0; 3] } else { physics::acceleration_with(&self.coefficients, s, &self.last_input) };
         let specific_force = sensors::specific_force(&rotation, accel_world, p.gravity);
 
         let n = noise;
-        let position = self.rng.perturb(s.position, n.position);
-        let velocity = self.rng.perturb(s.velocity, n.velocity);
-        let mut attitude_m = self.rng.perturb(attitude, n.attitude);
-        attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-        let gyro = self.gyro_axis_fault.hold_stuck(self.rng.perturb(gyro_true, n.gyro), time);
-        let accel = self.rng.perturb(specific_force, n.accelerometer);
+        let (position, velocity, attitude_m, gyro, accel) = if n == NoiseStd::OFF {
+            // No noise: the measurements are the true values (no draw, no check per signal).
+            let mut attitude_m = attitude;
+            attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
+            (s.position, s.velocity, attitude_m, self.gyro_axis_fault.hold_stuck(gyro_true, time), specific_force)
+        } else {
+            let position = self.rng.perturb(s.position, n.position);
+            let velocity = self.rng.perturb(s.velocity, n.velocity);
+            let mut attitude_m = self.rng.perturb(attitude, n.attitude);
+            attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
+            let gyro = self.gyro_axis_fault.hold_stuck(self.rng.perturb(gyro_true, n.gyro), time);
+            (position, velocity, attitude_m, gyro, self.rng.perturb(specific_force, n.accelerometer))
+        };
         vars.put(const { P::PositionMeasured.vr() }, position);
         vars.put(const { P::VelocityMeasured.vr() }, velocity);
         vars.put(const { P::AttitudeMeasured.vr() }, attitude_m);
