@@ -43,7 +43,18 @@ pub type ModelResult = Result<(), String>;
 /// controller), refused when more than `limit`: a step of 1e6 s must not
 /// hang the host for hours. `limit_name` is the parameter the user raises to
 /// allow it, named in the error.
+#[inline]
 pub fn step_pieces(step: f64, max_piece: f64, limit: f64, limit_name: &str) -> Result<usize, String> {
+    // A step no longer than one piece is one piece (the formula below gives 1 there too: the
+    // ratio is at most 1 before the 1e-12 shave), without the division and `ceil` in every step.
+    if step <= max_piece && limit >= 1.0 {
+        return Ok(1);
+    }
+    pieces_of(step, max_piece, limit, limit_name)
+}
+
+#[inline(never)]
+fn pieces_of(step: f64, max_piece: f64, limit: f64, limit_name: &str) -> Result<usize, String> {
     let pieces = ((step / max_piece) * (1.0 - 1e-12)).ceil().max(1.0);
     // NaN (0/0 cannot happen: step and max_piece are positive) or too many.
     if pieces.is_nan() || pieces > limit {
