@@ -246,12 +246,14 @@ impl QuadrotorPlant {
         }
     }
 
-    /// Advances one sub-step of length `dt`, with the ground plane.
-    fn advance(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
+    /// Advances one sub-step of length `dt` under the input `self.last_input`, with the ground
+    /// plane.
+    fn advance(&mut self, dt: f64, time: f64, log: &mut Log) {
         if self.on_ground {
-            self.advance_on_ground(u, dt, time, log);
+            let u = self.last_input;
+            self.advance_on_ground(&u, dt, time, log);
         } else {
-            self.fly(u, dt, time, log);
+            self.fly(dt, time, log);
         }
     }
 
@@ -284,7 +286,7 @@ impl QuadrotorPlant {
         let crossing =
             if lift0 > 0.0 { 0.0 } else { (p.rotor_time_constant * ((lift_c - lift0) / lift_c).ln()).clamp(0.0, dt) };
         self.state.rotor_thrust = physics::lag_exact(p, &t0, &demanded, crossing);
-        self.lift_off(u, dt, crossing, time, log);
+        self.lift_off(dt, crossing, time, log);
     }
 
     /// [`Self::advance_on_ground`] with the aerodynamic terms or the rotor-speed state on:
@@ -314,25 +316,28 @@ impl QuadrotorPlant {
             hi
         };
         self.state.rotor_thrust = at(crossing).rotor_thrust;
-        self.lift_off(u, dt, crossing, time, log);
+        self.lift_off(dt, crossing, time, log);
     }
 
     /// Leaves the ground `crossing` into a sub-step of length `dt` that starts at `time` (the
     /// rotor thrusts already set for that instant): at rest, then free flight for the rest of it.
-    fn lift_off(&mut self, u: &Input, dt: f64, crossing: f64, time: f64, log: &mut Log) {
+    /// The input is `self.last_input`.
+    fn lift_off(&mut self, dt: f64, crossing: f64, time: f64, log: &mut Log) {
         self.state.velocity = [0.0; 3];
         self.state.body_rate = [0.0; 3];
         self.on_ground = false;
         self.lifting_off = true;
         log.event(format_args!("lift-off at t = {:.9} s", time + crossing));
         if dt - crossing > 0.0 {
-            self.fly(u, dt - crossing, time + crossing, log);
+            self.fly(dt - crossing, time + crossing, log);
         }
     }
 
-    /// Free flight over `dt`, with touch-down detection.
-    fn fly(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
+    /// Free flight over `dt` under the input `self.last_input` (read in place: no copy of the
+    /// input per step), with touch-down detection.
+    fn fly(&mut self, dt: f64, time: f64, log: &mut Log) {
         let p = &self.params;
+        let u = &self.last_input;
         let vz_before = self.state.velocity[2];
         physics::rk4_advance(&self.coefficients, &mut self.state, u, dt);
         let next = &self.state;
@@ -669,12 +674,15 @@ impl Model for QuadrotorPlant {
     }
 
     fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult {
-        let base = Self::input_from(vars);
         let n = fmi2_cs::step_pieces(step, self.integration_step, self.max_substeps, "max_substeps")?;
         let dt = step / n as f64;
         for k in 0..n {
             let t = time + k as f64 * dt;
-            let mut u = base;
+            // The sub-step's input, built where it is kept (the accelerometer and the derivative
+            // rows read it after the step): the master's inputs (unchanged over the step) with
+            // the scheduled fault.
+            self.last_input = Self::input_from(vars);
+            let u = &mut self.last_input;
             if self.fault_rotor > 0 && t >= self.fault_time {
                 u.rotor_effectiveness[self.fault_rotor - 1] *= self.fault_effectiveness;
                 if !self.rotor_fault_announced {
@@ -685,8 +693,7 @@ impl Model for QuadrotorPlant {
                     ));
                 }
             }
-            self.advance(&u, dt, t, log);
-            self.last_input = u;
+            self.advance(dt, t, log);
         }
         let end = time + step;
         if !self.gyro_fault_announced && end >= self.gyro_fault_time && self.gyro_fault_time > 0.0 {
