@@ -246,6 +246,17 @@ impl QuadrotorPlant {
         }
     }
 
+    /// [`Self::input_from`] into `u`, field by field (each at most 32 bytes: moves, where a
+    /// whole `Input` returned and stored is a `memcpy` call).
+    #[inline]
+    fn read_input(vars: &Vars, u: &mut Input) {
+        u.motor_cmd = vars.take(const { P::MotorCmd.vr() });
+        u.rotor_effectiveness = vars.take(const { P::RotorEffectiveness.vr() });
+        u.force_disturbance = vars.take(const { P::ForceDisturbance.vr() });
+        u.torque_disturbance = vars.take(const { P::TorqueDisturbance.vr() });
+        u.wind = vars.take(const { P::Wind.vr() });
+    }
+
     /// Advances one sub-step of length `dt` under the input `self.last_input`, with the ground
     /// plane.
     fn advance(&mut self, dt: f64, time: f64, log: &mut Log) {
@@ -681,8 +692,8 @@ impl Model for QuadrotorPlant {
             // The sub-step's input, built where it is kept (the accelerometer and the derivative
             // rows read it after the step): the master's inputs (unchanged over the step) with
             // the scheduled fault.
-            self.last_input = Self::input_from(vars);
             let u = &mut self.last_input;
+            Self::read_input(vars, u);
             if self.fault_rotor > 0 && t >= self.fault_time {
                 u.rotor_effectiveness[self.fault_rotor - 1] *= self.fault_effectiveness;
                 if !self.rotor_fault_announced {
