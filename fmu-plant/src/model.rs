@@ -182,6 +182,11 @@ pub struct NoiseStd {
     accelerometer: f64,
 }
 
+impl NoiseStd {
+    /// Every standard deviation 0 (the default): no draws.
+    const OFF: NoiseStd = NoiseStd { position: 0.0, velocity: 0.0, attitude: 0.0, gyro: 0.0, accelerometer: 0.0 };
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QuadrotorPlant {
     pub params: Params,
@@ -241,12 +246,25 @@ impl QuadrotorPlant {
         }
     }
 
-    /// Advances one sub-step of length `dt`, with the ground plane.
-    fn advance(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
+    /// [`Self::input_from`] into `u`, field by field (each at most 32 bytes: moves, where a
+    /// whole `Input` returned and stored is a `memcpy` call).
+    #[inline]
+    fn read_input(vars: &Vars, u: &mut Input) {
+        u.motor_cmd = vars.take(const { P::MotorCmd.vr() });
+        u.rotor_effectiveness = vars.take(const { P::RotorEffectiveness.vr() });
+        u.force_disturbance = vars.take(const { P::ForceDisturbance.vr() });
+        u.torque_disturbance = vars.take(const { P::TorqueDisturbance.vr() });
+        u.wind = vars.take(const { P::Wind.vr() });
+    }
+
+    /// Advances one sub-step of length `dt` under the input `self.last_input`, with the ground
+    /// plane.
+    fn advance(&mut self, dt: f64, time: f64, log: &mut Log) {
         if self.on_ground {
-            self.advance_on_ground(u, dt, time, log);
+            let u = self.last_input;
+            self.advance_on_ground(&u, dt, time, log);
         } else {
-            self.fly(u, dt, time, log);
+            self.fly(dt, time, log);
         }
     }
 
@@ -279,7 +297,7 @@ impl QuadrotorPlant {
         let crossing =
             if lift0 > 0.0 { 0.0 } else { (p.rotor_time_constant * ((lift_c - lift0) / lift_c).ln()).clamp(0.0, dt) };
         self.state.rotor_thrust = physics::lag_exact(p, &t0, &demanded, crossing);
-        self.lift_off(u, dt, crossing, time, log);
+        self.lift_off(dt, crossing, time, log);
     }
 
     /// [`Self::advance_on_ground`] with the aerodynamic terms or the rotor-speed state on:
@@ -309,25 +327,28 @@ impl QuadrotorPlant {
             hi
         };
         self.state.rotor_thrust = at(crossing).rotor_thrust;
-        self.lift_off(u, dt, crossing, time, log);
+        self.lift_off(dt, crossing, time, log);
     }
 
     /// Leaves the ground `crossing` into a sub-step of length `dt` that starts at `time` (the
     /// rotor thrusts already set for that instant): at rest, then free flight for the rest of it.
-    fn lift_off(&mut self, u: &Input, dt: f64, crossing: f64, time: f64, log: &mut Log) {
+    /// The input is `self.last_input`.
+    fn lift_off(&mut self, dt: f64, crossing: f64, time: f64, log: &mut Log) {
         self.state.velocity = [0.0; 3];
         self.state.body_rate = [0.0; 3];
         self.on_ground = false;
         self.lifting_off = true;
         log.event(format_args!("lift-off at t = {:.9} s", time + crossing));
         if dt - crossing > 0.0 {
-            self.fly(u, dt - crossing, time + crossing, log);
+            self.fly(dt - crossing, time + crossing, log);
         }
     }
 
-    /// Free flight over `dt`, with touch-down detection.
-    fn fly(&mut self, u: &Input, dt: f64, time: f64, log: &mut Log) {
+    /// Free flight over `dt` under the input `self.last_input` (read in place: no copy of the
+    /// input per step), with touch-down detection.
+    fn fly(&mut self, dt: f64, time: f64, log: &mut Log) {
         let p = &self.params;
+        let u = &self.last_input;
         let vz_before = self.state.velocity[2];
         physics::rk4_advance(&self.coefficients, &mut self.state, u, dt);
         let next = &self.state;
@@ -501,21 +522,37 @@ impl QuadrotorPlant {
         vars.put(const { P::TouchdownSpeed.vr() }, [self.touchdown_speed]);
         vars.put(const { P::Crashed.vr() }, [f64::from(u8::from(self.crashed))]);
 
-        let fault =
-            GyroFault { bias: v3(vars, P::GyroBias), drift: v3(vars, P::GyroDrift), scale: v3(vars, P::GyroScale) };
+        // The gyro fault inputs by their constant value references (no row lookup); the healthy
+        // defaults (scale 1, bias 0, drift 0) leave the rate as it is.
+        let fault = GyroFault {
+            bias: vars.take(const { P::GyroBias.vr() }),
+            drift: vars.take(const { P::GyroDrift.vr() }),
+            scale: vars.take(const { P::GyroScale.vr() }),
+        };
         let sensed = self.gyro_axis_fault.sensed_rate(s.body_rate, time);
-        let gyro_true = sensors::gyro_reading(sensed, &fault, time, self.gyro_fault_time);
+        let gyro_true = if fault == GyroFault::NONE {
+            sensed
+        } else {
+            sensors::gyro_reading(sensed, &fault, time, self.gyro_fault_time)
+        };
         let accel_world =
             if self.on_ground { [0.0; 3] } else { physics::acceleration_with(&self.coefficients, s, &self.last_input) };
         let specific_force = sensors::specific_force(&rotation, accel_world, p.gravity);
 
         let n = noise;
-        let position = self.rng.perturb(s.position, n.position);
-        let velocity = self.rng.perturb(s.velocity, n.velocity);
-        let mut attitude_m = self.rng.perturb(attitude, n.attitude);
-        attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-        let gyro = self.gyro_axis_fault.hold_stuck(self.rng.perturb(gyro_true, n.gyro), time);
-        let accel = self.rng.perturb(specific_force, n.accelerometer);
+        let (position, velocity, attitude_m, gyro, accel) = if n == NoiseStd::OFF {
+            // No noise: the measurements are the true values (no draw, no check per signal).
+            let mut attitude_m = attitude;
+            attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
+            (s.position, s.velocity, attitude_m, self.gyro_axis_fault.hold_stuck(gyro_true, time), specific_force)
+        } else {
+            let position = self.rng.perturb(s.position, n.position);
+            let velocity = self.rng.perturb(s.velocity, n.velocity);
+            let mut attitude_m = self.rng.perturb(attitude, n.attitude);
+            attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
+            let gyro = self.gyro_axis_fault.hold_stuck(self.rng.perturb(gyro_true, n.gyro), time);
+            (position, velocity, attitude_m, gyro, self.rng.perturb(specific_force, n.accelerometer))
+        };
         vars.put(const { P::PositionMeasured.vr() }, position);
         vars.put(const { P::VelocityMeasured.vr() }, velocity);
         vars.put(const { P::AttitudeMeasured.vr() }, attitude_m);
@@ -648,12 +685,15 @@ impl Model for QuadrotorPlant {
     }
 
     fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult {
-        let base = Self::input_from(vars);
         let n = fmi2_cs::step_pieces(step, self.integration_step, self.max_substeps, "max_substeps")?;
         let dt = step / n as f64;
         for k in 0..n {
             let t = time + k as f64 * dt;
-            let mut u = base;
+            // The sub-step's input, built where it is kept (the accelerometer and the derivative
+            // rows read it after the step): the master's inputs (unchanged over the step) with
+            // the scheduled fault.
+            let u = &mut self.last_input;
+            Self::read_input(vars, u);
             if self.fault_rotor > 0 && t >= self.fault_time {
                 u.rotor_effectiveness[self.fault_rotor - 1] *= self.fault_effectiveness;
                 if !self.rotor_fault_announced {
@@ -664,8 +704,7 @@ impl Model for QuadrotorPlant {
                     ));
                 }
             }
-            self.advance(&u, dt, t, log);
-            self.last_input = u;
+            self.advance(dt, t, log);
         }
         let end = time + step;
         if !self.gyro_fault_announced && end >= self.gyro_fault_time && self.gyro_fault_time > 0.0 {
