@@ -268,9 +268,14 @@ impl ControlLaw for FtLaw {
         if dt > 0.0 {
             // The reading itself: the detector differentiates between fresh readings of the
             // master (a corrected rate would change at every sample).
-            // Suspected only while the FDI has declared no axis (one torque axis is always kept).
+            // Suspected only while the FDI has declared no axis (one torque axis is always kept)
+            // and no rotor is declared lost: in the spin after a loss the Euler-rate integral
+            // drifts from the attitude's high-pass by more than SUSPECT_ANGLE with a healthy
+            // gyro (a 15-60 rad/s yaw rate, 1 ms samples), and an axis left out of the fit then
+            // lets the isolation move the loss to a healthy rotor (RotorPy's Hummingbird, rotor
+            // 1 lost at 12 s: docs/studies/aero.md).
             let mut failed = m.gyro_failed;
-            if !m.gyro_failed.iter().any(|&f| f) {
+            if !m.gyro_failed.iter().any(|&f| f) && self.lost.is_none() {
                 for k in 0..2 {
                     failed[k] |= self.suspect_for[k] > 0.0;
                 }
