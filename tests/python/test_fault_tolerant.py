@@ -69,3 +69,27 @@ def test_complete_rotor_loss_in_hover(fmus, rotor, told):
     if not told:
         assert detected == rotor
         assert 0.0 <= det_time - FAULT_TIME < 0.2
+
+
+@pytest.mark.parametrize("vehicle", [0, 1], ids=["terms off", "aerodynamics on"])
+def test_complete_loss_on_the_hummingbird_is_not_a_crash(tmp_path, vehicle):
+    """docs/studies/aero.md's complete loss on RotorPy's Hummingbird (studies/aero_study.py, rotor 1
+    lost at 12 s in hover, not told, 1 ms steps through `quadsim run`): no crash, the altitude loss
+    bounded (measured 0.013 m terms off and 2.13 m with the aerodynamics; bounds +50 % and 0.05 m).
+    The gyro disambiguation had left a roll or pitch axis out of the rotor detector's fit in the
+    spin that follows (the Euler-rate integral drifts from the attitude with healthy gyros), the
+    isolation moved to a healthy rotor and the vehicle crashed in both; this asserts it does not."""
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    spec = importlib.util.spec_from_file_location("aero_study", root / "studies" / "aero_study.py")
+    aero = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(aero)
+    scenario = json.loads((root / "scenarios" / "paper000_rotor_loss_complete.json").read_text())
+    label, plant = aero.VEHICLES[vehicle]
+    r = aero.run(scenario, str(cosim.fmu_path("QuadFaultTolerant.fmu")), plant, tmp_path)
+    assert not r["crashed"], f"{label}: crashed at {r['crashed_at']} s"
+    bound = [0.05, 3.2][vehicle]
+    assert r["loss"] < bound, f"{label}: altitude loss {r['loss']:.3f} m (bound {bound})"
