@@ -27,15 +27,13 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from quadfmu import bench
-from quadfmu.scenario import quadsim_binary
+from quadfmu import scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 SAMPLES = {"dev": 0x27DE7, "test": 0x27E57}
@@ -131,20 +129,13 @@ def gyro_cases(sample: str) -> list[dict]:
 
 def fly(todo: list[dict], controller: str) -> dict[str, dict]:
     """`quadsim batch` of the cases with `controller`: {id: metrics}."""
-    with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as f:
-        f.writelines(json.dumps({"id": c["id"], "scenario": {**c["scenario"], "controller": controller}}) + "\n"
-                     for c in todo)
-        path = f.name
+    lines = [json.dumps({"id": c["id"], "scenario": {**c["scenario"], "controller": controller}}) for c in todo]
     try:
-        p = subprocess.run([str(quadsim_binary()), "batch", path, "--jobs", str(os.cpu_count() or 1), "--no-timing"],
-                           capture_output=True, text=True)
-    finally:
-        os.unlink(path)
-    if p.returncode != 0:
-        raise SystemExit(f"quadsim batch failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
+        answers = scenario.quadsim_lines(["batch", "CASES", "--jobs", str(os.cpu_count() or 1), "--no-timing"], lines)
+    except scenario.ScenarioError as e:
+        raise SystemExit(str(e)) from None
     out = {}
-    for line in p.stdout.splitlines():
-        r = json.loads(line)
+    for r in answers:
         if "error" in r:
             raise SystemExit(f"quadsim batch: {r['id']}: {r['error']}")
         out[r["id"]] = r["metrics"]

@@ -24,6 +24,7 @@ from pathlib import Path
 
 from .campaign import Bar, CampaignError, load_log, mismatch_parameters, plant_defaults
 from .master import REPO_ROOT
+from . import scenario
 from .scenario import quadsim_binary
 
 BENCH = REPO_ROOT / "bench"
@@ -244,19 +245,14 @@ def oracle(suite_cases: list[dict], jobs: int | None = None, descent: bool = Fal
     """`quadsim feasible --batch` on the cases: {id: {"feasible", "mode", "margin", "effectiveness"}};
     `descent`: also, for a case without a steady hover, "descent" (the most lift a steady state gives
     and the slowest steady sink it leaves, m/s)."""
-    with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as f:
-        f.write("\n".join(json.dumps({"id": c["id"], "scenario": c["scenario"]}) for c in suite_cases) + "\n")
-        path = f.name
+    lines = [json.dumps({"id": c["id"], "scenario": c["scenario"]}) for c in suite_cases]
     try:
-        p = subprocess.run([str(quadsim_binary()), "feasible", "--batch", path, "--jobs", str(jobs or os.cpu_count() or 1)],
-                           capture_output=True, text=True)
-    finally:
-        os.unlink(path)
-    if p.returncode != 0:
-        raise BenchError(f"quadsim feasible failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
+        answers = scenario.quadsim_lines(["feasible", "--batch", "CASES", "--jobs", str(jobs or os.cpu_count() or 1)],
+                                         lines)
+    except scenario.ScenarioError as e:
+        raise BenchError(str(e)) from None
     out = {}
-    for line in p.stdout.splitlines():
-        r = json.loads(line)
+    for r in answers:
         if "error" in r:
             raise BenchError(f"quadsim feasible: {r['id']}: {r['error']}")
         v = r["verdict"]

@@ -61,6 +61,27 @@ def _quadsim(args: list[str], stdin: str | None = None) -> str:
     return p.stdout
 
 
+def quadsim_lines(command: list[str], lines: list[str]) -> list[dict]:
+    """Runs quadsim on JSON lines written to a temporary file (`command`'s token "CASES" is its
+    path, e.g. ["batch", "CASES", "--jobs", "2"]); returns the answer's lines, parsed. A failing
+    run raises ScenarioError with the command and the tail of its standard error."""
+    binary = quadsim_binary()
+    if not binary.is_file():
+        raise ScenarioError(f"the native runner is not built at {binary}: cargo build --release -p quadsim "
+                            "(or set QUADSIM)")
+    with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as f:
+        f.write("\n".join(lines) + "\n")
+        path = f.name
+    try:
+        p = subprocess.run([str(binary), *(path if a == "CASES" else a for a in command)],
+                           capture_output=True, text=True)
+    finally:
+        os.unlink(path)
+    if p.returncode != 0:
+        raise ScenarioError(f"quadsim {command[0]} failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
+    return [json.loads(line) for line in p.stdout.splitlines() if line.strip()]
+
+
 def _origin(s: dict) -> list[str]:
     return ["--dir", s.get("_dir", "."), "--origin", s.get("_path", "-")]
 
