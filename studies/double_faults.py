@@ -130,16 +130,8 @@ def gyro_cases(sample: str) -> list[dict]:
 def fly(todo: list[dict], controller: str) -> dict[str, dict]:
     """`quadsim batch` of the cases with `controller`: {id: metrics}."""
     lines = [json.dumps({"id": c["id"], "scenario": {**c["scenario"], "controller": controller}}) for c in todo]
-    try:
-        answers = scenario.quadsim_lines(["batch", "CASES", "--jobs", str(os.cpu_count() or 1), "--no-timing"], lines)
-    except scenario.ScenarioError as e:
-        raise SystemExit(str(e)) from None
-    out = {}
-    for r in answers:
-        if "error" in r:
-            raise SystemExit(f"quadsim batch: {r['id']}: {r['error']}")
-        out[r["id"]] = r["metrics"]
-    return out
+    command = ["batch", "CASES", "--jobs", str(os.cpu_count() or 1), "--no-timing"]
+    return {r["id"]: r["metrics"] for r in scenario.quadsim_lines(command, lines, error=SystemExit)}
 
 
 def describe(c: dict) -> str:

@@ -246,15 +246,9 @@ def oracle(suite_cases: list[dict], jobs: int | None = None, descent: bool = Fal
     `descent`: also, for a case without a steady hover, "descent" (the most lift a steady state gives
     and the slowest steady sink it leaves, m/s)."""
     lines = [json.dumps({"id": c["id"], "scenario": c["scenario"]}) for c in suite_cases]
-    try:
-        answers = scenario.quadsim_lines(["feasible", "--batch", "CASES", "--jobs", str(jobs or os.cpu_count() or 1)],
-                                         lines)
-    except scenario.ScenarioError as e:
-        raise BenchError(str(e)) from None
+    jobs = str(jobs or os.cpu_count() or 1)
     out = {}
-    for r in answers:
-        if "error" in r:
-            raise BenchError(f"quadsim feasible: {r['id']}: {r['error']}")
+    for r in scenario.quadsim_lines(["feasible", "--batch", "CASES", "--jobs", jobs], lines, error=BenchError):
         v = r["verdict"]
         margin = v["margin"]
         out[r["id"]] = {"feasible": v["feasible"], "mode": v["mode"],

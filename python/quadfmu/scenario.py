@@ -61,10 +61,10 @@ def _quadsim(args: list[str], stdin: str | None = None) -> str:
     return p.stdout
 
 
-def quadsim_lines(command: list[str], lines: list[str]) -> list[dict]:
+def quadsim_lines(command: list[str], lines: list[str], error: type[Exception] = ScenarioError) -> list[dict]:
     """Runs quadsim on JSON lines written to a temporary file (`command`'s token "CASES" is its
     path, e.g. ["batch", "CASES", "--jobs", "2"]); returns the answer's lines, parsed. A failing
-    run raises ScenarioError with the command and the tail of its standard error."""
+    run, or an answer line {"id", "error"}, raises `error` naming the command (and the case)."""
     binary = quadsim_binary()
     if not binary.is_file():
         raise ScenarioError(f"the native runner is not built at {binary}: cargo build --release -p quadsim "
@@ -78,8 +78,12 @@ def quadsim_lines(command: list[str], lines: list[str]) -> list[dict]:
     finally:
         os.unlink(path)
     if p.returncode != 0:
-        raise ScenarioError(f"quadsim {command[0]} failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
-    return [json.loads(line) for line in p.stdout.splitlines() if line.strip()]
+        raise error(f"quadsim {command[0]} failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
+    answers = [json.loads(line) for line in p.stdout.splitlines() if line.strip()]
+    for r in answers:
+        if "error" in r:
+            raise error(f"quadsim {command[0]}: {r.get('id')}: {r['error']}")
+    return answers
 
 
 def _origin(s: dict) -> list[str]:
