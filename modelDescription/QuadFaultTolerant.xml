@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{f51f1215-fd0c-dac9-ef29-49d65e26d54a}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea, ICRA 2014 and IJRR 2016; Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021), holds position and lands on command. A second rotor fault is estimated jointly with the first and every rotor flown on its estimate (flight_mode: four, three, two opposite rotors, emergency landing); a gyro failure is not taken for a rotor loss. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{0b9d302e-86f5-abaa-80a2-e6b490d8d3bf}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea, ICRA 2014 and IJRR 2016; Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021), holds position and lands on command. A second rotor fault is estimated jointly with the first and every rotor flown on its estimate (flight_mode: four, three, two opposite rotors, emergency landing); a gyro failure is not taken for a rotor loss. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFaultTolerant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -488,99 +488,103 @@
       <Real unit="1/s" min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="coupling_estimation" valueReference="115" description="Three-rotor law: 1 = estimate the roll/pitch rate coupling r (J_z - J_x) + h_r online (least squares on the measured angular acceleration, the assumed inertia and rotor inertia as the prior) and fly on the estimate; 0 = the assumed airframe&apos;s. With the yaw inertia or rotor_inertia off the assumption the model&apos;s coupling has the wrong size and, during the spin-up, the wrong sign" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="1"/>
+    <ScalarVariable name="equilibrium_switch_share" valueReference="115" description="Three-rotor law: when the opposite_rotor_thrust equilibrium would ask a rotor next to the lost one for more than this share of the thrust it can make (max_rotor_thrust, or its estimate), the target is instead the relaxed hover with the largest margin on every rotor&apos;s limit (the feasibility oracle&apos;s equilibrium, Mueller &amp; D&apos;Andrea 2014/2016): small rotors fly the equilibrium that needs least of them. A weakened neighbour switches at 0.9 regardless; 10 = only then (the law before)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10.0" start="0.9"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="rotor_time_constant" valueReference="116" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
+    <ScalarVariable name="coupling_estimation" valueReference="116" description="Three-rotor law: 1 = estimate the roll/pitch rate coupling r (J_z - J_x) + h_r online (least squares on the measured angular acceleration, the assumed inertia and rotor inertia as the prior) and fly on the estimate; 0 = the assumed airframe&apos;s. With the yaw inertia or rotor_inertia off the assumption the model&apos;s coupling has the wrong size and, during the spin-up, the wrong sign" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="rotational_damping[1]" valueReference="117" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
+    <ScalarVariable name="rotor_time_constant" valueReference="117" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="rotational_damping[2]" valueReference="118" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+    <ScalarVariable name="rotational_damping[1]" valueReference="118" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="rotational_damping[3]" valueReference="119" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
+    <ScalarVariable name="rotational_damping[2]" valueReference="119" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="rotor_inertia" valueReference="120" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
+    <ScalarVariable name="rotational_damping[3]" valueReference="120" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="max_rotor_speed" valueReference="121" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
+    <ScalarVariable name="rotor_inertia" valueReference="121" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="detection_threshold" valueReference="122" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.6"/>
+    <ScalarVariable name="max_rotor_speed" valueReference="122" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index 124 -->
-    <ScalarVariable name="detection_persistence" valueReference="123" description="Not told: ... for this long" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
+    <ScalarVariable name="detection_threshold" valueReference="123" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="detection_filter" valueReference="124" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
+    <ScalarVariable name="detection_persistence" valueReference="124" description="Not told: ... for this long" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="detection_min_thrust" valueReference="125" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
+    <ScalarVariable name="detection_filter" valueReference="125" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="detection_thrust_consistency" valueReference="126" description="Not told: a rotor is judged weakened (the reflex, the estimate, the declaration) only when the thrust residual (accelerometer z) shows at least this share of the thrust the torque/thrust fit says it lost (a rotor loss takes thrust; a failed gyro axis makes a torque residual without a thrust deficit); 0 = off" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.3"/>
+    <ScalarVariable name="detection_min_thrust" valueReference="126" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="rotor_health_estimate[1]" valueReference="127" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
-      <Real/>
+    <ScalarVariable name="detection_thrust_consistency" valueReference="127" description="Not told: a rotor is judged weakened (the reflex, the estimate, the declaration) only when the thrust residual (accelerometer z) shows at least this share of the thrust the torque/thrust fit says it lost (a rotor loss takes thrust; a failed gyro axis makes a torque residual without a thrust deficit); 0 = off" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="rotor_health_estimate[2]" valueReference="128" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[1]" valueReference="128" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="rotor_health_estimate[3]" valueReference="129" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[2]" valueReference="129" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="rotor_health_estimate[4]" valueReference="130" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[3]" valueReference="130" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="detected_rotor" valueReference="131" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
-      <Integer/>
+    <ScalarVariable name="rotor_health_estimate[4]" valueReference="131" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+      <Real/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="detection_time" valueReference="132" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
-      <Real unit="s"/>
-    </ScalarVariable>
-    <!-- index 134 -->
-    <ScalarVariable name="lost_rotor" valueReference="133" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+    <ScalarVariable name="detected_rotor" valueReference="132" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="detection_time" valueReference="133" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
+      <Real unit="s"/>
+    </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="flight_mode" valueReference="134" description="Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 three rotors (one lost, spinning), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)" causality="output" variability="discrete">
+    <ScalarVariable name="lost_rotor" valueReference="134" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
     <!-- index 136 -->
-    <ScalarVariable name="residual[1]" valueReference="135" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
-      <Real unit="N"/>
+    <ScalarVariable name="flight_mode" valueReference="135" description="Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 three rotors (one lost, spinning), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)" causality="output" variability="discrete">
+      <Integer/>
     </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="residual[2]" valueReference="136" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[1]" valueReference="136" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 138 -->
-    <ScalarVariable name="residual[3]" valueReference="137" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[2]" valueReference="137" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 139 -->
-    <ScalarVariable name="thrust_direction_error" valueReference="138" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[3]" valueReference="138" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="thrust_direction_error" valueReference="139" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
       <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
@@ -611,7 +615,6 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="128" dependencies=""/>
       <Unknown index="129" dependencies=""/>
       <Unknown index="130" dependencies=""/>
       <Unknown index="131" dependencies=""/>
@@ -623,6 +626,7 @@
       <Unknown index="137" dependencies=""/>
       <Unknown index="138" dependencies=""/>
       <Unknown index="139" dependencies=""/>
+      <Unknown index="140" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -650,7 +654,6 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
-      <Unknown index="128"/>
       <Unknown index="129"/>
       <Unknown index="130"/>
       <Unknown index="131"/>
@@ -662,6 +665,7 @@
       <Unknown index="137"/>
       <Unknown index="138"/>
       <Unknown index="139"/>
+      <Unknown index="140"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

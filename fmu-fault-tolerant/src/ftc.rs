@@ -42,6 +42,29 @@
 //!    allocation-free when the estimate moves; the pair next to the loss then makes unequal
 //!    thrust, the tilt absorbing it), its steady offset integrated out; when that hover has no
 //!    margin, the one that lifts most (the model's emergency landing).
+//!
+//!    The same equilibrium is flown when the rotors are small for the airframe, none weakened:
+//!    the bias equilibrium asks each neighbour `(m g − T_o)/2` (more with the tilt: 8.2 N on
+//!    PAPER_002 with `T_o` = 1 N), while the best relaxed hover (Mueller & D'Andrea, IJRR 2016:
+//!    the steady Euler equations `D p + c q = τ_x`, `D q − c p = τ_y`, `D_z r = τ_z` and the
+//!    vertical balance `ΣT |r|/|ω| = m g`, maximising the least headroom, as `crates/feasibility`)
+//!    needs 7.31 N of them at 9.5 N, the opposite rotor at 3.96 N (7.34 N at the oracle's limit
+//!    T_max = 7.34 N), computed when the loss is declared (again only when a rotor limit moves by
+//!    more than EQUILIBRIUM_REFRESH), allocation-free. The switch is
+//!    `equilibrium_switch_share` (0.9, as EQUILIBRIUM_SHARE): above that share of a neighbour's
+//!    limit the target is the oracle's. Chosen on the dev case only (rotor 1 lost at 5 s in hover,
+//!    10 m, 5 ms steps, max_rotor_thrust 8.25–8.75 N, told and not told): 0.85–0.93 give the
+//!    same flights, 0.95 leaves 8.75 N on the bias equilibrium (not told 0.974 m instead of
+//!    0.991 m, told 0.354 m instead of 0.292 m), 0.97 leaves 8.5 N on it too. Measured effect
+//!    (`quadsim`, the rotor-loss campaign's case): at 8.5 N the altitude loss goes from 2.68 to
+//!    1.61 m told and from 3.35 to 2.72 m not told, 8.25 N from a crash (not told) to 6.1 m;
+//!    still outside the 1 m band, so the smallest surviving max_rotor_thrust stays 8.75 N. The
+//!    held-out cases (rotors 2, 3, 4 at 5 s, rotor 1 at 12 s) fly the same to the millimetre
+//!    (the plus airframe's symmetry; noise-free hover is the same at 5 and 12 s). What binds
+//!    below 8.75 N is the spin-up, not the equilibrium: until the spin reaches ≈ 9 rad/s (≈ 2 s at
+//!    the largest yaw torque `k (T₂ + T₄)`, `J_z` 0.0566 kg m²) the opposite rotor's one-sided
+//!    torque tilts the spin axis by ≈ `l T_o / (|r| |c|)`, so it can carry little, and the
+//!    neighbours alone lift `2 T_max` < `m g` = 17.42 N below 8.71 N.
 //! 4. Allocation: `[ΣT, τ_x, τ_y]` over the three remaining rotors (a 3×3
 //!    inverse per lost rotor; yaw is free). Torque before thrust (Sun et
 //!    al.'s priority): the total thrust is moved into the interval where the
@@ -127,6 +150,9 @@ pub struct FtGains {
     /// Three-rotor law: while the rotor opposite the lost one would have to pull (its torque acts one way) and the rotors' gyroscopic momentum still dominates the coupling (before the spin builds up), the rate about the remaining pair's torque axis is steered (at this gain) to the value whose gyroscopic coupling gives the wanted acceleration instead; takes out the rate the loss builds up during the command delay. 0 = off (the law without it)
     #[fmi(start = 5.0, unit = "1/s", range = (0.0, 100.0))]
     pub coupling_steering: f64,
+    /// Three-rotor law: when the opposite_rotor_thrust equilibrium would ask a rotor next to the lost one for more than this share of the thrust it can make (max_rotor_thrust, or its estimate), the target is instead the relaxed hover with the largest margin on every rotor's limit (the feasibility oracle's equilibrium, Mueller & D'Andrea 2014/2016): small rotors fly the equilibrium that needs least of them. A weakened neighbour switches at 0.9 regardless; 10 = only then (the law before)
+    #[fmi(start = 0.9, range = (0.0, 10.0))]
+    pub equilibrium_switch_share: f64,
 }
 
 /// Spin rate below which the opposite-rotor bias is not used, and above
@@ -785,8 +811,11 @@ impl ThreeRotorControl {
         let p = &self.airframe;
         let o = (lost + 2) % 4;
         let share = 0.5 * (p.mass * p.gravity - self.gains.opposite_rotor_thrust.min(self.rotor_limit[o]));
+        let switch = self.gains.equilibrium_switch_share;
         self.remaining[lost].iter().any(|&i| {
-            i != o && self.rotor_limit[i] < p.max_rotor_thrust && EQUILIBRIUM_SHARE * self.rotor_limit[i] < share
+            i != o
+                && ((self.rotor_limit[i] < p.max_rotor_thrust && EQUILIBRIUM_SHARE * self.rotor_limit[i] < share)
+                    || switch * self.rotor_limit[i] < share)
         })
     }
 
