@@ -269,6 +269,13 @@ fn sequential_faults() {
 /// the smallest T(a) (T_max does not enter the equations then, only the limits). With rotor inertia the rotor
 /// speeds Ω_max √(T/T_max) grow as T_max falls, so bisect. The flown campaigns
 /// (docs/studies/rotor_loss_campaign.md) survive down to 8.75 N, which must not be below the oracle's limit.
+/// Issue 27 asks for within 10 % of it (8.07 N); not met: QuadFaultTolerant now flies this equilibrium
+/// below 0.9 T_max of headroom (fmu-fault-tolerant/tests/close_to_the_limit.rs), which cuts the loss at 8.5 N
+/// but not inside the 1 m band. The gap is printed as a share of the limit (measured 19 %).
+/// The smallest max_rotor_thrust a complete loss of rotor 1 in hover is survived at, told and not told
+/// (0.25 N grid, docs/studies/rotor_loss_campaign.md).
+const FLOWN: f64 = 8.75;
+
 #[test]
 fn smallest_max_rotor_thrust_for_a_single_loss() {
     let e = [0.0, 1.0, 1.0, 1.0];
@@ -280,10 +287,11 @@ fn smallest_max_rotor_thrust_for_a_single_loss() {
 
     let limit = min_max_rotor_thrust(&PAPER_002, e, 5.0, 9.5, 1e-4).unwrap();
     println!(
-        "PAPER_002: smallest T_max for a single loss {limit:.4} N; flown down to 8.75 N: gap {:.4} N",
-        8.75 - limit
+        "PAPER_002: smallest T_max for a single loss {limit:.4} N; flown down to {FLOWN} N: gap {:.4} N ({:.1} % of the limit)",
+        FLOWN - limit,
+        100.0 * (FLOWN - limit) / limit
     );
-    assert!(limit < 8.75, "{limit}");
+    assert!(limit < FLOWN, "{limit}");
     let v = verdict(&Params { max_rotor_thrust: limit, ..PAPER_002 }, e);
     row("rotor 1 lost at the smallest T_max", &v);
     assert!(v.feasible && v.margin < 2e-5);
