@@ -184,6 +184,8 @@ mod csv_tests {
 
     /// Every layout boundary and a million random bit patterns: the bytes of `{:?}`.
     #[test]
+    // the exact ties are written out whole: they are the point
+    #[allow(clippy::excessive_precision)]
     fn push_f64_writes_the_bytes_of_debug() {
         let mut special = vec![0.0, -0.0, 1.0, -1.0, 10.0, 0.1, 1e-4, 9.999999999999999e-5, 1e16, 9.999999999999998e15];
         special.extend([1e15, 1e-5, 1e-7, 123456789.0, f64::MIN_POSITIVE, 5e-324, f64::MAX, f64::MIN]);
