@@ -95,7 +95,7 @@ pub fn write_csv(path: &Path, r: &Record) -> std::io::Result<()> {
     // len 0: nothing written yet (every value writes at least one byte)
     let mut last = vec![Last { bits: 0, len: 0, text: [0; 32] }; columns.len()];
     let mut row = Vec::with_capacity(32 * (columns.len() + 1));
-    let mut digits = ryu::Buffer::new();
+    let mut digits = zmij::Buffer::new();
     for k in 0..r.time.len() {
         row.clear();
         push_f64(&mut row, &mut digits, r.time[k]);
@@ -120,14 +120,14 @@ pub fn write_csv(path: &Path, r: &Record) -> std::io::Result<()> {
 }
 
 /// Appends `x` as `format!("{x:?}")` does: the shortest decimal that reads back to the same bits,
-/// positional for 0 and 1e-4 <= |x| < 1e16, else in exponent form, by `ryu`. The two choose the
+/// positional for 0 and 1e-4 <= |x| < 1e16, else in exponent form, by `zmij` (Schubfach; the ryu layout). The two choose the
 /// same digits (shortest, then closest) except on an exact tie between two closest candidates,
-/// which `ryu` breaks to even and the standard library upwards; [`tie_free`] tells the values
+/// which `zmij` and `ryu` break to even and the standard library upwards; [`tie_free`] tells the values
 /// where none can happen (every recorded value but a few short binary fractions). The layouts
-/// agree but for 1e-5 <= |x| < 1e-4, which `ryu` writes positionally (`0.0000123`) and the
+/// agree but for 1e-5 <= |x| < 1e-4, which `zmij` writes positionally (`0.0000123`) and the
 /// standard library as `1.23e-5`: rewritten here. The rest (a possible tie, subnormals, NaN, inf)
 /// goes through `{:?}`.
-fn push_f64(out: &mut Vec<u8>, digits: &mut ryu::Buffer, x: f64) {
+fn push_f64(out: &mut Vec<u8>, digits: &mut zmij::Buffer, x: f64) {
     let a = x.abs();
     if a == 0.0 || (a.is_finite() && a >= f64::MIN_POSITIVE && tie_free(x)) {
         let text = digits.format_finite(x).as_bytes();
@@ -190,7 +190,7 @@ mod csv_tests {
         let mut special = vec![0.0, -0.0, 1.0, -1.0, 10.0, 0.1, 1e-4, 9.999999999999999e-5, 1e16, 9.999999999999998e15];
         special.extend([1e15, 1e-5, 1e-7, 123456789.0, f64::MIN_POSITIVE, 5e-324, f64::MAX, f64::MIN]);
         special.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.4584884210526316, 4.35564]);
-        // exact ties of two 17-digit candidates (ryu: to even; the standard library: upwards)
+        // exact ties of two 17-digit candidates (zmij: to even; the standard library: upwards)
         special.extend([31244434427182.5625, -1308548795726862.25, 2249764875225732.25, 0.125, 1024.5]);
         special.extend([0.5, -0.25, 1.5e-5, -2e-5, 1e-5, 9.99e-5, 3.0517578125e-5, 1.52587890625e-5]);
         let mut state = 0x9E37_79B9_7F4A_7C15_u64;
@@ -206,7 +206,7 @@ mod csv_tests {
             // and short binary fractions k / 2^n, where the ties are
             special.push((z >> (z % 40 + 10)) as f64 / (1u64 << (z % 31)) as f64);
         }
-        let mut digits = ryu::Buffer::new();
+        let mut digits = zmij::Buffer::new();
         let mut out = Vec::new();
         for x in special {
             out.clear();
