@@ -120,13 +120,13 @@ pub fn write_csv(path: &Path, r: &Record) -> std::io::Result<()> {
 }
 
 /// Appends `x` as `format!("{x:?}")` does: the shortest decimal that reads back to the same bits,
-/// positional for 0 and 1e-4 <= |x| < 1e16, else in exponent form, by `zmij` (Schubfach; the ryu layout). The two choose the
-/// same digits (shortest, then closest) except on an exact tie between two closest candidates,
-/// which `zmij` and `ryu` break to even and the standard library upwards; [`tie_free`] tells the values
-/// where none can happen (every recorded value but a few short binary fractions). The layouts
-/// agree but for 1e-5 <= |x| < 1e-4, which `zmij` writes positionally (`0.0000123`) and the
-/// standard library as `1.23e-5`: rewritten here. The rest (a possible tie, subnormals, NaN, inf)
-/// goes through `{:?}`.
+/// positional for 0 and 1e-4 <= |x| < 1e16, else in exponent form, by `zmij` (Schubfach, in
+/// ryu's layout). The two choose the same digits (shortest, then closest) except on an exact tie
+/// between two closest candidates, which `zmij` breaks to even and the standard library upwards;
+/// [`tie_free`] tells the values where none can happen (every recorded value but a few short
+/// binary fractions). The layouts agree but for 1e-5 <= |x| < 1e-4, which `zmij` writes
+/// positionally (`0.0000123`) and the standard library as `1.23e-5`: rewritten here. The rest (a
+/// possible tie, subnormals, NaN, inf) goes through `{:?}`.
 fn push_f64(out: &mut Vec<u8>, digits: &mut zmij::Buffer, x: f64) {
     let a = x.abs();
     if a == 0.0 || (a.is_finite() && a >= f64::MIN_POSITIVE && tie_free(x)) {
