@@ -178,6 +178,11 @@ fn not_settable(causality: Causality, variability: Variability, state: CallState
     None
 }
 
+/// The most values [`Instance::set_reals`] sets in one pass in step-complete mode (the replaced
+/// values are kept on the stack, 192 bytes); a longer call checks all, then stores. Every controller's input call of
+/// this project's runners fits.
+const SET_UNDO: usize = 24;
+
 /// Runs of consecutive value references, `[start, end)`.
 type Runs = Box<[(usize, usize)]>;
 
@@ -238,6 +243,12 @@ pub struct Instance<M: Model> {
     real_plain: Box<[bool]>,
     /// Per value reference: what the Real write fast path tests, compact.
     real_set: Box<[RealSet]>,
+    /// Per value reference: [`RealSet::lo`] and [`RealSet::hi`] of a Real variable settable in
+    /// step-complete mode (where a Co-Simulation master sets its inputs), NaN for any other (NaN
+    /// fails both comparisons): there, the whole test of the write fast path is the comparison
+    /// pair, two loads by value reference.
+    step_lo: Box<[f64]>,
+    step_hi: Box<[f64]>,
     /// Co-Simulation: a step ended since the state and derivative rows were last written.
     local_rows_pending: bool,
 }
@@ -248,6 +259,9 @@ impl<M: Model> Instance<M> {
         let (access, output_runs) = access_table(&core.vars);
         let real_plain = access.iter().map(|a| a.real_plain).collect();
         let real_set = access.iter().map(|a| RealSet { lo: a.lo, hi: a.hi, states: a.real_set_states }).collect();
+        let in_step = |a: &Access| a.real_set_states & CallState::StepComplete as u16 != 0;
+        let step_lo = access.iter().map(|a| if in_step(a) { a.lo } else { f64::NAN }).collect();
+        let step_hi = access.iter().map(|a| if in_step(a) { a.hi } else { f64::NAN }).collect();
         Instance {
             log,
             core,
@@ -260,6 +274,8 @@ impl<M: Model> Instance<M> {
             output_runs,
             real_plain,
             real_set,
+            step_lo,
+            step_hi,
             local_rows_pending: false,
         }
     }
@@ -559,18 +575,46 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal` on the step path: every value a Real variable's, settable in this state and
-    /// inside its range, so each is stored as it came — one mask test and one comparison pair
-    /// per value, then the stores. Anything else (a value to clamp or refuse, a call before
-    /// initialization ends, where presets run) takes [`Instance::set`], which gives the same
-    /// answer as before with its log line.
+    /// inside its range, so each is stored as it came — one comparison pair per value (and a mask
+    /// test outside step-complete mode), and its store. Anything else (a value to clamp or
+    /// refuse, a call before initialization ends, where presets run) takes [`Instance::set`],
+    /// which gives the same answer as before with its log line.
     pub fn set_reals(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
         let state = self.core.state as u16;
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
+        if before_run {
+            return self.set(func, vrs, |i| Incoming::Real(values[i]));
+        }
+        if self.core.state == CallState::StepComplete && vrs.len() <= SET_UNDO {
+            // One pass: each value checked and stored, the value it replaced kept. The first
+            // value that is not plain puts the replaced values back (last first, so a value
+            // reference given twice gets its first value back) and the full path answers the
+            // call, so a refused call still changes nothing. (Checking everything before storing
+            // anything reads every value reference twice.)
+            let mut old = [0.0_f64; SET_UNDO];
+            let store = self.core.vars.values_mut();
+            let n = self.step_lo.len().min(self.step_hi.len()).min(store.len());
+            let (lo, hi, store) = (&self.step_lo[..n], &self.step_hi[..n], &mut store[..n]);
+            for (k, (&vr, &x)) in vrs.iter().zip(values).enumerate() {
+                let vr = vr as usize;
+                if vr < n && x >= lo[vr] && x <= hi[vr] {
+                    old[k] = std::mem::replace(&mut store[vr], x);
+                } else {
+                    for j in (0..k).rev() {
+                        store[vrs[j] as usize] = old[j];
+                    }
+                    return self.set(func, vrs, |i| Incoming::Real(values[i]));
+                }
+            }
+            self.outputs_current = false;
+            self.stale = true;
+            return Status::Ok;
+        }
         let table = &self.real_set[..];
         let n = table.len();
         // Every value checked before any is stored (a refused call changes nothing); the first
         // value that is not plain ends the check (the full path below answers the call).
-        let mut all_plain = !before_run;
+        let mut all_plain = true;
         for (&vr, &x) in vrs.iter().zip(values) {
             let vr = vr as usize;
             if !(vr < n && {

@@ -696,6 +696,13 @@ impl Vars {
         &self.values
     }
 
+    /// The values by value reference, to store into (the checked step path of `fmi2SetReal`,
+    /// which leaves the "set by the master" flags as [`Vars::set_many`] does).
+    #[inline]
+    pub(crate) fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
     #[inline]
     pub fn explicit_flags(&self) -> &[bool] {
         &self.explicit

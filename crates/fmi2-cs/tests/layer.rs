@@ -169,6 +169,34 @@ fn set_is_atomic() {
     assert_eq!(h.get("u"), 0.0, "the valid first value must not be stored either");
 }
 
+/// The step path's `fmi2SetReal` stores as it checks; a refused value puts back what it stored,
+/// a value reference given twice included, and a value to clamp or refuse gets the full answer.
+#[test]
+fn set_reals_in_a_step_is_atomic() {
+    let mut h = Harness::<Dahlquist>::new();
+    h.init(0.0);
+    let (u, k, x) = (h.vr("u"), h.vr("k"), h.vr("x"));
+    assert_eq!(h.instance.set_reals(Func::SetReal, &[u, k], &[2.0, 3.0]), Fmi2Status::Ok);
+    assert_eq!((h.get("u"), h.get("k")), (2.0, 3.0));
+    let refused: [(&[u32], &[f64]); 4] = [
+        (&[u, u, k, u], &[5.0, 6.0, 7.0, f64::NAN]),
+        (&[u, k, k], &[5.0, 7.0, 101.0]),
+        (&[u, x], &[5.0, 1.0]),
+        (&[k, u, 1000], &[7.0, 5.0, 1.0]),
+    ];
+    for (vrs, values) in refused {
+        assert_eq!(h.instance.set_reals(Func::SetReal, vrs, values), Fmi2Status::Error, "{vrs:?} {values:?}");
+        assert_eq!((h.get("u"), h.get("k")), (2.0, 3.0), "{vrs:?} {values:?}: nothing of it stored");
+    }
+    // Many values (past the one-pass room) take the check-then-store loop, with the same answer.
+    let (vrs, mut values) = (vec![u; 40], vec![9.0; 40]);
+    assert_eq!(h.instance.set_reals(Func::SetReal, &vrs, &values), Fmi2Status::Ok);
+    assert_eq!(h.get("u"), 9.0);
+    values[39] = f64::INFINITY;
+    assert_eq!(h.instance.set_reals(Func::SetReal, &vrs, &values), Fmi2Status::Error);
+    assert_eq!(h.get("u"), 9.0);
+}
+
 #[test]
 fn set_is_atomic_when_the_models_hook_refuses() {
     let mut h = Harness::<Dahlquist>::new();
