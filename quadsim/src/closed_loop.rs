@@ -10,7 +10,8 @@
 //!   1. read the plant outputs the controller takes (same names);
 //!   2. set them and the reference r(t_k) on the controller (one fmi2SetReal);
 //!   3. read the controller's `motor_cmd`;
-//!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant;
+//!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant (one
+//!      fmi2SetReal);
 //!   5. record;
 //!   6. controller.doStep(t_k, h_k), plant.doStep(t_k, h_k) (the scenario's `order`: `jacobi`; with
 //!      `gauss_seidel` the controller's output after its step is set on the plant before the
@@ -350,6 +351,18 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         let mut c_set_values = vec![0.0; c_set_vrs.len()];
         let mut u_mapped = vec![0.0; nu];
         let mut rec_b = vec![0_i32; rec_plant_bool.len()];
+        // The plant's inputs of one fmi2SetReal: the commands, then the fault inputs the schedule
+        // has set so far (in this order, as two calls would set them); the references are
+        // rebuilt when the schedule changes, within the capacity reserved here.
+        let mut p_set_vrs: Vec<u32> = Vec::with_capacity(nu + fault_names.len());
+        let mut p_set_values = vec![0.0; nu + fault_names.len()];
+        let plant_inputs = |vrs: &mut Vec<u32>, values: &mut [f64], faults: &FaultSchedule| {
+            vrs.clear();
+            vrs.extend_from_slice(&c2p_to);
+            vrs.extend_from_slice(&faults.active_vrs);
+            values[nu..][..faults.active_values.len()].copy_from_slice(&faults.active_values);
+        };
+        plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
         let mut progress = Progress::new(&controller.model_identifier, t_end, options.progress);
         let mut reference_row = 0_usize;
         let mut t = 0.0_f64;
@@ -384,10 +397,11 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 &ctrl_out[..nu]
             };
             let faults_changed = faults.advance(t);
-            p.set_reals(&c2p_to, u)?;
-            if !faults.active_vrs.is_empty() {
-                p.set_reals(&faults.active_vrs, &faults.active_values)?;
+            if faults_changed {
+                plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
             }
+            p_set_values[..nu].copy_from_slice(u);
+            p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
 
             if !rec_plant_bool.is_empty() {
                 p.get_booleans(&rec_plant_bool, &mut rec_b)?;
