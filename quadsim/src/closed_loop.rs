@@ -278,9 +278,14 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let mut c_vrs = c2p_from.clone();
     let ctrl_slot: Vec<usize> = rec_ctrl.iter().map(|&vr| slot_of(&mut c_vrs, vr)).collect();
     let nu = c2p_from.len();
-    // Everything a record row takes, in one buffer: [plant reals | controller reals | plant
-    // Booleans (0/1) | reference x, y, z, yaw | fault values | commands as set].
-    let (o_p, o_c) = (0, p_vrs.len());
+    // Everything a record row takes, in one buffer: [the controller's reference inputs | plant
+    // reals | controller reals | plant Booleans (0/1) | reference x, y, z, yaw | fault values |
+    // commands as set]. Without a mapping the first two parts, up to the plant reals the
+    // controller takes, are its fmi2SetReal values as they are (the references first, see
+    // `c_loop_vrs`): the plant's fmi2GetReal writes them in place, nothing is copied.
+    let nref = ref_slots.len();
+    let (o_q, o_p) = (0, nref);
+    let o_c = o_p + p_vrs.len();
     let o_b = o_c + c_vrs.len();
     let o_r = o_b + rec_plant_bool.len();
     let o_f = o_r + 4;
@@ -292,6 +297,10 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             Source::PlantReal(i) => o_p + plant_slot[i],
             Source::PlantBoolean(i) => o_b + i,
             Source::ControllerReal(i) => o_c + ctrl_slot[i],
+            // Without a mapping, a recorded reference is one the controller takes, as it takes it.
+            Source::Reference(slot) if !mapped => {
+                o_q + ref_slots.iter().position(|&k| k == slot).expect("a reference input's slot")
+            }
             Source::Reference(slot) => o_r + slot,
             Source::Fault(k) => o_f + k,
             Source::Command(j) => o_u + j,
@@ -349,6 +358,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         // --- the loop: no allocation from here on ----------------------------------------------
         let mut scratch = vec![0.0; scratch_len];
         let mut c_set_values = vec![0.0; c_set_vrs.len()];
+        // The controller's inputs in the order of the record buffer's head (unmapped runs): the
+        // references, then the plant outputs. The order of values in one call changes nothing.
+        let c_loop_vrs: Vec<u32> = c_set_vrs[ny..].iter().chain(&c_set_vrs[..ny]).copied().collect();
         let mut u_mapped = vec![0.0; nu];
         let mut rec_b = vec![0_i32; rec_plant_bool.len()];
         // The plant's inputs of one fmi2SetReal: the commands, then the fault inputs the schedule
@@ -368,25 +380,30 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
-            let (plant_out, rest) = scratch.split_at_mut(o_c);
+            let (head, rest) = scratch.split_at_mut(o_c);
             let (ctrl_out, rest) = rest.split_at_mut(o_b - o_c);
             let (bools, rest) = rest.split_at_mut(o_r - o_b);
             let (r_out, rest) = rest.split_at_mut(4);
             let (fault_out, u_out) = rest.split_at_mut(o_u - o_f);
 
-            p.get_reals(&p_vrs, plant_out)?;
+            p.get_reals(&p_vrs, &mut head[o_p..])?;
             let r = reference.at_forward(t, &mut reference_row);
-            r_out.copy_from_slice(&r);
-            c_set_values[..ny].copy_from_slice(&plant_out[..ny]);
-            for (v, slot) in c_set_values[ny..].iter_mut().zip(&ref_slots) {
-                *v = r[*slot];
-            }
             if mapped {
+                r_out.copy_from_slice(&r);
+                c_set_values[..ny].copy_from_slice(&head[o_p..][..ny]);
+                for (v, slot) in c_set_values[ny..].iter_mut().zip(&ref_slots) {
+                    *v = r[*slot];
+                }
                 for (v, (a, b)) in c_set_values.iter_mut().zip(&in_affine) {
                     *v = *a * *v + *b;
                 }
+                c.set_reals(&c_set_vrs, &c_set_values)?;
+            } else {
+                for (v, slot) in head[o_q..o_p].iter_mut().zip(&ref_slots) {
+                    *v = r[*slot];
+                }
+                c.set_reals(&c_loop_vrs, &head[o_q..o_p + ny])?;
             }
-            c.set_reals(&c_set_vrs, &c_set_values)?;
             c.get_reals(&c_vrs, ctrl_out)?;
             let u: &[f64] = if mapped {
                 for ((v, x), (a, b)) in u_mapped.iter_mut().zip(&ctrl_out[..nu]).zip(&out_affine) {
