@@ -239,8 +239,10 @@ pub struct Instance<M: Model> {
     access: Box<[Access]>,
     /// Consecutive output value references `[start, end)`.
     output_runs: Runs,
-    /// Per value reference: [`Access::real_plain`], dense (the read fast path's one load).
-    real_plain: Box<[bool]>,
+    /// Per value reference: 0 where [`Access::real_plain`], NaN elsewhere. The read fast path's
+    /// one test per value: `x · plain_zero` is ±0 for a plain Real with a finite value and NaN
+    /// for anything else, so one sum of them says whether every value read is both.
+    plain_zero: Box<[f64]>,
     /// Per value reference: what the Real write fast path tests, compact.
     real_set: Box<[RealSet]>,
     /// Per value reference: [`RealSet::lo`] and [`RealSet::hi`] of a Real variable settable in
@@ -257,7 +259,7 @@ impl<M: Model> Instance<M> {
     pub fn new(log: Log, ctx: Context) -> Self {
         let core = Core::new(&ctx);
         let (access, output_runs) = access_table(&core.vars);
-        let real_plain = access.iter().map(|a| a.real_plain).collect();
+        let plain_zero = access.iter().map(|a| if a.real_plain { 0.0 } else { f64::NAN }).collect();
         let real_set = access.iter().map(|a| RealSet { lo: a.lo, hi: a.hi, states: a.real_set_states }).collect();
         let in_step = |a: &Access| a.real_set_states & CallState::StepComplete as u16 != 0;
         let step_lo = access.iter().map(|a| if in_step(a) { a.lo } else { f64::NAN }).collect();
@@ -272,7 +274,7 @@ impl<M: Model> Instance<M> {
             indicators: Vec::new(),
             access,
             output_runs,
-            real_plain,
+            plain_zero,
             real_set,
             step_lo,
             step_hi,
@@ -641,12 +643,12 @@ impl<M: Model> Instance<M> {
     pub fn get_reals(&mut self, func: Func, vrs: &[u32], out: &mut [f64]) -> Status {
         if self.core.state != CallState::InitializationMode && !self.model_exchange {
             // One pass without an early exit: every value copied, whether all are plain Reals
-            // one flag, whether all are finite one sum (x · 0 is ±0 for a finite x, NaN for ±∞
-            // and NaN). A call that is not all plain and finite is answered by the full loop
-            // below, from an output cleared first, so nothing non-finite leaves even then.
+            // with finite values one sum (`plain_zero`); the value references in range one flag.
+            // A call that is not all plain and finite is answered by the full loop below, from
+            // an output cleared first, so nothing non-finite leaves even then.
             let values = self.core.vars.values();
-            let n = self.real_plain.len().min(values.len());
-            let (plain, values) = (&self.real_plain[..n], &values[..n]);
+            let n = self.plain_zero.len().min(values.len());
+            let (plain_zero, values) = (&self.plain_zero[..n], &values[..n]);
             let mut all = vrs.len() == out.len();
             let mut zeros = 0.0;
             for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
@@ -654,8 +656,7 @@ impl<M: Model> Instance<M> {
                 if vr < n {
                     let x = values[vr];
                     *slot = x;
-                    zeros += x * 0.0;
-                    all &= plain[vr];
+                    zeros += x * plain_zero[vr];
                 } else {
                     all = false;
                 }
