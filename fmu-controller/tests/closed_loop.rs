@@ -404,3 +404,25 @@ fn a_step_needing_too_many_samples_is_refused_before_any_work() {
     assert_ne!(status, fmi2_cs::Fmi2Status::Ok);
     assert!(pid.log().join("\n").contains("max_samples_per_step = 10"));
 }
+
+/// The layer skips the outputs' finiteness check after a step whose model says it wrote none:
+/// the sampled law says so exactly for the steps between its sample instants (5 ms here).
+#[test]
+fn a_step_between_sample_instants_says_it_wrote_no_output() {
+    use fmi2_cs::Model;
+    let mut pid = Harness::<QuadPid>::new();
+    pid.set("position_ref[3]", 2.0).init(0.0);
+    let mut written = 0;
+    for k in 0..50 {
+        let t = pid.time();
+        let before = (pid.get_array::<4>("motor_cmd"), pid.get("thrust_cmd"));
+        pid.step(0.001);
+        if pid.model().step_wrote_outputs(t) {
+            written += 1;
+            assert_eq!(k % 5, 0, "a sample instant at step {k}");
+        } else {
+            assert_eq!((pid.get_array::<4>("motor_cmd"), pid.get("thrust_cmd")), before, "step {k}");
+        }
+    }
+    assert_eq!(written, 10);
+}

@@ -173,4 +173,17 @@ impl<L: ControlLaw> Model for Sampled<L> {
         }
         Ok(())
     }
+
+    /// Only an update writes outputs: whether the last sample instant run, `next_sample − 1`,
+    /// is one of this step's. The step before ended at `time` and its loop stopped at the first
+    /// instant not before `time − 1e-9 ts` (the same expression), so the last instant run is
+    /// before that exactly when no instant fell in this step. No instant run yet: the outputs are
+    /// initialization's.
+    fn step_wrote_outputs(&self, time: f64) -> bool {
+        let Some(last) = self.next_sample.checked_sub(1) else { return false };
+        let ts = self.sample_period;
+        let last_run = self.start_time + last as f64 * ts;
+        // (A NaN comparison answers "written": the check runs.)
+        !matches!(last_run.partial_cmp(&(time - 1e-9 * ts)), Some(std::cmp::Ordering::Less))
+    }
 }

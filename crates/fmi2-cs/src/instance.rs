@@ -253,6 +253,9 @@ pub struct Instance<M: Model> {
     step_hi: Box<[f64]>,
     /// Co-Simulation: a step ended since the state and derivative rows were last written.
     local_rows_pending: bool,
+    /// The outputs in the store passed the finiteness check after a step, and nothing but the
+    /// model's steps has written them since (see [`Model::step_wrote_outputs`]).
+    outputs_checked: bool,
 }
 
 impl<M: Model> Instance<M> {
@@ -279,6 +282,7 @@ impl<M: Model> Instance<M> {
             step_lo,
             step_hi,
             local_rows_pending: false,
+            outputs_checked: false,
         }
     }
 
@@ -405,6 +409,7 @@ impl<M: Model> Instance<M> {
         self.core = Core::new(&self.ctx);
         self.stale = true;
         self.local_rows_pending = false;
+        self.outputs_checked = false;
         Status::Ok
     }
 
@@ -422,6 +427,7 @@ impl<M: Model> Instance<M> {
     /// [`Instance::write_state_and_derivative_rows`]).
     pub fn restored(&mut self) {
         self.local_rows_pending = false;
+        self.outputs_checked = false;
         self.invalidate();
     }
 
@@ -839,9 +845,13 @@ impl<M: Model> Instance<M> {
             return Status::Error;
         }
         self.local_rows_pending = true;
-        if let Err(s) = self.check_outputs_finite("fmi2DoStep") {
-            self.core.state = CallState::Error;
-            return s;
+        if !self.outputs_checked || self.core.model.step_wrote_outputs(expected) {
+            if let Err(s) = self.check_outputs_finite("fmi2DoStep") {
+                self.outputs_checked = false;
+                self.core.state = CallState::Error;
+                return s;
+            }
+            self.outputs_checked = true;
         }
         self.core.time = end;
         Status::Ok

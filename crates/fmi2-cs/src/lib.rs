@@ -192,6 +192,16 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// nothing else (values read before it in the same `fmi2GetReal` are not read again). A model
     /// that writes them in `do_step`, or has none, keeps the default.
     fn write_state_and_derivative_rows(&mut self, _vars: &mut Vars) {}
+
+    /// Whether the [`Model::do_step`] from `time` that just returned `Ok` may have written an
+    /// output. The layer checks that every output is finite after a step only then (and after
+    /// anything else that replaced the outputs, a restored state say): a model whose step often
+    /// writes none (a sampled law between its sample instants) answers `false` for those, and
+    /// the outputs it kept are the ones checked before. Must not answer `false` for a step that
+    /// wrote one.
+    fn step_wrote_outputs(&self, _time: f64) -> bool {
+        true
+    }
 }
 
 /// Declares a model's variable table and the plain enum that names its
