@@ -102,8 +102,8 @@ impl Record {
 struct Columns {
     data: Vec<f64>,
     stride: usize,
-    /// `(j * stride, scratch index)` of every column.
-    plan: Vec<(usize, usize)>,
+    /// The scratch index of every column.
+    plan: Vec<usize>,
 }
 
 impl Columns {
@@ -123,14 +123,18 @@ impl Columns {
         }
         self.data = data;
         self.stride = stride;
-        self.plan = gather.iter().enumerate().map(|(j, &i)| (j * stride, i)).collect();
+        self.plan = gather.to_vec();
     }
 
-    /// Row `k` from `scratch`.
+    /// Row `k` (below `stride`) from `scratch`.
     #[inline]
     fn write(&mut self, k: usize, scratch: &[f64]) {
-        for &(base, i) in &self.plan {
-            self.data[base + k] = scratch[i];
+        // Column by column: `k < stride` once, then each column's slot without a bounds check.
+        if k >= self.stride {
+            return;
+        }
+        for (column, &i) in self.data.chunks_exact_mut(self.stride).zip(&self.plan) {
+            column[k] = scratch[i];
         }
     }
 }
