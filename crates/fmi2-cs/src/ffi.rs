@@ -459,11 +459,10 @@ pub fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
 fn get_values<M: Model, T>(
     c: Fmi2Component,
     func: Func,
-    ty: VarType,
     vr: *const c_uint,
     n: usize,
     value: *mut T,
-    convert: impl Fn(f64) -> T,
+    get: impl FnOnce(&mut Instance<M>, &[u32], &mut [T]) -> Fmi2Status,
 ) -> Fmi2Status {
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);
@@ -471,7 +470,7 @@ fn get_values<M: Model, T>(
         // SAFETY: non-null (or n = 0); the master provides n value
         // references and room for n values (FMI contract).
         let (vrs, out) = unsafe { (slice(vr, n), slice_mut(value, n)) };
-        inst.get(func, ty, vrs, out, convert)
+        get(inst, vrs, out)
     })
 }
 
@@ -505,11 +504,15 @@ pub fn get_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: 
 }
 
 pub fn get_integer<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
-    get_values::<M, c_int>(c, Func::GetInteger, VarType::Integer, vr, n, value, |x| x as c_int)
+    let func = Func::GetInteger;
+    get_values::<M, c_int>(c, func, vr, n, value, |inst, vrs, out| {
+        inst.get(func, VarType::Integer, vrs, out, |x| x as c_int)
+    })
 }
 
 pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
-    get_values::<M, c_int>(c, Func::GetBoolean, VarType::Boolean, vr, n, value, |x| c_int::from(x != 0.0))
+    let func = Func::GetBoolean;
+    get_values::<M, c_int>(c, func, vr, n, value, |inst, vrs, out| inst.get_booleans(func, vrs, out))
 }
 
 pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {

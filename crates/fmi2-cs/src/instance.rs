@@ -243,6 +243,9 @@ pub struct Instance<M: Model> {
     /// one test per value: `x · plain_zero` is ±0 for a plain Real with a finite value and NaN
     /// for anything else, so one sum of them says whether every value read is both.
     plain_zero: Box<[f64]>,
+    /// Per value reference: a Boolean variable (never a lazily written row), dense (the Boolean
+    /// read fast path's one test).
+    boolean: Box<[bool]>,
     /// Per value reference: what the Real write fast path tests, compact.
     real_set: Box<[RealSet]>,
     /// Per value reference: [`RealSet::lo`] and [`RealSet::hi`] of a Real variable settable in
@@ -263,6 +266,7 @@ impl<M: Model> Instance<M> {
         let core = Core::new(&ctx);
         let (access, output_runs) = access_table(&core.vars);
         let plain_zero = access.iter().map(|a| if a.real_plain { 0.0 } else { f64::NAN }).collect();
+        let boolean = access.iter().map(|a| a.ty == VarType::Boolean && !a.lazy).collect();
         let real_set = access.iter().map(|a| RealSet { lo: a.lo, hi: a.hi, states: a.real_set_states }).collect();
         let in_step = |a: &Access| a.real_set_states & CallState::StepComplete as u16 != 0;
         let step_lo = access.iter().map(|a| if in_step(a) { a.lo } else { f64::NAN }).collect();
@@ -278,6 +282,7 @@ impl<M: Model> Instance<M> {
             access,
             output_runs,
             plain_zero,
+            boolean,
             real_set,
             step_lo,
             step_hi,
@@ -673,6 +678,39 @@ impl<M: Model> Instance<M> {
             out.fill(0.0);
         }
         self.get(func, VarType::Real, vrs, out, |x| x)
+    }
+
+    /// `fmi2GetBoolean`: [`Instance::get`] with a fast loop for what a step path reads — Boolean
+    /// variables, outside initialization mode and in Co-Simulation (as [`Instance::get_reals`]).
+    /// A call that is not all of them is answered by [`Instance::get`], from the start.
+    pub fn get_booleans(&mut self, func: Func, vrs: &[u32], out: &mut [std::ffi::c_int]) -> Status {
+        if self.core.state != CallState::InitializationMode && !self.model_exchange {
+            let values = self.core.vars.values();
+            let n = self.boolean.len().min(values.len());
+            let (boolean, values) = (&self.boolean[..n], &values[..n]);
+            let mut all = vrs.len() == out.len();
+            for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+                let vr = vr as usize;
+                if vr < n {
+                    *slot = std::ffi::c_int::from(values[vr] != 0.0);
+                    all &= boolean[vr];
+                } else {
+                    all = false;
+                }
+            }
+            if all {
+                return Status::Ok;
+            }
+        }
+        self.get_booleans_in_full(func, vrs, out)
+    }
+
+    /// [`Instance::get_booleans`] beyond its fast loop, out of line (the fast path's function
+    /// stays small: no registers and stack to save for the full loop).
+    #[cold]
+    #[inline(never)]
+    fn get_booleans_in_full(&mut self, func: Func, vrs: &[u32], out: &mut [std::ffi::c_int]) -> Status {
+        self.get(func, VarType::Boolean, vrs, out, |x| std::ffi::c_int::from(x != 0.0))
     }
 
     /// Sets values atomically: every value is checked before any is stored,
