@@ -596,7 +596,7 @@ impl<M: Model> Instance<M> {
         let state = self.core.state as u16;
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
         if before_run {
-            return self.set(func, vrs, |i| Incoming::Real(values[i]));
+            return self.set_reals_in_full(func, vrs, values);
         }
         if self.core.state == CallState::StepComplete && vrs.len() <= SET_UNDO {
             // One pass: each value checked and stored, the value it replaced kept. The first
@@ -616,7 +616,7 @@ impl<M: Model> Instance<M> {
                     for j in (0..k).rev() {
                         store[vrs[j] as usize] = old[j];
                     }
-                    return self.set(func, vrs, |i| Incoming::Real(values[i]));
+                    return self.set_reals_in_full(func, vrs, values);
                 }
             }
             self.outputs_current = false;
@@ -639,12 +639,20 @@ impl<M: Model> Instance<M> {
             }
         }
         if !all_plain {
-            return self.set(func, vrs, |i| Incoming::Real(values[i]));
+            return self.set_reals_in_full(func, vrs, values);
         }
         self.outputs_current = false;
         self.stale = true;
         self.core.vars.set_many(vrs, values);
         Status::Ok
+    }
+
+    /// [`Instance::set_reals`] beyond its fast loops, out of line (the fast path's function stays
+    /// small: no registers and stack to save for the full path, which copies the store to undo).
+    #[cold]
+    #[inline(never)]
+    fn set_reals_in_full(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
+        self.set(func, vrs, |i| Incoming::Real(values[i]))
     }
 
     /// `fmi2GetReal`: [`Instance::get`] with a fast loop for what a step path reads — Real
@@ -677,6 +685,14 @@ impl<M: Model> Instance<M> {
             }
             out.fill(0.0);
         }
+        self.get_reals_in_full(func, vrs, out)
+    }
+
+    /// [`Instance::get_reals`] beyond its fast loop, out of line and cold (as
+    /// [`Instance::set_reals_in_full`]).
+    #[cold]
+    #[inline(never)]
+    fn get_reals_in_full(&mut self, func: Func, vrs: &[u32], out: &mut [f64]) -> Status {
         self.get(func, VarType::Real, vrs, out, |x| x)
     }
 
