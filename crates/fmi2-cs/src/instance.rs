@@ -865,32 +865,18 @@ impl<M: Model> Instance<M> {
 
     pub fn do_step(&mut self, current: f64, step: f64) -> Status {
         let expected = self.core.time;
-        // Comparisons rather than is_finite (which compiles to integer classification here):
-        // NaN fails every `<=`, ±∞ fails `<= f64::MAX`.
-        let current_finite = current.abs() <= f64::MAX;
-        if !current_finite || (current - expected).abs() > time_tolerance(expected) {
-            self.log
-                .error(format_args!("fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"));
-            return Status::Error;
-        }
-        if !(step > 0.0 && step <= f64::MAX) {
-            self.log.error(format_args!("fmi2DoStep: communicationStepSize {step} must be positive"));
-            return Status::Error;
-        }
         let end = expected + step;
-        if end <= expected {
-            // t + h == t in floating point: the step would not advance time,
-            // and the next call's communication point would be wrong.
-            self.log.error(format_args!(
-                "fmi2DoStep: communicationStepSize {step} is too small to advance time from {expected} (t + h == t)"
-            ));
-            return Status::Error;
-        }
-        if let Some(stop) = self.core.stop_time
-            && end > stop + time_tolerance(stop)
-        {
-            self.log.error(format_args!("fmi2DoStep: step to {end} passes the stop time {stop}"));
-            return Status::Error;
+        // The arguments a step takes, in one test; anything else is refused, with its message,
+        // out of line (`refuse_step`). Comparisons rather than is_finite (which compiles to
+        // integer classification here): NaN fails every `<=`, ±∞ fails `<= f64::MAX`.
+        let plain = current.abs() <= f64::MAX
+            && (current - expected).abs() <= time_tolerance(expected)
+            && step > 0.0
+            && step <= f64::MAX
+            && end > expected
+            && self.core.stop_time.is_none_or(|stop| end <= stop + time_tolerance(stop));
+        if !plain && let Some(refused) = self.refuse_step(current, step) {
+            return refused;
         }
         let core = &mut self.core;
         if let Err(message) = core.model.do_step(&mut core.vars, expected, step, &mut self.log) {
@@ -911,6 +897,43 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
+    /// The step's argument checks one by one, with the message of the first that fails (the
+    /// refusal), `None` if all pass. Out of line and cold: [`Instance::do_step`] calls it only
+    /// when its one test fails.
+    #[cold]
+    #[inline(never)]
+    fn refuse_step(&mut self, current: f64, step: f64) -> Option<Status> {
+        let expected = self.core.time;
+        // Comparisons rather than is_finite (which compiles to integer classification here):
+        // NaN fails every `<=`, ±∞ fails `<= f64::MAX`.
+        let current_finite = current.abs() <= f64::MAX;
+        if !current_finite || (current - expected).abs() > time_tolerance(expected) {
+            self.log
+                .error(format_args!("fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"));
+            return Some(Status::Error);
+        }
+        if !(step > 0.0 && step <= f64::MAX) {
+            self.log.error(format_args!("fmi2DoStep: communicationStepSize {step} must be positive"));
+            return Some(Status::Error);
+        }
+        let end = expected + step;
+        if end <= expected {
+            // t + h == t in floating point: the step would not advance time,
+            // and the next call's communication point would be wrong.
+            self.log.error(format_args!(
+                "fmi2DoStep: communicationStepSize {step} is too small to advance time from {expected} (t + h == t)"
+            ));
+            return Some(Status::Error);
+        }
+        if let Some(stop) = self.core.stop_time
+            && end > stop + time_tolerance(stop)
+        {
+            self.log.error(format_args!("fmi2DoStep: step to {end} passes the stop time {stop}"));
+            return Some(Status::Error);
+        }
+        None
+    }
+
     /// Nothing non-finite ever reaches an output.
     fn check_outputs_finite(&mut self, func: &str) -> Result<(), Status> {
         let vars = &self.core.vars;
@@ -922,6 +945,15 @@ impl<M: Model> Instance<M> {
         if all_finite {
             return Ok(());
         }
+        self.find_non_finite_output(func)
+    }
+
+    /// [`Instance::check_outputs_finite`] after a sum that is not finite: the output that is not,
+    /// if any, logged. Out of line and cold (the check's function saves nothing for it).
+    #[cold]
+    #[inline(never)]
+    fn find_non_finite_output(&mut self, func: &str) -> Result<(), Status> {
+        let vars = &self.core.vars;
         let bad = vars.output_vrs().iter().copied().find(|&vr| !vars.raw(vr as usize).is_finite());
         if let Some(vr) = bad {
             let name = vars.name_of(vr);
