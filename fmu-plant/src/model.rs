@@ -535,8 +535,11 @@ impl QuadrotorPlant {
         } else {
             sensors::gyro_reading(sensed, &fault, time, self.gyro_fault_time)
         };
-        let accel_world =
-            if self.on_ground { [0.0; 3] } else { physics::acceleration_with(&self.coefficients, s, &self.last_input) };
+        let accel_world = if self.on_ground {
+            [0.0; 3]
+        } else {
+            physics::acceleration_with_rotation(&self.coefficients, &rotation, s, &self.last_input)
+        };
         let specific_force = sensors::specific_force(&rotation, accel_world, p.gravity);
 
         let n = noise;

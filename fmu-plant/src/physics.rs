@@ -347,6 +347,13 @@ impl Coefficients {
     fn plain_acceleration(&self, s: &State, u: &Input) -> Vec3 {
         let [w, x, y, z] = s.attitude;
         let body_z = [2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)];
+        self.plain_acceleration_along(body_z, s, u)
+    }
+
+    /// [`Coefficients::plain_acceleration`] with body z in world axes given (the third column of
+    /// R(q), the same expressions: a caller holding R passes its column).
+    #[inline(always)]
+    fn plain_acceleration_along(&self, body_z: Vec3, s: &State, u: &Input) -> Vec3 {
         let thrust: f64 = s.rotor_thrust.iter().sum();
         let d = self.translational_drag;
         let force: Vec3 =
@@ -437,6 +444,15 @@ pub fn acceleration(p: &Params, s: &State, u: &Input) -> Vec3 {
 /// (once per communication point, for the accelerometer).
 pub fn acceleration_with(c: &Coefficients, s: &State, u: &Input) -> Vec3 {
     c.acceleration(s, u)
+}
+
+/// [`acceleration_with`] for a caller that holds `r = rotation(s.attitude)`: the plain path
+/// takes body z from it instead of computing the same column again (the same bits).
+pub fn acceleration_with_rotation(c: &Coefficients, r: &airframe::math::Mat3, s: &State, u: &Input) -> Vec3 {
+    if c.general {
+        return c.acceleration(s, u);
+    }
+    c.plain_acceleration_along([r[0][2], r[1][2], r[2][2]], s, u)
 }
 
 /// The derivative of a state `y` whose `body_rate[2]` holds the total yaw

@@ -483,3 +483,37 @@ fn spin_up_from_a_ground_start_at_zero_thrust_stays_finite() {
     }
     assert!(!h.model().on_ground && h.get("body_rate[3]") > 0.0);
 }
+
+/// The accelerometer's acceleration from the rotation the outputs already hold is the same bits
+/// as the one computed from the quaternion (the plain path takes R's third column, the same
+/// expressions).
+#[test]
+fn acceleration_from_the_rotation_is_the_same_bits() {
+    let p = airframe::PAPER_002;
+    let c = physics::Coefficients::new(&p);
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for _ in 0..1000 {
+        let mut state = physics::State {
+            velocity: [next() * 5.0, next() * 5.0, next() * 5.0],
+            attitude: [next(), next(), next(), next()],
+            rotor_thrust: [next().abs() * 6.0, next().abs() * 6.0, next().abs() * 6.0, next().abs() * 6.0],
+            ..Default::default()
+        };
+        state.normalize_attitude();
+        let input = physics::Input {
+            force_disturbance: [next(), next(), next()],
+            wind: [next() * 3.0, next() * 3.0, next()],
+            ..Default::default()
+        };
+        let r = rotation(state.attitude);
+        let a = physics::acceleration_with(&c, &state, &input);
+        let b = physics::acceleration_with_rotation(&c, &r, &state, &input);
+        assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{state:?}");
+    }
+}
