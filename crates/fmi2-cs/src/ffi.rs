@@ -108,21 +108,34 @@ struct Snapshot<M: Model> {
 macro_rules! non_null {
     ($inst:expr, $func:expr, $ptr:ident) => {
         if $ptr.is_null() {
-            $inst.log.error(format_args!("{}: argument {} is NULL", $func.name(), stringify!($ptr)));
+            null_argument(&mut $inst.log, $func, stringify!($ptr), None);
             return Fmi2Status::Error;
         }
     };
     ($inst:expr, $func:expr, $ptr:ident, $n:expr) => {
         if $n > 0 && $ptr.is_null() {
-            $inst.log.error(format_args!(
-                "{}: argument {} is NULL but its length is {}",
-                $func.name(),
-                stringify!($ptr),
-                $n
-            ));
+            null_argument(&mut $inst.log, $func, stringify!($ptr), Some($n));
             return Fmi2Status::Error;
         }
     };
+}
+
+/// [`non_null!`]'s message, out of line and cold: the entry points' step path keeps no
+/// registers or stack for formatting it.
+#[cold]
+#[inline(never)]
+fn null_argument(log: &mut Log, func: Func, arg: &str, n: Option<usize>) {
+    match n {
+        None => log.error(format_args!("{}: argument {arg} is NULL", func.name())),
+        Some(n) => log.error(format_args!("{}: argument {arg} is NULL but its length is {n}", func.name())),
+    }
+}
+
+/// The `logCalls` line of an entry point, out of line and cold (as [`null_argument`]).
+#[cold]
+#[inline(never)]
+fn log_call(log: &mut Log, func: Func) {
+    log.call(format_args!("{}", func.name()));
 }
 
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
@@ -171,7 +184,7 @@ fn with_handle<M: Model>(
         let h = unsafe { &mut *handle };
         // The enabled test before the message is put together (logCalls is off on every step).
         if h.instance.log.is_enabled(Category::Calls) {
-            h.instance.log.call(format_args!("{}", func.name()));
+            log_call(&mut h.instance.log, func);
         }
         if let Err(status) = h.instance.check_state(func) {
             return status;
