@@ -10,7 +10,8 @@
 //!   1. read the plant outputs the controller takes (same names);
 //!   2. set them and the reference r(t_k) on the controller (one fmi2SetReal);
 //!   3. read the controller's `motor_cmd`;
-//!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant;
+//!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant (one
+//!      fmi2SetReal);
 //!   5. record;
 //!   6. controller.doStep(t_k, h_k), plant.doStep(t_k, h_k) (the scenario's `order`: `jacobi`; with
 //!      `gauss_seidel` the controller's output after its step is set on the plant before the
@@ -101,8 +102,8 @@ impl Record {
 struct Columns {
     data: Vec<f64>,
     stride: usize,
-    /// `(j * stride, scratch index)` of every column.
-    plan: Vec<(usize, usize)>,
+    /// The scratch index of every column.
+    plan: Vec<usize>,
 }
 
 impl Columns {
@@ -122,14 +123,18 @@ impl Columns {
         }
         self.data = data;
         self.stride = stride;
-        self.plan = gather.iter().enumerate().map(|(j, &i)| (j * stride, i)).collect();
+        self.plan = gather.to_vec();
     }
 
-    /// Row `k` from `scratch`.
+    /// Row `k` (below `stride`) from `scratch`.
     #[inline]
     fn write(&mut self, k: usize, scratch: &[f64]) {
-        for &(base, i) in &self.plan {
-            self.data[base + k] = scratch[i];
+        // Column by column: `k < stride` once, then each column's slot without a bounds check.
+        if k >= self.stride {
+            return;
+        }
+        for (column, &i) in self.data.chunks_exact_mut(self.stride).zip(&self.plan) {
+            column[k] = scratch[i];
         }
     }
 }
@@ -277,9 +282,14 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let mut c_vrs = c2p_from.clone();
     let ctrl_slot: Vec<usize> = rec_ctrl.iter().map(|&vr| slot_of(&mut c_vrs, vr)).collect();
     let nu = c2p_from.len();
-    // Everything a record row takes, in one buffer: [plant reals | controller reals | plant
-    // Booleans (0/1) | reference x, y, z, yaw | fault values | commands as set].
-    let (o_p, o_c) = (0, p_vrs.len());
+    // Everything a record row takes, in one buffer: [the controller's reference inputs | plant
+    // reals | controller reals | plant Booleans (0/1) | reference x, y, z, yaw | fault values |
+    // commands as set]. Without a mapping the first two parts, up to the plant reals the
+    // controller takes, are its fmi2SetReal values as they are (the references first, see
+    // `c_loop_vrs`): the plant's fmi2GetReal writes them in place, nothing is copied.
+    let nref = ref_slots.len();
+    let (o_q, o_p) = (0, nref);
+    let o_c = o_p + p_vrs.len();
     let o_b = o_c + c_vrs.len();
     let o_r = o_b + rec_plant_bool.len();
     let o_f = o_r + 4;
@@ -291,6 +301,10 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             Source::PlantReal(i) => o_p + plant_slot[i],
             Source::PlantBoolean(i) => o_b + i,
             Source::ControllerReal(i) => o_c + ctrl_slot[i],
+            // Without a mapping, a recorded reference is one the controller takes, as it takes it.
+            Source::Reference(slot) if !mapped => {
+                o_q + ref_slots.iter().position(|&k| k == slot).expect("a reference input's slot")
+            }
             Source::Reference(slot) => o_r + slot,
             Source::Fault(k) => o_f + k,
             Source::Command(j) => o_u + j,
@@ -348,32 +362,52 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         // --- the loop: no allocation from here on ----------------------------------------------
         let mut scratch = vec![0.0; scratch_len];
         let mut c_set_values = vec![0.0; c_set_vrs.len()];
+        // The controller's inputs in the order of the record buffer's head (unmapped runs): the
+        // references, then the plant outputs. The order of values in one call changes nothing.
+        let c_loop_vrs: Vec<u32> = c_set_vrs[ny..].iter().chain(&c_set_vrs[..ny]).copied().collect();
         let mut u_mapped = vec![0.0; nu];
         let mut rec_b = vec![0_i32; rec_plant_bool.len()];
+        // The plant's inputs of one fmi2SetReal: the commands, then the fault inputs the schedule
+        // has set so far (in this order, as two calls would set them); the references are
+        // rebuilt when the schedule changes, within the capacity reserved here.
+        let mut p_set_vrs: Vec<u32> = Vec::with_capacity(nu + fault_names.len());
+        let mut p_set_values = vec![0.0; nu + fault_names.len()];
+        let plant_inputs = |vrs: &mut Vec<u32>, values: &mut [f64], faults: &FaultSchedule| {
+            vrs.clear();
+            vrs.extend_from_slice(&c2p_to);
+            vrs.extend_from_slice(&faults.active_vrs);
+            values[nu..][..faults.active_values.len()].copy_from_slice(&faults.active_values);
+        };
+        plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
         let mut progress = Progress::new(&controller.model_identifier, t_end, options.progress);
         let mut reference_row = 0_usize;
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
-            let (plant_out, rest) = scratch.split_at_mut(o_c);
+            let (head, rest) = scratch.split_at_mut(o_c);
             let (ctrl_out, rest) = rest.split_at_mut(o_b - o_c);
             let (bools, rest) = rest.split_at_mut(o_r - o_b);
             let (r_out, rest) = rest.split_at_mut(4);
             let (fault_out, u_out) = rest.split_at_mut(o_u - o_f);
 
-            p.get_reals(&p_vrs, plant_out)?;
+            p.get_reals(&p_vrs, &mut head[o_p..])?;
             let r = reference.at_forward(t, &mut reference_row);
-            r_out.copy_from_slice(&r);
-            c_set_values[..ny].copy_from_slice(&plant_out[..ny]);
-            for (v, slot) in c_set_values[ny..].iter_mut().zip(&ref_slots) {
-                *v = r[*slot];
-            }
             if mapped {
+                r_out.copy_from_slice(&r);
+                c_set_values[..ny].copy_from_slice(&head[o_p..][..ny]);
+                for (v, slot) in c_set_values[ny..].iter_mut().zip(&ref_slots) {
+                    *v = r[*slot];
+                }
                 for (v, (a, b)) in c_set_values.iter_mut().zip(&in_affine) {
                     *v = *a * *v + *b;
                 }
+                c.set_reals(&c_set_vrs, &c_set_values)?;
+            } else {
+                for (v, slot) in head[o_q..o_p].iter_mut().zip(&ref_slots) {
+                    *v = r[*slot];
+                }
+                c.set_reals(&c_loop_vrs, &head[o_q..o_p + ny])?;
             }
-            c.set_reals(&c_set_vrs, &c_set_values)?;
             c.get_reals(&c_vrs, ctrl_out)?;
             let u: &[f64] = if mapped {
                 for ((v, x), (a, b)) in u_mapped.iter_mut().zip(&ctrl_out[..nu]).zip(&out_affine) {
@@ -384,10 +418,11 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 &ctrl_out[..nu]
             };
             let faults_changed = faults.advance(t);
-            p.set_reals(&c2p_to, u)?;
-            if !faults.active_vrs.is_empty() {
-                p.set_reals(&faults.active_vrs, &faults.active_values)?;
+            if faults_changed {
+                plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
             }
+            p_set_values[..nu].copy_from_slice(u);
+            p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
 
             if !rec_plant_bool.is_empty() {
                 p.get_booleans(&rec_plant_bool, &mut rec_b)?;

@@ -108,21 +108,34 @@ struct Snapshot<M: Model> {
 macro_rules! non_null {
     ($inst:expr, $func:expr, $ptr:ident) => {
         if $ptr.is_null() {
-            $inst.log.error(format_args!("{}: argument {} is NULL", $func.name(), stringify!($ptr)));
+            null_argument(&mut $inst.log, $func, stringify!($ptr), None);
             return Fmi2Status::Error;
         }
     };
     ($inst:expr, $func:expr, $ptr:ident, $n:expr) => {
         if $n > 0 && $ptr.is_null() {
-            $inst.log.error(format_args!(
-                "{}: argument {} is NULL but its length is {}",
-                $func.name(),
-                stringify!($ptr),
-                $n
-            ));
+            null_argument(&mut $inst.log, $func, stringify!($ptr), Some($n));
             return Fmi2Status::Error;
         }
     };
+}
+
+/// [`non_null!`]'s message, out of line and cold: the entry points' step path keeps no
+/// registers or stack for formatting it.
+#[cold]
+#[inline(never)]
+fn null_argument(log: &mut Log, func: Func, arg: &str, n: Option<usize>) {
+    match n {
+        None => log.error(format_args!("{}: argument {arg} is NULL", func.name())),
+        Some(n) => log.error(format_args!("{}: argument {arg} is NULL but its length is {n}", func.name())),
+    }
+}
+
+/// The `logCalls` line of an entry point, out of line and cold (as [`null_argument`]).
+#[cold]
+#[inline(never)]
+fn log_call(log: &mut Log, func: Func) {
+    log.call(format_args!("{}", func.name()));
 }
 
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
@@ -171,7 +184,7 @@ fn with_handle<M: Model>(
         let h = unsafe { &mut *handle };
         // The enabled test before the message is put together (logCalls is off on every step).
         if h.instance.log.is_enabled(Category::Calls) {
-            h.instance.log.call(format_args!("{}", func.name()));
+            log_call(&mut h.instance.log, func);
         }
         if let Err(status) = h.instance.check_state(func) {
             return status;
@@ -459,11 +472,10 @@ pub fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
 fn get_values<M: Model, T>(
     c: Fmi2Component,
     func: Func,
-    ty: VarType,
     vr: *const c_uint,
     n: usize,
     value: *mut T,
-    convert: impl Fn(f64) -> T,
+    get: impl FnOnce(&mut Instance<M>, &[u32], &mut [T]) -> Fmi2Status,
 ) -> Fmi2Status {
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);
@@ -471,7 +483,7 @@ fn get_values<M: Model, T>(
         // SAFETY: non-null (or n = 0); the master provides n value
         // references and room for n values (FMI contract).
         let (vrs, out) = unsafe { (slice(vr, n), slice_mut(value, n)) };
-        inst.get(func, ty, vrs, out, convert)
+        get(inst, vrs, out)
     })
 }
 
@@ -505,11 +517,15 @@ pub fn get_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: 
 }
 
 pub fn get_integer<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
-    get_values::<M, c_int>(c, Func::GetInteger, VarType::Integer, vr, n, value, |x| x as c_int)
+    let func = Func::GetInteger;
+    get_values::<M, c_int>(c, func, vr, n, value, |inst, vrs, out| {
+        inst.get(func, VarType::Integer, vrs, out, |x| x as c_int)
+    })
 }
 
 pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
-    get_values::<M, c_int>(c, Func::GetBoolean, VarType::Boolean, vr, n, value, |x| c_int::from(x != 0.0))
+    let func = Func::GetBoolean;
+    get_values::<M, c_int>(c, func, vr, n, value, |inst, vrs, out| inst.get_booleans(func, vrs, out))
 }
 
 pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut *const c_char) -> Fmi2Status {

@@ -178,6 +178,11 @@ fn not_settable(causality: Causality, variability: Variability, state: CallState
     None
 }
 
+/// The most values [`Instance::set_reals`] sets in one pass in step-complete mode (the replaced
+/// values are kept on the stack, 192 bytes); a longer call checks all, then stores. Every controller's input call of
+/// this project's runners fits.
+const SET_UNDO: usize = 24;
+
 /// Runs of consecutive value references, `[start, end)`.
 type Runs = Box<[(usize, usize)]>;
 
@@ -234,20 +239,38 @@ pub struct Instance<M: Model> {
     access: Box<[Access]>,
     /// Consecutive output value references `[start, end)`.
     output_runs: Runs,
-    /// Per value reference: [`Access::real_plain`], dense (the read fast path's one load).
-    real_plain: Box<[bool]>,
+    /// Per value reference: 0 where [`Access::real_plain`], NaN elsewhere. The read fast path's
+    /// one test per value: `x · plain_zero` is ±0 for a plain Real with a finite value and NaN
+    /// for anything else, so one sum of them says whether every value read is both.
+    plain_zero: Box<[f64]>,
+    /// Per value reference: a Boolean variable (never a lazily written row), dense (the Boolean
+    /// read fast path's one test).
+    boolean: Box<[bool]>,
     /// Per value reference: what the Real write fast path tests, compact.
     real_set: Box<[RealSet]>,
+    /// Per value reference: [`RealSet::lo`] and [`RealSet::hi`] of a Real variable settable in
+    /// step-complete mode (where a Co-Simulation master sets its inputs), NaN for any other (NaN
+    /// fails both comparisons): there, the whole test of the write fast path is the comparison
+    /// pair, two loads by value reference.
+    step_lo: Box<[f64]>,
+    step_hi: Box<[f64]>,
     /// Co-Simulation: a step ended since the state and derivative rows were last written.
     local_rows_pending: bool,
+    /// The outputs in the store passed the finiteness check after a step, and nothing but the
+    /// model's steps has written them since (see [`Model::step_wrote_outputs`]).
+    outputs_checked: bool,
 }
 
 impl<M: Model> Instance<M> {
     pub fn new(log: Log, ctx: Context) -> Self {
         let core = Core::new(&ctx);
         let (access, output_runs) = access_table(&core.vars);
-        let real_plain = access.iter().map(|a| a.real_plain).collect();
+        let plain_zero = access.iter().map(|a| if a.real_plain { 0.0 } else { f64::NAN }).collect();
+        let boolean = access.iter().map(|a| a.ty == VarType::Boolean && !a.lazy).collect();
         let real_set = access.iter().map(|a| RealSet { lo: a.lo, hi: a.hi, states: a.real_set_states }).collect();
+        let in_step = |a: &Access| a.real_set_states & CallState::StepComplete as u16 != 0;
+        let step_lo = access.iter().map(|a| if in_step(a) { a.lo } else { f64::NAN }).collect();
+        let step_hi = access.iter().map(|a| if in_step(a) { a.hi } else { f64::NAN }).collect();
         Instance {
             log,
             core,
@@ -258,9 +281,13 @@ impl<M: Model> Instance<M> {
             indicators: Vec::new(),
             access,
             output_runs,
-            real_plain,
+            plain_zero,
+            boolean,
             real_set,
+            step_lo,
+            step_hi,
             local_rows_pending: false,
+            outputs_checked: false,
         }
     }
 
@@ -387,6 +414,7 @@ impl<M: Model> Instance<M> {
         self.core = Core::new(&self.ctx);
         self.stale = true;
         self.local_rows_pending = false;
+        self.outputs_checked = false;
         Status::Ok
     }
 
@@ -404,6 +432,7 @@ impl<M: Model> Instance<M> {
     /// [`Instance::write_state_and_derivative_rows`]).
     pub fn restored(&mut self) {
         self.local_rows_pending = false;
+        self.outputs_checked = false;
         self.invalidate();
     }
 
@@ -559,18 +588,46 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal` on the step path: every value a Real variable's, settable in this state and
-    /// inside its range, so each is stored as it came — one mask test and one comparison pair
-    /// per value, then the stores. Anything else (a value to clamp or refuse, a call before
-    /// initialization ends, where presets run) takes [`Instance::set`], which gives the same
-    /// answer as before with its log line.
+    /// inside its range, so each is stored as it came — one comparison pair per value (and a mask
+    /// test outside step-complete mode), and its store. Anything else (a value to clamp or
+    /// refuse, a call before initialization ends, where presets run) takes [`Instance::set`],
+    /// which gives the same answer as before with its log line.
     pub fn set_reals(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
         let state = self.core.state as u16;
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
+        if before_run {
+            return self.set_reals_in_full(func, vrs, values);
+        }
+        if self.core.state == CallState::StepComplete && vrs.len() <= SET_UNDO {
+            // One pass: each value checked and stored, the value it replaced kept. The first
+            // value that is not plain puts the replaced values back (last first, so a value
+            // reference given twice gets its first value back) and the full path answers the
+            // call, so a refused call still changes nothing. (Checking everything before storing
+            // anything reads every value reference twice.)
+            let mut old = [0.0_f64; SET_UNDO];
+            let store = self.core.vars.values_mut();
+            let n = self.step_lo.len().min(self.step_hi.len()).min(store.len());
+            let (lo, hi, store) = (&self.step_lo[..n], &self.step_hi[..n], &mut store[..n]);
+            for (k, (&vr, &x)) in vrs.iter().zip(values).enumerate() {
+                let vr = vr as usize;
+                if vr < n && x >= lo[vr] && x <= hi[vr] {
+                    old[k] = std::mem::replace(&mut store[vr], x);
+                } else {
+                    for j in (0..k).rev() {
+                        store[vrs[j] as usize] = old[j];
+                    }
+                    return self.set_reals_in_full(func, vrs, values);
+                }
+            }
+            self.outputs_current = false;
+            self.stale = true;
+            return Status::Ok;
+        }
         let table = &self.real_set[..];
         let n = table.len();
         // Every value checked before any is stored (a refused call changes nothing); the first
         // value that is not plain ends the check (the full path below answers the call).
-        let mut all_plain = !before_run;
+        let mut all_plain = true;
         for (&vr, &x) in vrs.iter().zip(values) {
             let vr = vr as usize;
             if !(vr < n && {
@@ -582,12 +639,20 @@ impl<M: Model> Instance<M> {
             }
         }
         if !all_plain {
-            return self.set(func, vrs, |i| Incoming::Real(values[i]));
+            return self.set_reals_in_full(func, vrs, values);
         }
         self.outputs_current = false;
         self.stale = true;
         self.core.vars.set_many(vrs, values);
         Status::Ok
+    }
+
+    /// [`Instance::set_reals`] beyond its fast loops, out of line (the fast path's function stays
+    /// small: no registers and stack to save for the full path, which copies the store to undo).
+    #[cold]
+    #[inline(never)]
+    fn set_reals_in_full(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
+        self.set(func, vrs, |i| Incoming::Real(values[i]))
     }
 
     /// `fmi2GetReal`: [`Instance::get`] with a fast loop for what a step path reads — Real
@@ -597,12 +662,12 @@ impl<M: Model> Instance<M> {
     pub fn get_reals(&mut self, func: Func, vrs: &[u32], out: &mut [f64]) -> Status {
         if self.core.state != CallState::InitializationMode && !self.model_exchange {
             // One pass without an early exit: every value copied, whether all are plain Reals
-            // one flag, whether all are finite one sum (x · 0 is ±0 for a finite x, NaN for ±∞
-            // and NaN). A call that is not all plain and finite is answered by the full loop
-            // below, from an output cleared first, so nothing non-finite leaves even then.
+            // with finite values one sum (`plain_zero`); the value references in range one flag.
+            // A call that is not all plain and finite is answered by the full loop below, from
+            // an output cleared first, so nothing non-finite leaves even then.
             let values = self.core.vars.values();
-            let n = self.real_plain.len().min(values.len());
-            let (plain, values) = (&self.real_plain[..n], &values[..n]);
+            let n = self.plain_zero.len().min(values.len());
+            let (plain_zero, values) = (&self.plain_zero[..n], &values[..n]);
             let mut all = vrs.len() == out.len();
             let mut zeros = 0.0;
             for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
@@ -610,8 +675,7 @@ impl<M: Model> Instance<M> {
                 if vr < n {
                     let x = values[vr];
                     *slot = x;
-                    zeros += x * 0.0;
-                    all &= plain[vr];
+                    zeros += x * plain_zero[vr];
                 } else {
                     all = false;
                 }
@@ -621,7 +685,48 @@ impl<M: Model> Instance<M> {
             }
             out.fill(0.0);
         }
+        self.get_reals_in_full(func, vrs, out)
+    }
+
+    /// [`Instance::get_reals`] beyond its fast loop, out of line and cold (as
+    /// [`Instance::set_reals_in_full`]).
+    #[cold]
+    #[inline(never)]
+    fn get_reals_in_full(&mut self, func: Func, vrs: &[u32], out: &mut [f64]) -> Status {
         self.get(func, VarType::Real, vrs, out, |x| x)
+    }
+
+    /// `fmi2GetBoolean`: [`Instance::get`] with a fast loop for what a step path reads — Boolean
+    /// variables, outside initialization mode and in Co-Simulation (as [`Instance::get_reals`]).
+    /// A call that is not all of them is answered by [`Instance::get`], from the start.
+    pub fn get_booleans(&mut self, func: Func, vrs: &[u32], out: &mut [std::ffi::c_int]) -> Status {
+        if self.core.state != CallState::InitializationMode && !self.model_exchange {
+            let values = self.core.vars.values();
+            let n = self.boolean.len().min(values.len());
+            let (boolean, values) = (&self.boolean[..n], &values[..n]);
+            let mut all = vrs.len() == out.len();
+            for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+                let vr = vr as usize;
+                if vr < n {
+                    *slot = std::ffi::c_int::from(values[vr] != 0.0);
+                    all &= boolean[vr];
+                } else {
+                    all = false;
+                }
+            }
+            if all {
+                return Status::Ok;
+            }
+        }
+        self.get_booleans_in_full(func, vrs, out)
+    }
+
+    /// [`Instance::get_booleans`] beyond its fast loop, out of line (the fast path's function
+    /// stays small: no registers and stack to save for the full loop).
+    #[cold]
+    #[inline(never)]
+    fn get_booleans_in_full(&mut self, func: Func, vrs: &[u32], out: &mut [std::ffi::c_int]) -> Status {
+        self.get(func, VarType::Boolean, vrs, out, |x| std::ffi::c_int::from(x != 0.0))
     }
 
     /// Sets values atomically: every value is checked before any is stored,
@@ -760,32 +865,18 @@ impl<M: Model> Instance<M> {
 
     pub fn do_step(&mut self, current: f64, step: f64) -> Status {
         let expected = self.core.time;
-        // Comparisons rather than is_finite (which compiles to integer classification here):
-        // NaN fails every `<=`, ±∞ fails `<= f64::MAX`.
-        let current_finite = current.abs() <= f64::MAX;
-        if !current_finite || (current - expected).abs() > time_tolerance(expected) {
-            self.log
-                .error(format_args!("fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"));
-            return Status::Error;
-        }
-        if !(step > 0.0 && step <= f64::MAX) {
-            self.log.error(format_args!("fmi2DoStep: communicationStepSize {step} must be positive"));
-            return Status::Error;
-        }
         let end = expected + step;
-        if end <= expected {
-            // t + h == t in floating point: the step would not advance time,
-            // and the next call's communication point would be wrong.
-            self.log.error(format_args!(
-                "fmi2DoStep: communicationStepSize {step} is too small to advance time from {expected} (t + h == t)"
-            ));
-            return Status::Error;
-        }
-        if let Some(stop) = self.core.stop_time
-            && end > stop + time_tolerance(stop)
-        {
-            self.log.error(format_args!("fmi2DoStep: step to {end} passes the stop time {stop}"));
-            return Status::Error;
+        // The arguments a step takes, in one test; anything else is refused, with its message,
+        // out of line (`refuse_step`). Comparisons rather than is_finite (which compiles to
+        // integer classification here): NaN fails every `<=`, ±∞ fails `<= f64::MAX`.
+        let plain = current.abs() <= f64::MAX
+            && (current - expected).abs() <= time_tolerance(expected)
+            && step > 0.0
+            && step <= f64::MAX
+            && end > expected
+            && self.core.stop_time.is_none_or(|stop| end <= stop + time_tolerance(stop));
+        if !plain && let Some(refused) = self.refuse_step(current, step) {
+            return refused;
         }
         let core = &mut self.core;
         if let Err(message) = core.model.do_step(&mut core.vars, expected, step, &mut self.log) {
@@ -794,12 +885,53 @@ impl<M: Model> Instance<M> {
             return Status::Error;
         }
         self.local_rows_pending = true;
-        if let Err(s) = self.check_outputs_finite("fmi2DoStep") {
-            self.core.state = CallState::Error;
-            return s;
+        if !self.outputs_checked || self.core.model.step_wrote_outputs(expected) {
+            if let Err(s) = self.check_outputs_finite("fmi2DoStep") {
+                self.outputs_checked = false;
+                self.core.state = CallState::Error;
+                return s;
+            }
+            self.outputs_checked = true;
         }
         self.core.time = end;
         Status::Ok
+    }
+
+    /// The step's argument checks one by one, with the message of the first that fails (the
+    /// refusal), `None` if all pass. Out of line and cold: [`Instance::do_step`] calls it only
+    /// when its one test fails.
+    #[cold]
+    #[inline(never)]
+    fn refuse_step(&mut self, current: f64, step: f64) -> Option<Status> {
+        let expected = self.core.time;
+        // Comparisons rather than is_finite (which compiles to integer classification here):
+        // NaN fails every `<=`, ±∞ fails `<= f64::MAX`.
+        let current_finite = current.abs() <= f64::MAX;
+        if !current_finite || (current - expected).abs() > time_tolerance(expected) {
+            self.log
+                .error(format_args!("fmi2DoStep: currentCommunicationPoint {current} is not the expected {expected}"));
+            return Some(Status::Error);
+        }
+        if !(step > 0.0 && step <= f64::MAX) {
+            self.log.error(format_args!("fmi2DoStep: communicationStepSize {step} must be positive"));
+            return Some(Status::Error);
+        }
+        let end = expected + step;
+        if end <= expected {
+            // t + h == t in floating point: the step would not advance time,
+            // and the next call's communication point would be wrong.
+            self.log.error(format_args!(
+                "fmi2DoStep: communicationStepSize {step} is too small to advance time from {expected} (t + h == t)"
+            ));
+            return Some(Status::Error);
+        }
+        if let Some(stop) = self.core.stop_time
+            && end > stop + time_tolerance(stop)
+        {
+            self.log.error(format_args!("fmi2DoStep: step to {end} passes the stop time {stop}"));
+            return Some(Status::Error);
+        }
+        None
     }
 
     /// Nothing non-finite ever reaches an output.
@@ -813,6 +945,15 @@ impl<M: Model> Instance<M> {
         if all_finite {
             return Ok(());
         }
+        self.find_non_finite_output(func)
+    }
+
+    /// [`Instance::check_outputs_finite`] after a sum that is not finite: the output that is not,
+    /// if any, logged. Out of line and cold (the check's function saves nothing for it).
+    #[cold]
+    #[inline(never)]
+    fn find_non_finite_output(&mut self, func: &str) -> Result<(), Status> {
+        let vars = &self.core.vars;
         let bad = vars.output_vrs().iter().copied().find(|&vr| !vars.raw(vr as usize).is_finite());
         if let Some(vr) = bad {
             let name = vars.name_of(vr);
