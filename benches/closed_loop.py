@@ -43,6 +43,10 @@ first). It prints `nproc` and one table, every row measured in this run:
   If `rotorpy` imports in the running interpreter it runs in-process; else ROTORPY_PYTHON names the
   interpreter that has it; with neither the row says how to get it.
 
+After the table, the whole job as the issue measures it, load and run: quadsim's process from its
+start to its exit (both FMUs unpacked, the CSV of every signal written) against Ecos from creating
+the EcosSimulation to the last step and libcosim from creating the execution to the last step.
+
 Wall times are the best of --repeat runs (the fast engines; RotorPy runs once): on a shared machine the
 minimum is the least disturbed. Real-time factor = simulated / wall; "x Python master" = wall / wall
 of the Python master with QuadPID (above 1: slower). CPU s is the process CPU time of the run, which
@@ -156,14 +160,18 @@ def ecos_closed_loop(controller: str, repeat: int, altitude: float, fault: tuple
         return sim
 
     best = None
+    load_run = None
     for _ in range(repeat):
+        loaded = time.perf_counter()
         sim = start()
         try:
             wall, cpu = time.perf_counter(), time.process_time()
             sim.step(n_fault)
             sim.set_real(fault_var, fault[2])
             sim.step(n_total - n_fault)
-            wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+            end = time.perf_counter()
+            wall, cpu = end - wall, time.process_time() - cpu
+            load_run = min(load_run or float("inf"), end - loaded)
             row = {"wall_s": wall, "cpu_s": cpu, "steps": n_total, "simulated_s": sim.get_time(),
                    "final_z": sim.get_real("plant::position[3]"),
                    "final_position": [sim.get_real(f"plant::position[{k}]") for k in (1, 2, 3)],
@@ -186,6 +194,7 @@ def ecos_closed_loop(controller: str, repeat: int, altitude: float, fault: tuple
     finally:
         sim.free()
     best["altitude_lost"] = altitude - z_min
+    best["load_run_s"] = load_run
     return best
 
 
@@ -260,7 +269,7 @@ def libcosim(controller: str, repeat: int, altitude: float, fault: tuple[float, 
             raise RuntimeError(f"libcosim_run.py exit {proc.returncode}: {proc.stderr.strip()[-300:]}")
         r = json.loads(proc.stdout.strip().splitlines()[-1])
         row = {"wall_s": r["run_wall_s"], "cpu_s": r["run_cpu_s"], "steps": r["steps"],
-               "simulated_s": r["time"][-1], "final_z": r["z"][-1]}
+               "simulated_s": r["time"][-1], "final_z": r["z"][-1], "load_run_s": r["wall_s"]}
         if best is None or row["wall_s"] < best["wall_s"]:
             best = row
     return best
@@ -268,11 +277,14 @@ def libcosim(controller: str, repeat: int, altitude: float, fault: tuple[float, 
 
 def native(controller: str, repeat: int) -> dict:
     best = None
+    process = None
     for _ in range(repeat):
         with tempfile.TemporaryDirectory() as out:
+            began = time.perf_counter()
             proc = subprocess.run([str(QUADSIM), "run", str(SCENARIO), "--controller",
                                    str(ROOT / "dist" / f"{controller}.fmu"), "--out", out, "--quiet"],
                                   capture_output=True, text=True, timeout=600)
+            process = min(process or float("inf"), time.perf_counter() - began)
             if proc.returncode != 0:
                 raise RuntimeError(f"quadsim exit {proc.returncode}: {proc.stderr.strip()[-300:]}")
             r = json.loads(proc.stdout.strip().splitlines()[-1])
@@ -289,6 +301,7 @@ def native(controller: str, repeat: int) -> dict:
                "altitude_lost": metrics.get("max_altitude_loss_after_fault_m")}
         if best is None or row["wall_s"] < best["wall_s"]:
             best = row
+    best["load_run_s"] = process
     return best
 
 
@@ -398,6 +411,17 @@ def main(argv=None) -> int:
             print(f"native runner vs {name} (QuadPID): {other['wall_s'] / nat['wall_s']:.1f}x faster{cpu}")
         else:
             print(f"native runner vs {name} (QuadPID): -")
+    # The issue's measure: the whole job, load and run. quadsim: the process from its start to its exit
+    # (unpacking both FMUs, the run, the CSV of every signal and metrics.json written); Ecos: from
+    # creating the EcosSimulation of the SSP to the last step; libcosim: from creating the execution
+    # to the last step (tests/python/libcosim_run.py's wall_s). Best of the repeats, like the rows.
+    if nat and nat.get("load_run_s"):
+        parts = [f"quadsim process {nat['load_run_s']:.3f} s"]
+        for name, other, target in (("Ecos", ec, 15), ("libcosim", lc, 30)):
+            if other and other.get("load_run_s"):
+                parts.append(f"{name} {other['load_run_s']:.3f} s: quadsim {other['load_run_s'] / nat['load_run_s']:.1f}x "
+                             f"faster (target >= {target}x)")
+        print("whole job, load and run (QuadPID): " + "; ".join(parts))
     if ec:
         pos = ", ".join(f"{x:.4f}" for x in ec["final_position"])
         print(f"Ecos (QuadPID) final position: [{pos}] m, rotor_health[1] = {ec['rotor_health_1']:g}")
