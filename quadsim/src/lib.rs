@@ -182,6 +182,29 @@ fn tie_free(x: f64) -> bool {
 mod csv_tests {
     use super::push_f64;
 
+    /// The file `write_csv` writes (held values reusing their text) is the text of `{:?}` row by
+    /// row.
+    #[test]
+    fn write_csv_is_the_debug_text_row_by_row() {
+        let rows = 10_001_usize;
+        let time: Vec<f64> = (0..rows).map(|k| k as f64 * 0.001).collect();
+        let held: Vec<f64> = (0..rows).map(|k| ((k / 5) as f64 * 0.37).sin()).collect();
+        let tiny: Vec<f64> = (0..rows).map(|k| (k as f64 - 500.0) * 3.3e-7).collect();
+        let odd: Vec<f64> = (0..rows).map(|k| [f64::NAN, 0.5, -0.0, 1e300][k % 4]).collect();
+        let columns = vec![held, tiny, odd];
+        let names = vec!["held".to_string(), "tiny".to_string(), "odd".to_string()];
+        let record = crate::Record::from_columns("c".into(), names, time.clone(), &columns);
+        let path = std::env::temp_dir().join(format!("quadsim-csv-test-{}.csv", std::process::id()));
+        super::write_csv(&path, &record).unwrap();
+        let written = std::fs::read_to_string(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        let mut expected = String::from("time,held,tiny,odd\n");
+        for k in 0..rows {
+            expected += &format!("{:?},{:?},{:?},{:?}\n", time[k], columns[0][k], columns[1][k], columns[2][k]);
+        }
+        assert!(written == expected, "the CSV differs from the Debug text");
+    }
+
     /// Every layout boundary and a million random bit patterns: the bytes of `{:?}`.
     #[test]
     // the exact ties are written out whole: they are the point
