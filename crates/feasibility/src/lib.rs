@@ -729,6 +729,40 @@ pub fn most_steady_lift(p: &Params, e: [f64; 4], levels: usize) -> f64 {
     best
 }
 
+/// The most vertical lift (N) the rotors give while the body spins at `r` (rad/s, body z): the same
+/// grid as [`most_steady_lift`] (`levels` per rotor), but with the spin held at `r` instead of
+/// set by the yaw balance `D_z r = τ_z` — the roll and pitch rates at their equilibrium for that
+/// `r` (the x and y equations of the module's model), the thrust `ΣT cos tilt`. The quasi-steady
+/// bound of a transient: the roll/pitch rates settle in `J_x / |c|`, c = (J_z − J_x) r + h
+/// (≈ 0.1 s at 10 rad/s on PAPER_002), the spin only in `J_z / D_z` (4 s), so for a while after
+/// the second of two rotor faults the spin is what the first left (a single loss spins up from 0
+/// at about `k m g / J_z`, 4.9 rad/s² on PAPER_002) and the lift is bounded by this at that spin
+/// — far below [`most_steady_lift`] when the spin is slow (tests/oracle.rs).
+pub fn most_lift_at_spin(p: &Params, e: [f64; 4], r: f64, levels: usize) -> f64 {
+    let e = e.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 });
+    let n = levels.max(1);
+    let top = |i: usize| if e[i] > 0.0 { n } else { 0 };
+    let mut best: f64 = 0.0;
+    for i0 in 0..=top(0) {
+        for i1 in 0..=top(1) {
+            for i2 in 0..=top(2) {
+                for i3 in 0..=top(3) {
+                    let idx = [i0, i1, i2, i3];
+                    let t: [f64; 4] = std::array::from_fn(|k| e[k] * p.max_rotor_thrust * idx[k] as f64 / n as f64);
+                    let sum: f64 = t.iter().sum();
+                    if sum <= best {
+                        continue;
+                    }
+                    if let Some((pp, q)) = roll_pitch_rates(p, rotor_torque(p, &t), rotor_momentum(p, &t), r) {
+                        best = best.max(sum * cos_tilt([pp, q, r]));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
 /// The steady vertical descent (m/s, ≥ 0) that a vertical `lift` (N) leaves: the rest of the weight
 /// over the translational drag on z; with [`most_steady_lift`], the slowest steady descent within the
 /// rotor limits (0 when a steady hover exists). Against the plant's `crash_speed` it says whether any

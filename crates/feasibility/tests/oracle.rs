@@ -15,8 +15,8 @@
 
 use airframe::{PAPER_001, PAPER_002, Params};
 use feasibility::{
-    Mode, Options, Verdict, min_max_rotor_thrust, most_steady_lift, residual, steady_rates, steady_sink, verdict,
-    verdict_with,
+    Mode, Options, Verdict, min_max_rotor_thrust, most_lift_at_spin, most_steady_lift, residual, steady_rates,
+    steady_sink, verdict, verdict_with,
 };
 
 const MG: f64 = 1.776 * 9.81;
@@ -339,4 +339,31 @@ fn the_slowest_steady_descent() {
     let sink = steady_sink(&p, adjacent);
     println!("rotors 1, 2 lost: most steady lift {adjacent:.3} N of {weight:.3} N, slowest steady sink {sink:.2} m/s");
     assert!(sink > 1.0, "{sink}");
+}
+
+/// The quasi-steady bound with the spin held. Healthy and level (r = 0, four equal thrusts: no
+/// torque) it is 4 T_max, as the steady one. Rotor 2 lost and rotor 1 at 0.59 (just below the
+/// three-rotor limit; the most steady lift, at |r| ≈ 12.9 rad/s, falls 0.18 N short of the weight):
+/// held at the spin of its best steady state the bound is at least the most steady lift (that
+/// state is on the grid), and with the spin a single loss builds in its first two seconds
+/// (8 rad/s, in the sense of that steady spin, +z here) it is far below the weight (measured
+/// 12.4 N of 17.4 N on a 24-level grid: the roll and pitch rates the torque needs, |τ| / |c|,
+/// tilt the thrust by ≈ 0.8 rad) — why a partial loss that comes 1-2 s after a complete one sinks
+/// fast whatever the law does, feasible or not. (Held faster than the yaw balance gives, the
+/// bound exceeds the weight — measured 21.4 N at the best of 0.5-15 rad/s — but the spin decays
+/// towards that balance in J_z / D_z.)
+#[test]
+fn the_lift_at_a_held_spin() {
+    let p = PAPER_002;
+    let weight = p.mass * p.gravity;
+    let level = most_lift_at_spin(&p, [1.0; 4], 0.0, 10);
+    assert!((level - 4.0 * p.max_rotor_thrust).abs() < 1e-9, "{level}");
+    let e = [0.59, 0.0, 1.0, 1.0];
+    let steady = most_steady_lift(&p, e, 24);
+    assert!(steady < weight && steady > weight - 0.5, "{steady}");
+    let fast = (1..=30).map(|k| most_lift_at_spin(&p, e, 0.5 * k as f64, 24)).fold(0.0, f64::max);
+    assert!(fast >= steady - 1e-9, "held spin {fast} N against the steady {steady} N");
+    let slow = most_lift_at_spin(&p, e, 8.0, 24);
+    println!("rotor 2 lost, rotor 1 at 0.59: steady {steady:.2} N, at 8 rad/s {slow:.2} N, best held spin {fast:.2} N");
+    assert!(slow < weight - 4.0, "{slow}");
 }
