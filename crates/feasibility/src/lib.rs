@@ -736,8 +736,10 @@ pub fn most_steady_lift(p: &Params, e: [f64; 4], levels: usize) -> f64 {
 /// bound of a transient: the roll/pitch rates settle in `J_x / |c|`, c = (J_z − J_x) r + h
 /// (≈ 0.1 s at 10 rad/s on PAPER_002), the spin only in `J_z / D_z` (4 s), so for a while after
 /// the second of two rotor faults the spin is what the first left (a single loss spins up from 0
-/// at about `k m g / J_z`, 4.9 rad/s² on PAPER_002) and the lift is bounded by this at that spin
-/// — far below [`most_steady_lift`] when the spin is slow (tests/oracle.rs).
+/// at about `k m g / J_z`, 4.9 rad/s² on PAPER_002) and, once the roll and pitch rates have
+/// settled, the lift is at most this at that spin — far below [`most_steady_lift`] when the spin
+/// is slow (tests/oracle.rs). A grid, as [`most_steady_lift`]; the spin-up reaction torque and the
+/// rates' own transient are not in it.
 pub fn most_lift_at_spin(p: &Params, e: [f64; 4], r: f64, levels: usize) -> f64 {
     let e = e.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 });
     let n = levels.max(1);
