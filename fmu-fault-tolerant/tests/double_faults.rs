@@ -105,6 +105,51 @@
 //!   emergency landing (flight_mode 3) and touch down at 6.4-11.7 m/s; the three the bound
 //!   leaves touch down at 3.3, 7.9 and 8.0 m/s (two of them partial first: the same spin-up
 //!   shortfall).
+//! * DEV, infeasible but landable ([`dev_landable_cases`], added for the landing: a rotor lost and
+//!   a neighbour at 0.59 or 0.6, either order; the DEV random sample has no infeasible case whose
+//!   slowest steady sink is under the 1 m/s crash speed, its best is 2.9 m/s): 0/8 touched down
+//!   without a crash (2.6-8.4 m/s; all flown in flight_mode 1: the estimate, 0.60-0.63 for a
+//!   rotor at 0.59, leaves the equilibrium's margin above -EMERGENCY_MARGIN, so the emergency
+//!   landing is not entered), although their slowest steady sink is 0.04-0.75 m/s. What binds is
+//!   the spin-up, not the steady state: [`transient_bound`] prints the spin the plant had when the
+//!   second fault came and the most lift at that spin held (`feasibility::most_lift_at_spin`: the
+//!   roll and pitch rates settle in about 0.1 s, the spin only in J_z / D_z = 4 s). Partial first:
+//!   no spin at the loss, 9.4-9.9 N of the 17.42 N weight; complete first 1.6-2.0 s before:
+//!   7.6-8.5 rad/s, 12.1-12.9 N; 3.45 s before: 11.4 rad/s, 17.05 N (-0.37 N) — the one that
+//!   touches down slowest (2.6 m/s). A sink built at a 4.5-8 N shortfall cannot be taken out
+//!   with the few tenths of a newton a steady state near the boundary leaves (the drag's time
+//!   constant m / D_t is 7 s), so no law holding a steady state lands these from 10 m; a flare on
+//!   a spin held above the yaw balance might (the held-spin bound reaches 21.4 N at 15 rad/s for
+//!   rotor 2 lost and rotor 1 at 0.59, oracle.rs), not tried.
+//! * The same bound on the DEV random sample ([`dev_transient_bound`]) separates the feasible
+//!   cases: where the most lift at the spin of the second fault is below the weight (11 cases:
+//!   every partial-then-neighbour-lost, spin 0; the two adjacent partial pairs; two complete
+//!   losses followed 1.05-1.3 s later by a neighbour at 0.86-0.87, at 6-6.7 rad/s and -0.84 to
+//!   -1.09 N) the law survives 2 (those two); where it is above (16), 13. The three failures
+//!   there: rotor 2 lost then rotor 3 at 0.62 and 0.64 3.7 s later (+0.29 and +0.76 N at
+//!   11.6-11.8 rad/s, steady margins 0.11 and 0.24 N: the spin still has to grow to about
+//!   12.9 rad/s and the sink built meanwhile is not recovered with that margin), and rotor 4 at
+//!   0.39 then rotor 1 at 0.65 (+2.62 N only with rotor 4's 0.39, which the law, having flown it
+//!   as lost since the first fault, does not use).
+//! * Tried on DEV in this round and not kept (the law is unchanged; DEV random 15/27 (17/27
+//!   without a crash), 0/9; DEV landable 0/8; the cases 28/32 and gyro + rotor 35/35
+//!   throughout): (a) the detector's thrust residual with the body-z part of the translational
+//!   drag taken out (a descent at 3 m/s is 0.75 N of drag the residual read as thrust, and the
+//!   weakened rotor's estimate rose from 0.59 to 0.63): the estimate right (0.59-0.61), the
+//!   flights the same, DEV random 15/27 (16/27 without a crash: rotor 1 at 0.81 then rotor 4
+//!   lost touched down at 1.04 m/s instead of ending 0.98 m up); (b) with (a), the rotor flown
+//!   without held at a fixed share (0.5-0.9) of what its estimate says it can still make in the
+//!   weakened-neighbour equilibrium (the oracle's four-rotor states: rotor 2 at 0.34 and rotor 3
+//!   at 0.56 flies rotor 2 at 2.77 N): 15/27 (16/27), landable 0/8 (in the one case traced the
+//!   estimate of the rotor flown without fell to 0 within 0.1 s of its command going to 0, so a
+//!   rotor flown as lost since the first fault is not there to use); (c) the total
+//!   thrust asked held at the equilibrium's when its margin is under 0.5 N: every landable flight
+//!   the same to the centimetre per second (the torque-first allocation's interval already binds
+//!   below it: the torque the attitude loop asks, not the total, moves the rotors off the
+//!   equilibrium), DEV random 15/27 (17/27); (d) the torque reported to the gyro FDI net of the
+//!   gyroscopic and damping terms (its filter takes torque / inertia as the angular acceleration;
+//!   a pitch gyro was declared failed in the spin of one landable case): 15/27 (17/27), two
+//!   surviving cases now flown on the two-rotor law, landable 0/8.
 //! * TEST gyro: 38/42 (42/42 without a crash). The four that score false have a partial rotor
 //!   loss of 0.41-0.43 (below the four-rotor limit 0.48: flown on three rotors by design, which
 //!   counts as a rotor declared lost; three of them hold the 1 m band). The dead pitch gyro
@@ -193,6 +238,8 @@ struct Flight {
     flight_mode: i32,
     /// The plant's touch-down speed (full speed, m/s), 0 if it never touched down.
     touchdown_speed: f64,
+    /// The plant's body yaw rate when the last fault came (rad/s).
+    spin_at_last_fault: f64,
 }
 
 fn fly(c: &Case) -> Flight {
@@ -240,6 +287,9 @@ fn fly(c: &Case) -> Flight {
         l.step(h);
         let p = l.plant.get_array::<3>("position");
         f.touchdown_speed = l.plant.get("touchdown_speed");
+        if (t - c.last_fault()).abs() < 0.5 * h {
+            f.spin_at_last_fault = l.plant.get_array::<3>("body_rate")[2];
+        }
         if l.plant.get("crashed") != 0.0 {
             f.crashed = true;
             break;
@@ -681,15 +731,18 @@ fn landing_bound_of_the_infeasible_test_cases() {
     assert_eq!(landable, TEST_LANDABLE);
 }
 
-/// `CASE=<index of dev_cases> [NOGYRO=1]` or `RAND=<index of dev_double_rotor_cases>`: prints the trace of one DEV case (for debugging).
+/// `CASE=<index of dev_cases> [NOGYRO=1]`, `RAND=<index of dev_double_rotor_cases>`, `GR=<index of
+/// dev_gyro_rotor_cases>` or `LAND=<index of dev_landable_cases>`: prints the trace of one DEV case (for debugging).
 #[test]
 #[ignore = "debugging: CASE=n"]
 fn debug_trace() {
     let rand = std::env::var("RAND").ok().and_then(|c| c.parse::<usize>().ok());
     let case = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok());
     let gr = std::env::var("GR").ok().and_then(|c| c.parse::<usize>().ok());
+    let land = std::env::var("LAND").ok().and_then(|c| c.parse::<usize>().ok());
     let mut c = match (rand, case) {
         _ if gr.is_some() => dev_gyro_rotor_cases()[gr.unwrap_or(0)].clone(),
+        _ if land.is_some() => dev_landable_cases()[land.unwrap_or(0)].clone(),
         (Some(i), _) => dev_double_rotor_cases()[i].clone(),
         (None, Some(i)) => dev_cases()[i].clone(),
         _ => return,
@@ -778,4 +831,92 @@ fn debug_trace() {
             break;
         }
     }
+}
+
+/// The DEV sample's infeasible cases against the same bound as
+/// [`landing_bound_of_the_infeasible_test_cases`] (printed, tuned on).
+#[test]
+#[ignore = "about 2 s in release"]
+fn dev_landing_bound() {
+    let p = airframe::Params { max_rotor_thrust: 9.5, ..airframe::PAPER_002 };
+    let weight = p.mass * p.gravity;
+    println!("| case | most steady lift | shortfall | terminal sink rate |");
+    println!("| --- | --- | --- | --- |");
+    for c in dev_double_rotor_cases().iter().filter(|c| !feasible(c.final_health())) {
+        let lift = feasibility::most_steady_lift(&p, c.final_health(), 40);
+        let sink = feasibility::steady_sink(&p, lift);
+        println!("| {} | {lift:.2} N | {:.2} N | {sink:.1} m/s |", c.name, weight - lift);
+    }
+}
+
+/// The DEV sample's seed for the landable infeasible cases (tuned on).
+const DEV_LANDABLE_SEED: u64 = 0x27_0005;
+
+/// DEV (tuned on): infeasible but landable, constructed from the oracle: a rotor lost and a
+/// neighbour of it weakened to 0.59 or 0.6 (just below the three-rotor limit, between 0.60 and
+/// 0.61 on the airframe flown: a slowest steady sink of 0.04-0.75 m/s, `feasibility::steady_sink`), each
+/// rotor lost, the complete fault first or second, 1.5-3.5 s apart, noise and wind up to 5 m/s
+/// (from [`DEV_LANDABLE_SEED`]).
+fn dev_landable_cases() -> Vec<Case> {
+    let mut rng = Rng(DEV_LANDABLE_SEED);
+    let mut v = Vec::new();
+    for lost in 0..4 {
+        for complete_first in [true, false] {
+            let n = if rng.below(2) == 0 { (lost + 1) % 4 } else { (lost + 3) % 4 };
+            let e = [0.59, 0.6][rng.below(2)];
+            let gap = (rng.uniform(1.5, 3.5) * 100.0).round() / 100.0;
+            let ((a, ea), (b, eb)) = if complete_first { ((lost, 0.0), (n, e)) } else { ((n, e), (lost, 0.0)) };
+            let mut c = Case::new(format!("rotor {} at {ea} at 3 s, rotor {} at {eb} {gap} s later", a + 1, b + 1));
+            c.rotors = vec![(3.0, a, ea), (3.0 + gap, b, eb)];
+            c.noise = Some(rng.next() % 1000 + 1);
+            c.wind = wind(&mut rng);
+            c.end = 3.0 + gap + 10.0;
+            v.push(c);
+        }
+    }
+    v
+}
+
+/// Touched down without a crash, of [`dev_landable_cases`].
+const DEV_LANDABLE_MEASURED: usize = 0;
+
+#[test]
+#[ignore = "about 20 s in release"]
+fn dev_sample_landable() {
+    let cases = dev_landable_cases();
+    transient_bound(&cases);
+    let got = table(&cases);
+    assert_eq!(summary("DEV landable", &cases, &got).2, DEV_LANDABLE_MEASURED);
+}
+
+/// Prints, per case, the oracle's steady bound (`feasibility::most_steady_lift`, the slowest
+/// steady sink) and the transient one: the spin the plant had when the last fault came and the
+/// most lift at that spin held (`feasibility::most_lift_at_spin`; the spin changes in
+/// J_z / D_z = 4 s, the roll and pitch rates settle in about 0.1 s).
+fn transient_bound(cases: &[Case]) {
+    let p = airframe::Params { max_rotor_thrust: 9.5, ..airframe::PAPER_002 };
+    let weight = p.mass * p.gravity;
+    println!(
+        "| case | feasible | most steady lift | slowest steady sink | spin at the last fault | most lift at that spin |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- |");
+    for c in cases {
+        let h = c.final_health();
+        let steady = feasibility::most_steady_lift(&p, h, 24);
+        let r = fly(c).spin_at_last_fault;
+        let held = feasibility::most_lift_at_spin(&p, h, r, 24);
+        println!(
+            "| {} | {} | {steady:.2} N | {:.2} m/s | {r:.1} rad/s | {held:.2} N ({:+.2} N) |",
+            c.name,
+            feasible(h),
+            feasibility::steady_sink(&p, steady),
+            held - weight
+        );
+    }
+}
+
+#[test]
+#[ignore = "about 40 s in release"]
+fn dev_transient_bound() {
+    transient_bound(&dev_double_rotor_cases());
 }
