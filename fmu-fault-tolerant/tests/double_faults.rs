@@ -107,7 +107,9 @@
 //!   shortfall).
 //! * DEV, infeasible but landable ([`dev_landable_cases`], added for the landing: a rotor lost and
 //!   a neighbour at 0.59 or 0.6, either order; the DEV random sample has no infeasible case whose
-//!   slowest steady sink is under the 1 m/s crash speed, its best is 2.9 m/s): 0/8 touched down
+//!   slowest steady sink is under the 1 m/s crash speed, its best is 2.9 m/s. Its form was taken
+//!   from two infeasible TEST cases of that kind seen in the TEST table, a leak: the law was not
+//!   changed on it): 0/8 touched down
 //!   without a crash (2.6-8.4 m/s; all flown in flight_mode 1: the estimate, 0.60-0.63 for a
 //!   rotor at 0.59, leaves the equilibrium's margin above -EMERGENCY_MARGIN, so the emergency
 //!   landing is not entered), although their slowest steady sink is 0.04-0.75 m/s. What binds is
