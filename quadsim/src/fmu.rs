@@ -152,31 +152,47 @@ fn scalar_variable(sv: roxmltree::Node) -> Result<Var, String> {
     Ok(Var { name, vr, kind, causality, start })
 }
 
-/// A folder under the system's temporary directory, removed (with its contents) on drop.
+/// A fresh folder (`<prefix><pid>-<nanos>-<n>` in `parent`), removed with its contents on drop
+/// unless [`TempDir::keep`] took it.
 #[derive(Debug)]
-struct TempDir(PathBuf);
+struct TempDir(Option<PathBuf>);
 
 impl TempDir {
-    fn new() -> std::io::Result<Self> {
-        use std::sync::atomic::{AtomicU64, Ordering};
-        static NEXT: AtomicU64 = AtomicU64::new(0);
+    fn new_in(parent: &Path, prefix: &str) -> std::io::Result<Self> {
         let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
         loop {
-            let n = NEXT.fetch_add(1, Ordering::Relaxed);
-            let dir = std::env::temp_dir().join(format!("quadsim-{}-{nanos}-{n}", std::process::id()));
+            let dir = parent.join(format!("{prefix}{}", unique_suffix(nanos)));
             match std::fs::create_dir(&dir) {
-                Ok(()) => return Ok(Self(dir)),
+                Ok(()) => return Ok(Self(Some(dir))),
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
                 Err(e) => return Err(e),
             }
         }
     }
+
+    fn path(&self) -> &Path {
+        self.0.as_deref().expect("a TempDir's path is taken only by keep")
+    }
+
+    /// The folder, no longer removed on drop (it was renamed into the cache).
+    fn keep(mut self) -> PathBuf {
+        self.0.take().expect("kept once")
+    }
 }
 
 impl Drop for TempDir {
     fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
+        if let Some(dir) = &self.0 {
+            let _ = std::fs::remove_dir_all(dir);
+        }
     }
+}
+
+/// `<pid>-<nanos>-<n>`: unique among this process's folders and, with the pid, among processes.
+fn unique_suffix(nanos: u128) -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    format!("{}-{nanos}-{}", std::process::id(), NEXT.fetch_add(1, Ordering::Relaxed))
 }
 
 /// The platform folder under `binaries/` this build loads.
@@ -199,6 +215,326 @@ fn file_uri(dir: &Path) -> String {
     uri
 }
 
+/// The environment variable naming the FMU cache folder (`off`: no cache).
+pub const CACHE_DIR_ENV: &str = "QUADSIM_CACHE_DIR";
+
+/// The most entries the FMU cache keeps: after an FMU is added, the least recently used entries
+/// beyond this many are removed.
+pub const CACHE_ENTRIES: usize = 32;
+
+/// The file that marks a cache entry complete (written last, before the entry is renamed into
+/// place); an entry without it is never used.
+pub const CACHE_MARKER: &str = ".quadsim-complete";
+
+/// A hit refreshes the marker's time (the LRU order) when it is older than this.
+const TOUCH_AFTER: std::time::Duration = std::time::Duration::from_secs(600);
+
+/// What of an FMU is unpacked, and where the cache keeps it: part of every entry's key, so a
+/// change here never reads an entry laid out another way.
+const CACHE_LAYOUT: &str = "quadsim fmu cache 1: modelDescription.xml, binaries/<platform>/, resources/";
+
+/// Where [`Fmu::load_with`] unpacks an FMU.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Unpack {
+    /// Into the persistent cache in this (absolute) folder, or reused from it: one entry per FMU
+    /// content, shared by processes and threads, never modified once complete. If the folder
+    /// cannot be written, a temporary folder instead (one line on stderr says so).
+    Cache(PathBuf),
+    /// Into a fresh temporary folder, removed when the [`Fmu`] is dropped.
+    Temp,
+}
+
+impl Unpack {
+    /// The cache in `dir` (made absolute: the FMUs are given a `file:` URI into it).
+    pub fn cache(dir: impl Into<PathBuf>) -> Self {
+        let dir = dir.into();
+        Self::Cache(std::path::absolute(&dir).unwrap_or(dir))
+    }
+
+    /// `$QUADSIM_CACHE_DIR` (`off`: [`Unpack::Temp`]), else `$XDG_CACHE_HOME/quadsim/fmus`, else
+    /// `$HOME/.cache/quadsim/fmus`; [`Unpack::Temp`] when none is set.
+    pub fn from_env() -> Self {
+        let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
+        if let Some(dir) = var(CACHE_DIR_ENV) {
+            return if dir == "off" { Self::Temp } else { Self::cache(dir) };
+        }
+        // The XDG base-directory spec ignores a relative XDG_CACHE_HOME.
+        if let Some(xdg) = var("XDG_CACHE_HOME").map(PathBuf::from).filter(|p| p.is_absolute()) {
+            return Self::cache(xdg.join("quadsim").join("fmus"));
+        }
+        match var("HOME") {
+            Some(home) => Self::cache(PathBuf::from(home).join(".cache").join("quadsim").join("fmus")),
+            None => Self::Temp,
+        }
+    }
+}
+
+/// Where a loaded FMU's files came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unpacked {
+    /// A complete cache entry, unpacked earlier (or by a concurrent load that won the race).
+    CacheHit,
+    /// Unpacked by this load into a new cache entry.
+    CacheFilled,
+    /// A temporary folder of this [`Fmu`]'s own, removed on drop.
+    Temp,
+}
+
+/// The FNV-1a hash (128 bits) of some byte strings, each preceded by its length.
+fn fnv128(parts: &[&[u8]]) -> u128 {
+    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013B;
+    let mut h: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    for part in parts {
+        for &b in (part.len() as u64).to_le_bytes().iter().chain(part.iter()) {
+            h = (h ^ u128::from(b)).wrapping_mul(PRIME);
+        }
+    }
+    h
+}
+
+/// The cache key of an FMU's content: a hash of its zip central directory (every entry's name,
+/// sizes, CRC-32, method, times and offset), the archive's size, the platform and
+/// [`CACHE_LAYOUT`]. `None` for what this small reader does not take (zip64, a directory that
+/// does not fit where the end record says): such an FMU is unpacked to a temporary folder.
+fn content_key(file: &std::fs::File, len: u64, platform: &str) -> Option<u128> {
+    use std::io::{Read, Seek, SeekFrom};
+    const EOCD: usize = 22;
+    let read_tail = |n: u64| -> Option<Vec<u8>> {
+        let mut f = file;
+        f.seek(SeekFrom::Start(len - n)).ok()?;
+        let mut buf = vec![0; usize::try_from(n).ok()?];
+        f.read_exact(&mut buf).ok()?;
+        Some(buf)
+    };
+    // The end-of-central-directory record: within the last 4 KiB for a short archive comment,
+    // else within the last 64 KiB + 22 bytes (the longest comment).
+    let mut tail = read_tail(len.min(4096))?;
+    let find = |tail: &[u8]| {
+        (0..=tail.len().checked_sub(EOCD)?).rev().find(|&i| {
+            let comment = usize::from(u16::from_le_bytes([tail[i + 20], tail[i + 21]]));
+            tail[i..i + 4] == *b"PK\x05\x06" && i + EOCD + comment == tail.len()
+        })
+    };
+    let mut at = find(&tail);
+    if at.is_none() && len > 4096 {
+        tail = read_tail(len.min(65535 + EOCD as u64))?;
+        at = find(&tail);
+    }
+    let at = at?;
+    let eocd = &tail[at..at + EOCD];
+    let u16_at = |i: usize| u16::from_le_bytes([eocd[i], eocd[i + 1]]);
+    let u32_at = |i: usize| u32::from_le_bytes([eocd[i], eocd[i + 1], eocd[i + 2], eocd[i + 3]]);
+    let (entries, cd_size, cd_offset) = (u16_at(10), u64::from(u32_at(12)), u64::from(u32_at(16)));
+    // Zip64 (or a multi-disk archive): not read here.
+    if entries == u16::MAX || cd_size == u64::from(u32::MAX) || cd_offset == u64::from(u32::MAX) || u16_at(4) != 0 {
+        return None;
+    }
+    let tail_start = len - tail.len() as u64;
+    let eocd_pos = tail_start + at as u64;
+    if cd_offset.checked_add(cd_size)? != eocd_pos {
+        return None;
+    }
+    let cd = if cd_offset >= tail_start {
+        tail[usize::try_from(cd_offset - tail_start).ok()?..at].to_vec()
+    } else {
+        if cd_size > 16 << 20 {
+            return None;
+        }
+        let mut f = file;
+        f.seek(SeekFrom::Start(cd_offset)).ok()?;
+        let mut buf = vec![0; usize::try_from(cd_size).ok()?];
+        f.read_exact(&mut buf).ok()?;
+        buf
+    };
+    if entries > 0 && !cd.starts_with(b"PK\x01\x02") {
+        return None;
+    }
+    Some(fnv128(&[CACHE_LAYOUT.as_bytes(), platform.as_bytes(), &len.to_le_bytes(), &cd, eocd]))
+}
+
+/// Unpacks what the runner reads of the FMU into `dir` (`modelDescription.xml`,
+/// `binaries/<platform>/`, `resources/`, the last created if absent; not `documentation/`,
+/// `sources/` nor other platforms' binaries) and answers `modelDescription.xml`'s bytes. Every
+/// entry's CRC-32 is checked as it is read. `sync`: the files reach the disk before this returns.
+fn unpack(file: &std::fs::File, dir: &Path, platform: &str, sync: bool) -> Result<Vec<u8>, String> {
+    use std::io::{Read, Write};
+    let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("not an FMU (zip archive): {e}"))?;
+    let binaries = format!("binaries/{platform}/");
+    let mut description = None;
+    for i in 0..archive.len() {
+        let wanted = match archive.name_for_index(i) {
+            Some(Ok(name)) => {
+                !name.ends_with('/')
+                    && (name == "modelDescription.xml" || name.starts_with(&binaries) || name.starts_with("resources/"))
+            }
+            _ => false,
+        };
+        if !wanted {
+            continue;
+        }
+        let mut entry = archive.by_index(i).map_err(|e| format!("cannot unpack: {e}"))?;
+        let name = entry.name().map(|n| n.into_owned()).unwrap_or_default();
+        let relative = entry.enclosed_name().ok_or_else(|| format!("cannot unpack: unsafe entry name {name:?}"))?;
+        let mut bytes = Vec::with_capacity(usize::try_from(entry.size()).unwrap_or(0).min(1 << 30));
+        entry.read_to_end(&mut bytes).map_err(|e| format!("cannot unpack {name}: {e}"))?;
+        let target = dir.join(&relative);
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| format!("cannot unpack {name}: {e}"))?;
+        }
+        let mut out = std::fs::File::create(&target).map_err(|e| format!("cannot unpack {name}: {e}"))?;
+        out.write_all(&bytes).map_err(|e| format!("cannot unpack {name}: {e}"))?;
+        if sync {
+            out.sync_all().map_err(|e| format!("cannot unpack {name}: {e}"))?;
+        }
+        if name == "modelDescription.xml" {
+            description = Some(bytes);
+        }
+    }
+    std::fs::create_dir_all(dir.join("resources")).map_err(|e| format!("cannot unpack: resources/: {e}"))?;
+    description.ok_or_else(|| "modelDescription.xml: not in the FMU".to_owned())
+}
+
+/// Says once per process that the cache could not be used.
+fn warn_cache_unusable(root: &Path, e: &std::io::Error) {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static WARNED: AtomicBool = AtomicBool::new(false);
+    if !WARNED.swap(true, Ordering::Relaxed) {
+        eprintln!(
+            "quadsim: FMU cache {}: {e}; unpacking to a temporary folder instead (set {CACHE_DIR_ENV} to a writable \
+             folder, or to off)",
+            root.display()
+        );
+    }
+}
+
+/// A cache entry's folder, the name of a key.
+fn entry_name(key: u128) -> String {
+    format!("{key:032x}")
+}
+
+fn is_entry_name(name: &str) -> bool {
+    name.len() == 32 && name.bytes().all(|b| b.is_ascii_hexdigit())
+}
+
+/// Removes a cache folder: first renamed aside (atomic: a concurrent load sees the whole entry
+/// or none), then deleted.
+fn discard(root: &Path, dir: &Path) {
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+    let trash = root.join(format!(".trash-{}", unique_suffix(nanos)));
+    if std::fs::rename(dir, &trash).is_ok() {
+        let _ = std::fs::remove_dir_all(&trash);
+    }
+}
+
+/// After an entry was added: removes the least recently used complete entries beyond
+/// [`CACHE_ENTRIES`] (never `keep`), and what killed processes left an hour or more ago
+/// (unfinished `.tmp-*` folders, `.trash-*` ones, entries without the marker).
+fn prune(root: &Path, keep: &str) {
+    let Ok(list) = std::fs::read_dir(root) else { return };
+    let now = std::time::SystemTime::now();
+    let stale = |t: std::io::Result<std::time::SystemTime>| {
+        t.ok().and_then(|t| now.duration_since(t).ok()).is_some_and(|age| age.as_secs() >= 3600)
+    };
+    let mut complete = Vec::new();
+    for item in list.flatten() {
+        let name = item.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let path = item.path();
+        if name.starts_with(".tmp-") || name.starts_with(".trash-") {
+            if stale(item.metadata().and_then(|m| m.modified())) {
+                let _ = std::fs::remove_dir_all(&path);
+            }
+        } else if is_entry_name(name) && name != keep {
+            match std::fs::metadata(path.join(CACHE_MARKER)).and_then(|m| m.modified()) {
+                Ok(used) => complete.push((used, path)),
+                Err(_) if stale(item.metadata().and_then(|m| m.modified())) => discard(root, &path),
+                Err(_) => {}
+            }
+        }
+    }
+    // `keep` is one of the CACHE_ENTRIES kept.
+    if complete.len() >= CACHE_ENTRIES {
+        complete.sort();
+        for (_, path) in &complete[..=complete.len() - CACHE_ENTRIES] {
+            discard(root, path);
+        }
+    }
+}
+
+/// An unpacked FMU's folder and `modelDescription.xml`.
+struct Unpacking {
+    dir: PathBuf,
+    unpacked: Unpacked,
+    /// The folder to remove on drop ([`Unpacked::Temp`]).
+    temp: Option<TempDir>,
+    description: Vec<u8>,
+}
+
+/// Into a fresh temporary folder.
+fn unpack_temp(file: &std::fs::File, platform: &str) -> Result<Unpacking, String> {
+    let parent = std::env::temp_dir();
+    let parent = std::path::absolute(&parent).unwrap_or(parent);
+    let temp = TempDir::new_in(&parent, "quadsim-").map_err(|e| format!("cannot create a temporary folder: {e}"))?;
+    let description = unpack(file, temp.path(), platform, false)?;
+    Ok(Unpacking { dir: temp.path().to_path_buf(), unpacked: Unpacked::Temp, temp: Some(temp), description })
+}
+
+/// From the cache in `root`, unpacking into it on a miss.
+fn unpack_cached(file: &std::fs::File, len: u64, root: &Path, platform: &str) -> Result<Unpacking, String> {
+    let Some(key) = content_key(file, len, platform) else { return unpack_temp(file, platform) };
+    let name = entry_name(key);
+    let entry = root.join(&name);
+    let marker = entry.join(CACHE_MARKER);
+    if let Ok(meta) = std::fs::metadata(&marker) {
+        // A hit. The LRU time, refreshed now and then (not on every load: that is a write).
+        let old = meta.modified().ok().and_then(|t| t.elapsed().ok()).is_none_or(|age| age > TOUCH_AFTER);
+        if old {
+            let _ = std::fs::File::options()
+                .write(true)
+                .open(&marker)
+                .and_then(|f| f.set_modified(std::time::SystemTime::now()));
+        }
+        let md = entry.join("modelDescription.xml");
+        let description = std::fs::read(&md).map_err(|e| {
+            format!("{}: {e} (a damaged FMU cache entry: remove its folder, or set {CACHE_DIR_ENV}=off)", md.display())
+        })?;
+        return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, description });
+    }
+    // A miss: unpacked into a folder of the cache's own, then renamed into place whole.
+    let temp = match std::fs::create_dir_all(root).and_then(|()| TempDir::new_in(root, ".tmp-")) {
+        Ok(t) => t,
+        Err(e) => {
+            warn_cache_unusable(root, &e);
+            return unpack_temp(file, platform);
+        }
+    };
+    let description = unpack(file, temp.path(), platform, true)?;
+    let mark = std::fs::File::create(temp.path().join(CACHE_MARKER))
+        .and_then(|mut f| std::io::Write::write_all(&mut f, CACHE_LAYOUT.as_bytes()).and_then(|()| f.sync_all()));
+    if let Err(e) = mark {
+        warn_cache_unusable(root, &e);
+        let dir = temp.path().to_path_buf();
+        return Ok(Unpacking { dir, unpacked: Unpacked::Temp, temp: Some(temp), description });
+    }
+    for _ in 0..3 {
+        if std::fs::rename(temp.path(), &entry).is_ok() {
+            temp.keep();
+            prune(root, &name);
+            return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheFilled, temp: None, description });
+        }
+        if marker.is_file() {
+            // Another load won the race: its entry is this one's content. Ours is removed.
+            return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, description });
+        }
+        // An incomplete entry (a killed process's, from before entries were renamed whole):
+        // moved aside, then this one renamed in.
+        discard(root, &entry);
+    }
+    // Still not in place: this load keeps its own copy (removed on drop).
+    let dir = temp.path().to_path_buf();
+    Ok(Unpacking { dir, unpacked: Unpacked::Temp, temp: Some(temp), description })
+}
+
 /// One unpacked and loaded FMU: its variables in the order of the model description.
 pub struct Fmu {
     pub path: PathBuf,
@@ -210,36 +546,49 @@ pub struct Fmu {
     guid_c: CString,
     /// `file:` URI of the unpacked `resources/` folder, given to `fmi2Instantiate`.
     resources: CString,
-    // Last: the unpacked folder goes after the library handle above.
-    _dir: TempDir,
+    /// The unpacked FMU's folder (a cache entry or a temporary folder).
+    dir: PathBuf,
+    unpacked: Unpacked,
+    // Last: a temporary folder goes after the library handle above.
+    _temp: Option<TempDir>,
 }
 
 impl Fmu {
-    /// Unpacks, parses and loads an `.fmu` file.
+    /// Unpacks (or finds in the cache of [`Unpack::from_env`]), parses and loads an `.fmu` file.
     pub fn load(path: &Path) -> Result<Self, FmuError> {
+        Self::load_with(path, &Unpack::from_env())
+    }
+
+    /// Loads an `.fmu` file, unpacked as `how` says.
+    pub fn load_with(path: &Path, how: &Unpack) -> Result<Self, FmuError> {
         let fail = |what: String| FmuError(format!("{}: {what}", path.display()));
-        if !path.is_file() {
+        let file = match std::fs::File::open(path) {
+            Ok(f) => f,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(fail("no such FMU file".into())),
+            Err(e) => return Err(fail(format!("cannot open: {e}"))),
+        };
+        let meta = file.metadata().map_err(|e| fail(format!("cannot open: {e}")))?;
+        if !meta.is_file() {
             return Err(fail("no such FMU file".into()));
         }
-        let dir = TempDir::new().map_err(|e| fail(format!("cannot create a temporary folder: {e}")))?;
-        let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(|e| fail(format!("not an FMU (zip archive): {e}")))?;
-        archive.extract(&dir.0).map_err(|e| fail(format!("cannot unpack: {e}")))?;
-        let md_path = dir.0.join("modelDescription.xml");
-        let text = std::fs::read_to_string(&md_path).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
-        let md = ModelDescription::parse(&text).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
         let platform =
             PLATFORM.ok_or_else(|| fail("this build of quadsim loads binaries/linux64 (x86-64 Linux) only".into()))?;
-        let binary = dir.0.join("binaries").join(platform).join(format!("{}.so", md.model_identifier));
-        if !binary.is_file() {
-            return Err(fail(format!("no binaries/{platform}/{}.so in the FMU", md.model_identifier)));
+        let u = match how {
+            Unpack::Cache(root) => unpack_cached(&file, meta.len(), root, platform),
+            Unpack::Temp => unpack_temp(&file, platform),
         }
-        let library =
-            Library::load(&binary).map_err(|e| fail(format!("binaries/{platform}/{}.so: {e}", md.model_identifier)))?;
-        let resources_dir = dir.0.join("resources");
-        let _ = std::fs::create_dir_all(&resources_dir);
-        let resources_dir = resources_dir.canonicalize().unwrap_or(resources_dir);
-        let resources = CString::new(file_uri(&resources_dir)).map_err(|_| fail("NUL in the temporary path".into()))?;
+        .map_err(fail)?;
+        drop(file);
+        let text =
+            std::str::from_utf8(&u.description).map_err(|e| fail(format!("modelDescription.xml: not UTF-8 ({e})")))?;
+        let md = ModelDescription::parse(text).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+        let so = format!("binaries/{platform}/{}.so", md.model_identifier);
+        let binary = u.dir.join(&so);
+        let library = Library::load(&binary).map_err(|e| {
+            if binary.is_file() { fail(format!("{so}: {e}")) } else { fail(format!("no {so} in the FMU")) }
+        })?;
+        let resources = CString::new(file_uri(&u.dir.join("resources")))
+            .map_err(|_| fail("NUL in the unpacked folder's path".into()))?;
         let guid_c = CString::new(md.guid.clone()).map_err(|_| fail("NUL in the guid".into()))?;
         let by_name = md.variables.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
         Ok(Self {
@@ -251,8 +600,20 @@ impl Fmu {
             library,
             guid_c,
             resources,
-            _dir: dir,
+            dir: u.dir,
+            unpacked: u.unpacked,
+            _temp: u.temp,
         })
+    }
+
+    /// The unpacked FMU's folder: a cache entry (never to be written) or a temporary folder.
+    pub fn unpacked_dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Where this load found the FMU's files.
+    pub fn unpacked(&self) -> Unpacked {
+        self.unpacked
     }
 
     pub fn var(&self, name: &str) -> Result<&Var, FmuError> {
