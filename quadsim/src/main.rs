@@ -16,25 +16,26 @@ use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError, mpsc};
 
+use quadsim::fmu::Unpack;
 use quadsim::{Fmu, Metrics, Options, Scenario};
 use serde_json::json;
 
 const USAGE: &str = "\
 usage:
   quadsim run SCENARIO.json [--controller FMU] [--plant FMU] [--duration S] [--out DIR] [--no-csv] [--quiet]
-              [--no-timing] [--dir DIR] [--origin NAME] [--mapping FILE]
+              [--no-timing] [--dir DIR] [--origin NAME] [--mapping FILE] [--no-fmu-cache]
       Runs one scenario (a study file's \"compare\" variants, unless --controller is given). Writes
       OUT/<label>.csv (every recorded signal) and OUT/metrics.json (default OUT:
       studies/out/<scenario name>), prints one JSON line per run: scenario, label, controller,
       steps, simulated_s, wall_s, real_time_factor, stop_reason, metrics (--no-timing: without
       wall_s and real_time_factor, so equal runs print equal lines).
-  quadsim batch CASES.jsonl [--plant FMU] [--jobs N] [--no-timing] [--quiet] [--mapping FILE]
+  quadsim batch CASES.jsonl [--plant FMU] [--jobs N] [--no-timing] [--quiet] [--mapping FILE] [--no-fmu-cache]
       Runs a campaign's cases: each input line is {\"id\": ..., \"scenario\": {...}} with the
       scenario inline (its \"controller\" names the FMU); prints one JSON line per case, in the
       order of the input: {\"id\", \"scenario\", \"controller\", \"steps\", \"simulated_s\", \"wall_s\",
       \"real_time_factor\", \"stop_reason\", \"metrics\"} or {\"id\", \"error\"} (--no-timing: without
       wall_s and real_time_factor). Flies the cases on N threads in this process (default: the
-      number of cores), each with its own FMU instances; each FMU is unpacked once for the whole
+      number of cores), each with its own FMU instances; each FMU is loaded once for the whole
       batch. The output does not depend on N. A case line may carry \"mapping\" (a mapping file's
       contents), over --mapping.
   --mapping FILE: connect a controller with other names or conventions through a mapping file
@@ -58,7 +59,12 @@ usage:
       in input order.
 SCENARIO.json may be `-` (run, expand, metrics, feasible): the scenario on standard input, named NAME in
 errors, a table reference's CSV relative to DIR (default: the working directory).
-FMU arguments are paths, or file names in $QUAD_FMU_DIR (default: dist/).";
+FMU arguments are paths, or file names in $QUAD_FMU_DIR (default: dist/).
+FMUs are unpacked once into a cache and reused while their content is the same (keyed by the zip's
+central directory and size): $QUADSIM_CACHE_DIR, else $XDG_CACHE_HOME/quadsim/fmus, else
+~/.cache/quadsim/fmus; entries are never modified, the least recently used beyond 32 are removed.
+--no-fmu-cache or QUADSIM_CACHE_DIR=off: each FMU unpacked into a temporary folder removed at exit
+(as when the cache folder cannot be written, which one line on stderr says).";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -111,13 +117,14 @@ fn run(args: &[String]) -> Result<(), String> {
     let f = parse_flags(
         args,
         &["--controller", "--plant", "--duration", "--out", "--dir", "--origin", "--mapping"],
-        &["--no-csv", "--quiet", "--no-timing"],
+        &["--no-csv", "--quiet", "--no-timing", "--no-fmu-cache"],
     )?;
+    let unpack = unpack(&f);
     let s = read_scenario(&f)?;
     let mapping = f.values.get("--mapping").map(|m| quadsim::Mapping::load(Path::new(m))).transpose()?;
     let timing = !f.switches.iter().any(|s| s == "--no-timing");
     let plant_arg = f.values.get("--plant").cloned().unwrap_or_else(|| "QuadrotorPlant.fmu".into());
-    let plant = Fmu::load(&quadsim::resolve_fmu(&plant_arg)).map_err(|e| e.to_string())?;
+    let plant = Fmu::load_with(&quadsim::resolve_fmu(&plant_arg), &unpack).map_err(|e| e.to_string())?;
     // A study file's variants unless a controller is named (as studies/scenario.py does).
     let runs: Vec<(String, Scenario)> = match f.values.get("--controller") {
         Some(c) => vec![(String::new(), Scenario { controller: Some(c.clone()), compare: Vec::new(), ..s.clone() })],
@@ -132,7 +139,7 @@ fn run(args: &[String]) -> Result<(), String> {
     let csv = !f.switches.iter().any(|s| s == "--no-csv");
     for (label, run) in &runs {
         let controller_arg = run.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
-        let controller = Fmu::load(&quadsim::resolve_fmu(&controller_arg)).map_err(|e| e.to_string())?;
+        let controller = Fmu::load_with(&quadsim::resolve_fmu(&controller_arg), &unpack).map_err(|e| e.to_string())?;
         let record = quadsim::run(
             run,
             &plant,
@@ -156,6 +163,11 @@ fn run(args: &[String]) -> Result<(), String> {
     std::fs::write(&mpath, serde_json::to_string_pretty(&doc).expect("plain data"))
         .map_err(|e| format!("{}: {e}", mpath.display()))?;
     Ok(())
+}
+
+/// Where FMUs are unpacked: the cache of the environment, or temporary folders (--no-fmu-cache).
+fn unpack(f: &Flags) -> Unpack {
+    if f.switches.iter().any(|s| s == "--no-fmu-cache") { Unpack::Temp } else { Unpack::from_env() }
 }
 
 /// The longest grid `expand` writes (points): 10^7, a day at 10 ms steps.
@@ -346,11 +358,15 @@ fn summary(s: &Scenario, r: &quadsim::Record, m: Option<&Metrics>, timing: bool)
     line
 }
 
-/// The controller FMUs of a batch, each unpacked once and shared by the threads.
-type Controllers = Mutex<HashMap<String, Arc<Fmu>>>;
+/// The controller FMUs of a batch, each unpacked once and shared by the threads, and where they
+/// are unpacked.
+struct Controllers {
+    loaded: Mutex<HashMap<String, Arc<Fmu>>>,
+    unpack: Unpack,
+}
 
 fn batch(args: &[String]) -> Result<(), String> {
-    let f = parse_flags(args, &["--plant", "--jobs", "--mapping"], &["--quiet", "--no-timing"])?;
+    let f = parse_flags(args, &["--plant", "--jobs", "--mapping"], &["--quiet", "--no-timing", "--no-fmu-cache"])?;
     let mapping = f.values.get("--mapping").map(|m| quadsim::Mapping::load(Path::new(m))).transpose()?;
     let [file] = f.positional.as_slice() else {
         return Err(format!("batch takes one cases file\n{USAGE}"));
@@ -374,8 +390,9 @@ fn batch(args: &[String]) -> Result<(), String> {
         }
     }
     let plant_arg = f.values.get("--plant").cloned().unwrap_or_else(|| "QuadrotorPlant.fmu".into());
-    let plant = Fmu::load(&quadsim::resolve_fmu(&plant_arg)).map_err(|e| e.to_string())?;
-    let controllers: Controllers = Mutex::new(HashMap::new());
+    let unpack = unpack(&f);
+    let plant = Fmu::load_with(&quadsim::resolve_fmu(&plant_arg), &unpack).map_err(|e| e.to_string())?;
+    let controllers = Controllers { loaded: Mutex::new(HashMap::new()), unpack };
 
     // Workers take the next case and send its line back; this thread writes the lines in input
     // order as soon as each one's predecessors are out (a campaign resumes from what was written).
@@ -422,11 +439,11 @@ fn batch(args: &[String]) -> Result<(), String> {
 
 /// The controller FMU `name`, loaded on first use.
 fn controller(controllers: &Controllers, name: &str) -> Result<Arc<Fmu>, String> {
-    let mut map = controllers.lock().unwrap_or_else(PoisonError::into_inner);
+    let mut map = controllers.loaded.lock().unwrap_or_else(PoisonError::into_inner);
     if let Some(fmu) = map.get(name) {
         return Ok(Arc::clone(fmu));
     }
-    let fmu = Arc::new(Fmu::load(&quadsim::resolve_fmu(name)).map_err(|e| e.to_string())?);
+    let fmu = Arc::new(Fmu::load_with(&quadsim::resolve_fmu(name), &controllers.unpack).map_err(|e| e.to_string())?);
     map.insert(name.to_owned(), Arc::clone(&fmu));
     Ok(fmu)
 }
