@@ -115,7 +115,92 @@ impl ModelDescription {
         }
         Ok(Self { guid, model_identifier, variables })
     }
+
+    /// `modelDescription.xml`'s bytes, parsed; errors start with the file's name.
+    fn parse_bytes(bytes: &[u8]) -> Result<Self, String> {
+        let text = std::str::from_utf8(bytes).map_err(|e| format!("modelDescription.xml: not UTF-8 ({e})"))?;
+        Self::parse(text).map_err(|e| format!("modelDescription.xml: {e}"))
+    }
+
+    /// What quadsim read, as the text a cache entry keeps beside the XML ([`CACHE_SUMMARY`]):
+    /// reading it back is [`ModelDescription::from_summary`], some hundred times cheaper than
+    /// parsing the XML again. A line per variable: name, value reference, kind, causality, start
+    /// (the f64's bits, exact, or `-`), tab-separated. `None` when a text holds a tab or a line
+    /// break (the entry then has no summary, and the XML is parsed on every load).
+    fn to_summary(&self) -> Option<String> {
+        let plain = |t: &str| !t.contains(['\t', '\n', '\r']);
+        if !plain(&self.guid) || !plain(&self.model_identifier) || !self.variables.iter().all(|v| plain(&v.name)) {
+            return None;
+        }
+        let mut out = format!("{SUMMARY_HEADER}\n{}\n{}\n{}\n", self.guid, self.model_identifier, self.variables.len());
+        for v in &self.variables {
+            let kind = match v.kind {
+                Kind::Real => 'R',
+                Kind::Integer => 'I',
+                Kind::Boolean => 'B',
+                Kind::String => 'S',
+                Kind::Enumeration => 'E',
+            };
+            let causality = match v.causality {
+                Causality::Parameter => 'p',
+                Causality::CalculatedParameter => 'c',
+                Causality::Input => 'i',
+                Causality::Output => 'o',
+                Causality::Local => 'l',
+                Causality::Independent => 't',
+            };
+            let start = v.start.map_or_else(|| "-".to_owned(), |x| format!("{:016x}", x.to_bits()));
+            out.push_str(&format!("{}\t{}\t{kind}\t{causality}\t{start}\n", v.name, v.vr));
+        }
+        Some(out)
+    }
+
+    /// The text of [`ModelDescription::to_summary`]; `None` if it is not that.
+    fn from_summary(text: &str) -> Option<Self> {
+        let mut lines = text.split('\n');
+        if lines.next()? != SUMMARY_HEADER {
+            return None;
+        }
+        let guid = lines.next()?.to_owned();
+        let model_identifier = lines.next()?.to_owned();
+        let n: usize = lines.next()?.parse().ok()?;
+        let mut variables = Vec::with_capacity(n.min(1 << 20));
+        for _ in 0..n {
+            let mut f = lines.next()?.split('\t');
+            let name = f.next()?.to_owned();
+            let vr = f.next()?.parse().ok()?;
+            let kind = match f.next()? {
+                "R" => Kind::Real,
+                "I" => Kind::Integer,
+                "B" => Kind::Boolean,
+                "S" => Kind::String,
+                "E" => Kind::Enumeration,
+                _ => return None,
+            };
+            let causality = match f.next()? {
+                "p" => Causality::Parameter,
+                "c" => Causality::CalculatedParameter,
+                "i" => Causality::Input,
+                "o" => Causality::Output,
+                "l" => Causality::Local,
+                "t" => Causality::Independent,
+                _ => return None,
+            };
+            let start = match f.next()? {
+                "-" => None,
+                bits => Some(f64::from_bits(u64::from_str_radix(bits, 16).ok()?)),
+            };
+            if f.next().is_some() {
+                return None;
+            }
+            variables.push(Var { name, vr, kind, causality, start });
+        }
+        (lines.next() == Some("") && lines.next().is_none()).then_some(Self { guid, model_identifier, variables })
+    }
 }
+
+/// The first line of a [`CACHE_SUMMARY`] file.
+const SUMMARY_HEADER: &str = "quadsim model description summary 1";
 
 fn scalar_variable(sv: roxmltree::Node) -> Result<Var, String> {
     let name = sv.attribute("name").ok_or("no name")?.to_owned();
@@ -225,6 +310,10 @@ pub const CACHE_ENTRIES: usize = 32;
 /// The file that marks a cache entry complete (written last, before the entry is renamed into
 /// place); an entry without it is never used.
 pub const CACHE_MARKER: &str = ".quadsim-complete";
+
+/// The file of a cache entry with what quadsim read of `modelDescription.xml`
+/// ([`ModelDescription::to_summary`]), written before the marker.
+pub const CACHE_SUMMARY: &str = ".quadsim-model-description";
 
 /// A hit refreshes the marker's time (the LRU order) when it is older than this.
 const TOUCH_AFTER: std::time::Duration = std::time::Duration::from_secs(600);
@@ -467,7 +556,7 @@ struct Unpacking {
     unpacked: Unpacked,
     /// The folder to remove on drop ([`Unpacked::Temp`]).
     temp: Option<TempDir>,
-    description: Vec<u8>,
+    md: ModelDescription,
 }
 
 /// Into a fresh temporary folder.
@@ -475,8 +564,8 @@ fn unpack_temp(file: &std::fs::File, platform: &str) -> Result<Unpacking, String
     let parent = std::env::temp_dir();
     let parent = std::path::absolute(&parent).unwrap_or(parent);
     let temp = TempDir::new_in(&parent, "quadsim-").map_err(|e| format!("cannot create a temporary folder: {e}"))?;
-    let description = unpack(file, temp.path(), platform, false)?;
-    Ok(Unpacking { dir: temp.path().to_path_buf(), unpacked: Unpacked::Temp, temp: Some(temp), description })
+    let md = ModelDescription::parse_bytes(&unpack(file, temp.path(), platform, false)?)?;
+    Ok(Unpacking { dir: temp.path().to_path_buf(), unpacked: Unpacked::Temp, temp: Some(temp), md })
 }
 
 /// From the cache in `root`, unpacking into it on a miss.
@@ -494,11 +583,24 @@ fn unpack_cached(file: &std::fs::File, len: u64, root: &Path, platform: &str) ->
                 .open(&marker)
                 .and_then(|f| f.set_modified(std::time::SystemTime::now()));
         }
-        let md = entry.join("modelDescription.xml");
-        let description = std::fs::read(&md).map_err(|e| {
-            format!("{}: {e} (a damaged FMU cache entry: remove its folder, or set {CACHE_DIR_ENV}=off)", md.display())
-        })?;
-        return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, description });
+        // The summary, else (an FMU whose names hold a tab or line break) the XML.
+        let md = match std::fs::read_to_string(entry.join(CACHE_SUMMARY))
+            .ok()
+            .and_then(|t| ModelDescription::from_summary(&t))
+        {
+            Some(md) => md,
+            None => {
+                let xml = entry.join("modelDescription.xml");
+                let bytes = std::fs::read(&xml).map_err(|e| {
+                    format!(
+                        "{}: {e} (a damaged FMU cache entry: remove its folder, or set {CACHE_DIR_ENV}=off)",
+                        xml.display()
+                    )
+                })?;
+                ModelDescription::parse_bytes(&bytes)?
+            }
+        };
+        return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, md });
     }
     // A miss: unpacked into a folder of the cache's own, then renamed into place whole.
     let temp = match std::fs::create_dir_all(root).and_then(|()| TempDir::new_in(root, ".tmp-")) {
@@ -508,23 +610,28 @@ fn unpack_cached(file: &std::fs::File, len: u64, root: &Path, platform: &str) ->
             return unpack_temp(file, platform);
         }
     };
-    let description = unpack(file, temp.path(), platform, true)?;
-    let mark = std::fs::File::create(temp.path().join(CACHE_MARKER))
-        .and_then(|mut f| std::io::Write::write_all(&mut f, CACHE_LAYOUT.as_bytes()).and_then(|()| f.sync_all()));
+    // A broken FMU never enters the cache: the folder is removed with the error.
+    let md = ModelDescription::parse_bytes(&unpack(file, temp.path(), platform, true)?)?;
+    let write = |name: &str, text: &str| {
+        std::fs::File::create(temp.path().join(name))
+            .and_then(|mut f| std::io::Write::write_all(&mut f, text.as_bytes()).and_then(|()| f.sync_all()))
+    };
+    let summary = md.to_summary().map_or(Ok(()), |t| write(CACHE_SUMMARY, &t));
+    let mark = summary.and_then(|()| write(CACHE_MARKER, CACHE_LAYOUT));
     if let Err(e) = mark {
         warn_cache_unusable(root, &e);
         let dir = temp.path().to_path_buf();
-        return Ok(Unpacking { dir, unpacked: Unpacked::Temp, temp: Some(temp), description });
+        return Ok(Unpacking { dir, unpacked: Unpacked::Temp, temp: Some(temp), md });
     }
     for _ in 0..3 {
         if std::fs::rename(temp.path(), &entry).is_ok() {
             temp.keep();
             prune(root, &name);
-            return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheFilled, temp: None, description });
+            return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheFilled, temp: None, md });
         }
         if marker.is_file() {
             // Another load won the race: its entry is this one's content. Ours is removed.
-            return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, description });
+            return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, md });
         }
         // An incomplete entry (a killed process's, from before entries were renamed whole):
         // moved aside, then this one renamed in.
@@ -532,7 +639,7 @@ fn unpack_cached(file: &std::fs::File, len: u64, root: &Path, platform: &str) ->
     }
     // Still not in place: this load keeps its own copy (removed on drop).
     let dir = temp.path().to_path_buf();
-    Ok(Unpacking { dir, unpacked: Unpacked::Temp, temp: Some(temp), description })
+    Ok(Unpacking { dir, unpacked: Unpacked::Temp, temp: Some(temp), md })
 }
 
 /// One unpacked and loaded FMU: its variables in the order of the model description.
@@ -579,9 +686,7 @@ impl Fmu {
         }
         .map_err(fail)?;
         drop(file);
-        let text =
-            std::str::from_utf8(&u.description).map_err(|e| fail(format!("modelDescription.xml: not UTF-8 ({e})")))?;
-        let md = ModelDescription::parse(text).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+        let md = u.md;
         let so = format!("binaries/{platform}/{}.so", md.model_identifier);
         let binary = u.dir.join(&so);
         let library = Library::load(&binary).map_err(|e| {
@@ -841,6 +946,37 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.contains("`x`: no valueReference"), "{e}");
+    }
+
+    #[test]
+    fn the_cache_summary_reads_back_what_the_xml_gave() {
+        let md = ModelDescription::parse(
+            r#"<fmiModelDescription fmiVersion="2.0" guid="{g h}"><CoSimulation modelIdentifier="m"/><ModelVariables>
+               <ScalarVariable name="a b[1]" valueReference="4294967295" causality="calculatedParameter"><Real start="-0.0"/></ScalarVariable>
+               <ScalarVariable name="n" valueReference="0" causality="independent"><Real start="NaN"/></ScalarVariable>
+               <ScalarVariable name="x" valueReference="3"><Real start="0.1"/></ScalarVariable>
+               <ScalarVariable name="e" valueReference="5" causality="output"><Enumeration declaredType="t"/></ScalarVariable>
+               <ScalarVariable name="i" valueReference="6" causality="parameter"><Integer start="-7"/></ScalarVariable>
+               <ScalarVariable name="s" valueReference="7" causality="input"><String start="q"/></ScalarVariable>
+               <ScalarVariable name="b" valueReference="8" causality="output"><Boolean start="false"/></ScalarVariable>
+            </ModelVariables></fmiModelDescription>"#,
+        )
+        .unwrap();
+        let back = ModelDescription::from_summary(&md.to_summary().unwrap()).unwrap();
+        assert_eq!((&back.guid, &back.model_identifier), (&md.guid, &md.model_identifier));
+        assert_eq!(back.variables.len(), md.variables.len());
+        for (a, b) in md.variables.iter().zip(&back.variables) {
+            assert_eq!((&a.name, a.vr, a.kind, a.causality), (&b.name, b.vr, b.kind, b.causality));
+            assert_eq!(a.start.map(f64::to_bits), b.start.map(f64::to_bits), "{}", a.name);
+        }
+        // A truncated or altered summary is not read (the XML is, then).
+        let text = md.to_summary().unwrap();
+        assert!(ModelDescription::from_summary(&text[..text.len() - 2]).is_none());
+        assert!(ModelDescription::from_summary(&text.replace("\tR\t", "\tQ\t")).is_none());
+        // A name with a tab has no summary.
+        let mut tab = md.clone();
+        tab.variables[0].name = "a\tb".into();
+        assert!(tab.to_summary().is_none());
     }
 
     #[test]
