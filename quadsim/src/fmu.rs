@@ -320,7 +320,7 @@ const TOUCH_AFTER: std::time::Duration = std::time::Duration::from_secs(600);
 
 /// What of an FMU is unpacked, and where the cache keeps it: part of every entry's key, so a
 /// change here never reads an entry laid out another way.
-const CACHE_LAYOUT: &str = "quadsim fmu cache 1: modelDescription.xml, binaries/<platform>/, resources/";
+const CACHE_LAYOUT: &str = "quadsim fmu cache 2: modelDescription.xml, binaries/<platform>/, resources/";
 
 /// Where [`Fmu::load_with`] unpacks an FMU.
 #[derive(Debug, Clone, PartialEq, Eq)]

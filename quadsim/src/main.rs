@@ -151,6 +151,7 @@ fn run(args: &[String]) -> Result<(), String> {
         let label = if label.is_empty() { record.controller.clone() } else { label.clone() };
         if csv {
             let csv = out.join(format!("{}.csv", label.replace([' ', '/'], "_")));
+            remove_previous(&csv);
             quadsim::write_csv(&csv, &record).map_err(|e| format!("{}: {e}", csv.display()))?;
         }
         let mut line = summary(run, &record, metrics.as_ref(), timing);
@@ -160,9 +161,20 @@ fn run(args: &[String]) -> Result<(), String> {
     }
     let doc = json!({"scenario": s.name, "paper": s.paper, "metrics": table});
     let mpath = out.join("metrics.json");
+    remove_previous(&mpath);
     std::fs::write(&mpath, serde_json::to_string_pretty(&doc).expect("plain data"))
         .map_err(|e| format!("{}: {e}", mpath.display()))?;
     Ok(())
+}
+
+/// Removes a previous run's output file (a regular file; a symbolic link is written through) before
+/// it is written again: truncating a file that holds data makes ext4 write that data out first
+/// (`auto_da_alloc`), 2 to 4 ms for the 616 bytes of metrics.json on a busy disk, where creating
+/// it anew takes 0.2 ms. The bytes written are the same.
+fn remove_previous(path: &Path) {
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.is_file()) {
+        let _ = std::fs::remove_file(path);
+    }
 }
 
 /// Where FMUs are unpacked: the cache of the environment, or temporary folders (--no-fmu-cache).
