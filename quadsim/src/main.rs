@@ -62,7 +62,8 @@ errors, a table reference's CSV relative to DIR (default: the working directory)
 FMU arguments are paths, or file names in $QUAD_FMU_DIR (default: dist/).
 FMUs are unpacked once into a cache and reused while their content is the same (keyed by the zip's
 central directory and size): $QUADSIM_CACHE_DIR, else $XDG_CACHE_HOME/quadsim/fmus, else
-~/.cache/quadsim/fmus; entries are never modified, the least recently used beyond 32 are removed.
+~/.cache/quadsim/fmus (none set: no cache); entries are never modified, the least recently used
+beyond 32 are removed.
 --no-fmu-cache or QUADSIM_CACHE_DIR=off: each FMU unpacked into a temporary folder removed at exit
 (as when the cache folder cannot be written, which one line on stderr says).";
 
