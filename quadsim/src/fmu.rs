@@ -450,6 +450,7 @@ fn unpack(file: &std::fs::File, dir: &Path, platform: &str, sync: bool) -> Resul
     let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("not an FMU (zip archive): {e}"))?;
     let binaries = format!("binaries/{platform}/");
     let mut description = None;
+    let mut buffer = vec![0; 1 << 17];
     for i in 0..archive.len() {
         let wanted = match archive.name_for_index(i) {
             Some(Ok(name)) => {
@@ -464,19 +465,30 @@ fn unpack(file: &std::fs::File, dir: &Path, platform: &str, sync: bool) -> Resul
         let mut entry = archive.by_index(i).map_err(|e| format!("cannot unpack: {e}"))?;
         let name = entry.name().map(|n| n.into_owned()).unwrap_or_default();
         let relative = entry.enclosed_name().ok_or_else(|| format!("cannot unpack: unsafe entry name {name:?}"))?;
-        let mut bytes = Vec::with_capacity(usize::try_from(entry.size()).unwrap_or(0).min(1 << 30));
-        entry.read_to_end(&mut bytes).map_err(|e| format!("cannot unpack {name}: {e}"))?;
+        let bad = |e: std::io::Error| format!("cannot unpack {name}: {e}");
         let target = dir.join(&relative);
         if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| format!("cannot unpack {name}: {e}"))?;
+            std::fs::create_dir_all(parent).map_err(bad)?;
         }
-        let mut out = std::fs::File::create(&target).map_err(|e| format!("cannot unpack {name}: {e}"))?;
-        out.write_all(&bytes).map_err(|e| format!("cannot unpack {name}: {e}"))?;
-        if sync {
-            out.sync_all().map_err(|e| format!("cannot unpack {name}: {e}"))?;
-        }
+        let mut out = std::fs::File::create(&target).map_err(bad)?;
         if name == "modelDescription.xml" {
+            let mut bytes = Vec::with_capacity(usize::try_from(entry.size()).unwrap_or(0).min(1 << 24));
+            entry.read_to_end(&mut bytes).map_err(bad)?;
+            out.write_all(&bytes).map_err(bad)?;
             description = Some(bytes);
+        } else {
+            // Through one buffer, zeroed once (read_to_end, or io::copy's BufWriter, zero as much
+            // as the binary's size: a million instructions per FMU).
+            loop {
+                let n = entry.read(&mut buffer).map_err(bad)?;
+                if n == 0 {
+                    break;
+                }
+                out.write_all(&buffer[..n]).map_err(bad)?;
+            }
+        }
+        if sync {
+            out.sync_all().map_err(bad)?;
         }
     }
     std::fs::create_dir_all(dir.join("resources")).map_err(|e| format!("cannot unpack: resources/: {e}"))?;
