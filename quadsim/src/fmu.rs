@@ -600,19 +600,22 @@ fn unpack_cached(file: &std::fs::File, len: u64, root: &Path, platform: &str) ->
             .ok()
             .and_then(|t| ModelDescription::from_summary(&t))
         {
-            Some(md) => md,
-            None => {
-                let xml = entry.join("modelDescription.xml");
-                let bytes = std::fs::read(&xml).map_err(|e| {
-                    format!(
+            Some(md) => Some(md),
+            None => match std::fs::read(entry.join("modelDescription.xml")) {
+                Ok(bytes) => Some(ModelDescription::parse_bytes(&bytes)?),
+                // Pruned by another process since the marker was seen: unpacked again below.
+                Err(_) if !marker.exists() => None,
+                Err(e) => {
+                    return Err(format!(
                         "{}: {e} (a damaged FMU cache entry: remove its folder, or set {CACHE_DIR_ENV}=off)",
-                        xml.display()
-                    )
-                })?;
-                ModelDescription::parse_bytes(&bytes)?
-            }
+                        entry.join("modelDescription.xml").display()
+                    ));
+                }
+            },
         };
-        return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, md });
+        if let Some(md) = md {
+            return Ok(Unpacking { dir: entry, unpacked: Unpacked::CacheHit, temp: None, md });
+        }
     }
     // A miss: unpacked into a folder of the cache's own, then renamed into place whole.
     let temp = match std::fs::create_dir_all(root).and_then(|()| TempDir::new_in(root, ".tmp-")) {

@@ -328,3 +328,21 @@ fn a_broken_fmu_is_named_and_leaves_nothing_in_the_cache() {
     assert!(e.contains("Missing.fmu: no such FMU file"), "{e}");
     assert_eq!(names(&root), Vec::<String>::new());
 }
+
+#[test]
+fn a_complete_entry_damaged_by_hand_is_reported_naming_it() {
+    let scratch = Scratch::new("damaged");
+    let cache = Unpack::cache(scratch.0.join("cache"));
+    let path = dist().join("QuadPID.fmu");
+    let entry = Fmu::load_with(&path, &cache).unwrap().unpacked_dir().to_path_buf();
+    std::fs::remove_file(entry.join(quadsim::fmu::CACHE_SUMMARY)).unwrap();
+    // Without the summary the XML is read: the same FMU.
+    let fmu = Fmu::load_with(&path, &cache).unwrap();
+    assert_eq!(fmu.unpacked(), Unpacked::CacheHit);
+    works(&fmu);
+    drop(fmu);
+    std::fs::remove_file(entry.join("modelDescription.xml")).unwrap();
+    let e = Fmu::load_with(&path, &cache).err().unwrap().to_string();
+    assert!(e.starts_with(path.to_str().unwrap()), "{e}");
+    assert!(e.contains(entry.to_str().unwrap()) && e.contains("damaged FMU cache entry"), "{e}");
+}
