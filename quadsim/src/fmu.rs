@@ -1,10 +1,13 @@
 //! A packaged FMU, loaded by quadsim's own importer, and its co-simulation instances.
 //!
-//! Loading unpacks the `.fmu` (a zip, read by the pure-Rust `zip` crate) into a temporary folder
-//! removed when the [`Fmu`] is dropped, reads `modelDescription.xml` (`roxmltree`: the GUID, the
-//! Co-Simulation `modelIdentifier`, every scalar variable's name, value reference, causality, type
-//! and start) and `dlopen`s `binaries/linux64/<modelIdentifier>.so` ([`crate::ffi`], the crate's
-//! only unsafe code). Value references and types come from the FMU's own model description;
+//! Loading unpacks what the runner reads of the `.fmu` (a zip, read by the pure-Rust `zip` crate:
+//! `modelDescription.xml`, `binaries/linux64/`, `resources/`), reads `modelDescription.xml`
+//! (`roxmltree`: the GUID, the Co-Simulation `modelIdentifier`, every scalar variable's name, value
+//! reference, causality, type and start) and `dlopen`s `binaries/linux64/<modelIdentifier>.so`
+//! ([`crate::ffi`], the crate's only unsafe code). It unpacks into a persistent cache ([`Unpack`]:
+//! one entry per FMU content, filled once, never modified, shared by processes and threads; a hit
+//! reads quadsim's summary of the model description instead of the XML) or, without the cache,
+//! into a temporary folder removed when the [`Fmu`] is dropped. Value references and types come from the FMU's own model description;
 //! nothing is hard-coded. Every FMI call goes through the FMU's exported C ABI, as any importer's
 //! would, and a failing call is reported naming the FMU file, the instance, the function and the
 //! status it answered.
@@ -696,7 +699,11 @@ impl Fmu {
         let platform =
             PLATFORM.ok_or_else(|| fail("this build of quadsim loads binaries/linux64 (x86-64 Linux) only".into()))?;
         let u = match how {
-            Unpack::Cache(root) => unpack_cached(&file, meta.len(), root, platform),
+            // Absolute, as Unpack::cache makes it (the resources' file: URI points into it).
+            Unpack::Cache(root) => {
+                let root = std::path::absolute(root).unwrap_or_else(|_| root.clone());
+                unpack_cached(&file, meta.len(), &root, platform)
+            }
             Unpack::Temp => unpack_temp(&file, platform),
         }
         .map_err(fail)?;
