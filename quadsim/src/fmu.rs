@@ -712,7 +712,13 @@ impl Fmu {
         let so = format!("binaries/{platform}/{}.so", md.model_identifier);
         let binary = u.dir.join(&so);
         let library = Library::load(&binary).map_err(|e| {
-            if binary.is_file() { fail(format!("{so}: {e}")) } else { fail(format!("no {so} in the FMU")) }
+            let what = if binary.is_file() { format!("{so}: {e}") } else { format!("no {so} in the FMU") };
+            match u.unpacked {
+                Unpacked::CacheHit => {
+                    fail(format!("{what} (its cache entry {}: remove it, or set {CACHE_DIR_ENV}=off)", u.dir.display()))
+                }
+                _ => fail(what),
+            }
         })?;
         let resources = CString::new(file_uri(&u.dir.join("resources")))
             .map_err(|_| fail("NUL in the unpacked folder's path".into()))?;

@@ -346,3 +346,16 @@ fn a_complete_entry_damaged_by_hand_is_reported_naming_it() {
     assert!(e.starts_with(path.to_str().unwrap()), "{e}");
     assert!(e.contains(entry.to_str().unwrap()) && e.contains("damaged FMU cache entry"), "{e}");
 }
+
+#[test]
+fn a_cache_entry_without_its_binary_is_reported_naming_it() {
+    let scratch = Scratch::new("no-binary");
+    let cache = Unpack::cache(scratch.0.join("cache"));
+    let path = dist().join("QuadPID.fmu");
+    let entry = Fmu::load_with(&path, &cache).unwrap().unpacked_dir().to_path_buf();
+    std::fs::remove_file(entry.join("binaries/linux64/QuadPID.so")).unwrap();
+    let e = Fmu::load_with(&path, &cache).err().unwrap().to_string();
+    assert!(e.contains("no binaries/linux64/QuadPID.so") && e.contains(entry.to_str().unwrap()), "{e}");
+    // Without the cache the FMU itself is read: it loads.
+    works(&Fmu::load_with(&path, &Unpack::Temp).unwrap());
+}
