@@ -284,6 +284,9 @@ impl Params {
 
 /// [`Params::thrust_curve`] from the two parameters it uses, for callers
 /// that keep them apart from a `Params` (the plant's integrator).
+/// `#[inline]`: the plant's RK4 takes it for four rotors per step, and as a call across the
+/// crate boundary it cost the call and its argument moves four times over.
+#[inline]
 pub fn thrust_curve(max_rotor_thrust: f64, quadratic: f64, cmd: f64) -> f64 {
     let u = cmd.clamp(0.0, 1.0);
     max_rotor_thrust * ((1.0 - quadratic) * u + quadratic * u * u)

@@ -72,7 +72,9 @@ pub fn euler_from_quat(q: Quat) -> Vec3 {
 
 /// [`euler_from_quat`] of the quaternion whose [`rotation`] is `r` (the
 /// same expressions: `r[2][1] = 2(wx + yz)`, `r[2][0] = −2(wy − zx)`, …),
-/// for callers that need the matrix anyway.
+/// for callers that need the matrix anyway. `#[inline]`: the plant's outputs call it once a
+/// step, and a call across the crate boundary passes the matrix through memory.
+#[inline]
 pub fn euler_from_rotation(r: &Mat3) -> Vec3 {
     let roll = r[2][1].atan2(r[2][2]);
     let pitch = (-r[2][0]).clamp(-1.0, 1.0).asin();
