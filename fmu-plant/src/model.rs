@@ -512,6 +512,10 @@ impl QuadrotorPlant {
         let p = &self.params;
         let rotation = physics::rotation(s.attitude);
         let attitude = physics::euler_from_rotation(&rotation);
+        // The last output row first: its bounds check covers every row below it (the outputs
+        // are one block of value references), so the writes after it need none.
+        vars.put(const { P::Crashed.vr() }, [f64::from(u8::from(self.crashed))]);
+        vars.put(const { P::TouchdownSpeed.vr() }, [self.touchdown_speed]);
         vars.put(const { P::Position.vr() }, s.position);
         vars.put(const { P::Velocity.vr() }, s.velocity);
         vars.put(const { P::Attitude.vr() }, attitude);
@@ -519,8 +523,6 @@ impl QuadrotorPlant {
         vars.put(const { P::RotorThrust.vr() }, self.coefficients.rotor_thrusts(&s.rotor_thrust));
         vars.put(const { P::RotorSpeed.vr() }, self.coefficients.rotor_speeds(&s.rotor_thrust));
         vars.put(const { P::RotorHealth.vr() }, self.last_input.rotor_effectiveness.map(|e| e.clamp(0.0, 1.0)));
-        vars.put(const { P::TouchdownSpeed.vr() }, [self.touchdown_speed]);
-        vars.put(const { P::Crashed.vr() }, [f64::from(u8::from(self.crashed))]);
 
         // The gyro fault inputs by their constant value references (no row lookup); the healthy
         // defaults (scale 1, bias 0, drift 0) leave the rate as it is.
@@ -529,7 +531,12 @@ impl QuadrotorPlant {
             drift: vars.take(const { P::GyroDrift.vr() }),
             scale: vars.take(const { P::GyroScale.vr() }),
         };
-        let sensed = self.gyro_axis_fault.sensed_rate(s.body_rate, time);
+        // Without a scheduled axis failure (every mode 0) the rate is sensed as it is and no
+        // reading is held: one comparison instead of two per-axis schedule checks.
+        let axis_faults = self.gyro_axis_fault.mode != [0; 3];
+        let sensed = if axis_faults { self.gyro_axis_fault.sensed_rate(s.body_rate, time) } else { s.body_rate };
+        let hold_stuck =
+            |reading: Vec3| if axis_faults { self.gyro_axis_fault.hold_stuck(reading, time) } else { reading };
         let gyro_true = if fault == GyroFault::NONE {
             sensed
         } else {
@@ -547,13 +554,13 @@ impl QuadrotorPlant {
             // No noise: the measurements are the true values (no draw, no check per signal).
             let mut attitude_m = attitude;
             attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-            (s.position, s.velocity, attitude_m, self.gyro_axis_fault.hold_stuck(gyro_true, time), specific_force)
+            (s.position, s.velocity, attitude_m, hold_stuck(gyro_true), specific_force)
         } else {
             let position = self.rng.perturb(s.position, n.position);
             let velocity = self.rng.perturb(s.velocity, n.velocity);
             let mut attitude_m = self.rng.perturb(attitude, n.attitude);
             attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-            let gyro = self.gyro_axis_fault.hold_stuck(self.rng.perturb(gyro_true, n.gyro), time);
+            let gyro = hold_stuck(self.rng.perturb(gyro_true, n.gyro));
             (position, velocity, attitude_m, gyro, self.rng.perturb(specific_force, n.accelerometer))
         };
         vars.put(const { P::PositionMeasured.vr() }, position);

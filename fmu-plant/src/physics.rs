@@ -98,17 +98,34 @@ impl State {
 
     pub fn is_finite(&self) -> bool {
         // x · 0 is ±0 for finite x and NaN for ±∞ and NaN: one sum and one
-        // comparison instead of a branch per component.
-        // Per array (fixed lengths: unrolled), not through a chain of iterators (a loop).
-        fn zeros(v: &[f64]) -> f64 {
-            v.iter().fold(0.0, |sum, x| sum + x * 0.0)
+        // comparison instead of a branch per component. The 17 components as one list, summed
+        // in two lanes (even and odd places), so that the products and sums go two at a time.
+        let s = self;
+        let x = [
+            s.position[0],
+            s.position[1],
+            s.position[2],
+            s.velocity[0],
+            s.velocity[1],
+            s.velocity[2],
+            s.attitude[0],
+            s.attitude[1],
+            s.attitude[2],
+            s.attitude[3],
+            s.body_rate[0],
+            s.body_rate[1],
+            s.body_rate[2],
+            s.rotor_thrust[0],
+            s.rotor_thrust[1],
+            s.rotor_thrust[2],
+            s.rotor_thrust[3],
+        ];
+        let mut lanes = [0.0; 2];
+        for pair in x.chunks_exact(2) {
+            lanes[0] += pair[0] * 0.0;
+            lanes[1] += pair[1] * 0.0;
         }
-        zeros(&self.position)
-            + zeros(&self.velocity)
-            + zeros(&self.attitude)
-            + zeros(&self.body_rate)
-            + zeros(&self.rotor_thrust)
-            == 0.0
+        lanes[0] + lanes[1] + x[16] * 0.0 == 0.0
     }
 }
 

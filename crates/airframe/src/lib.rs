@@ -294,9 +294,15 @@ pub fn thrust_curve(max_rotor_thrust: f64, quadratic: f64, cmd: f64) -> f64 {
 
 /// Wraps an angle into (−π, π]: the one copy shared by the plant's yaw
 /// output and the controllers' heading errors.
+#[inline]
 pub fn wrap_angle(a: f64) -> f64 {
     let tau = std::f64::consts::TAU;
-    let w = a - tau * ((a + std::f64::consts::PI) / tau).floor();
+    let turns = (a + std::f64::consts::PI) / tau;
+    // An angle already in [−π, π) has 0 turns: floor is 0 on [0, 1) (never −0 here: a + π is
+    // +0 at a = −π), so skip it. Baseline x86-64 has no rounding instruction, and `floor` is a
+    // call of a dozen instructions; the plant wraps its yaw output every step.
+    let whole = if (0.0..1.0).contains(&turns) { 0.0 } else { turns.floor() };
+    let w = a - tau * whole;
     if w <= -std::f64::consts::PI { w + tau } else { w }
 }
 
