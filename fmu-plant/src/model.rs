@@ -183,8 +183,19 @@ pub struct NoiseStd {
 }
 
 impl NoiseStd {
-    /// Every standard deviation 0 (the default): no draws.
-    const OFF: NoiseStd = NoiseStd { position: 0.0, velocity: 0.0, attitude: 0.0, gyro: 0.0, accelerometer: 0.0 };
+    /// Every standard deviation is 0 (the default; −0 counts as 0): no draws. On the bits, one
+    /// test for all five (a value is ±0 when its bits but the sign are 0) instead of a
+    /// comparison and two branches each; the outputs check it every step.
+    #[inline]
+    fn is_off(&self) -> bool {
+        let n = self;
+        let bits = n.position.to_bits()
+            | n.velocity.to_bits()
+            | n.attitude.to_bits()
+            | n.gyro.to_bits()
+            | n.accelerometer.to_bits();
+        bits << 1 == 0
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -550,19 +561,24 @@ impl QuadrotorPlant {
         let specific_force = sensors::specific_force(&rotation, accel_world, p.gravity);
 
         let n = noise;
-        let (position, velocity, attitude_m, gyro, accel) = if n == NoiseStd::OFF {
-            // No noise: the measurements are the true values (no draw, no check per signal).
+        if n.is_off() {
+            // No noise: the measurements are the true values (no draw, no check per signal),
+            // written straight from where they are.
             let mut attitude_m = attitude;
             attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-            (s.position, s.velocity, attitude_m, hold_stuck(gyro_true), specific_force)
-        } else {
-            let position = self.rng.perturb(s.position, n.position);
-            let velocity = self.rng.perturb(s.velocity, n.velocity);
-            let mut attitude_m = self.rng.perturb(attitude, n.attitude);
-            attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-            let gyro = hold_stuck(self.rng.perturb(gyro_true, n.gyro));
-            (position, velocity, attitude_m, gyro, self.rng.perturb(specific_force, n.accelerometer))
-        };
+            vars.put(const { P::PositionMeasured.vr() }, s.position);
+            vars.put(const { P::VelocityMeasured.vr() }, s.velocity);
+            vars.put(const { P::AttitudeMeasured.vr() }, attitude_m);
+            vars.put(const { P::Gyro.vr() }, hold_stuck(gyro_true));
+            vars.put(const { P::Accelerometer.vr() }, specific_force);
+            return;
+        }
+        let position = self.rng.perturb(s.position, n.position);
+        let velocity = self.rng.perturb(s.velocity, n.velocity);
+        let mut attitude_m = self.rng.perturb(attitude, n.attitude);
+        attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
+        let gyro = hold_stuck(self.rng.perturb(gyro_true, n.gyro));
+        let accel = self.rng.perturb(specific_force, n.accelerometer);
         vars.put(const { P::PositionMeasured.vr() }, position);
         vars.put(const { P::VelocityMeasured.vr() }, velocity);
         vars.put(const { P::AttitudeMeasured.vr() }, attitude_m);
