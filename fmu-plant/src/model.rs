@@ -713,14 +713,16 @@ impl Model for QuadrotorPlant {
     fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult {
         let n = fmi2_cs::step_pieces(step, self.integration_step, self.max_substeps, "max_substeps")?;
         let dt = step / n as f64;
+        // The sub-steps' input, built where it is kept (the accelerometer and the derivative
+        // rows read it after the step): the master's inputs, unchanged over the step, so read
+        // once, with the scheduled fault from its time on.
+        Self::read_input(vars, &mut self.last_input);
         for k in 0..n {
             let t = time + k as f64 * dt;
-            // The sub-step's input, built where it is kept (the accelerometer and the derivative
-            // rows read it after the step): the master's inputs (unchanged over the step) with
-            // the scheduled fault.
-            let u = &mut self.last_input;
-            Self::read_input(vars, u);
             if self.fault_rotor > 0 && t >= self.fault_time {
+                let u = &mut self.last_input;
+                // On the master's value (an earlier sub-step of this step may have applied it).
+                u.rotor_effectiveness = vars.take(const { P::RotorEffectiveness.vr() });
                 u.rotor_effectiveness[self.fault_rotor - 1] *= self.fault_effectiveness;
                 if !self.rotor_fault_announced {
                     self.rotor_fault_announced = true;
