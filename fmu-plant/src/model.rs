@@ -446,7 +446,7 @@ impl QuadrotorPlant {
     /// Writes every output for the state at `time`, with the sensor noise
     /// of the parameters.
     fn write_outputs(&mut self, vars: &mut Vars, time: f64) {
-        self.write_outputs_with(vars, time, self.noise);
+        self.write_outputs_with(vars, time, true);
     }
 
     /// The input of the dynamics at a time in Model Exchange: the master's
@@ -518,7 +518,10 @@ impl QuadrotorPlant {
         [rotor, gyro, axis].into_iter().flatten().filter(|&t| t > time).reduce(f64::min)
     }
 
-    fn write_outputs_with(&mut self, vars: &mut Vars, time: f64, noise: NoiseStd) {
+    /// [`Self::write_outputs`] with the sensor noise of the parameters (`with_noise`) or none
+    /// (Model Exchange). A flag rather than the standard deviations by value: no copy of them
+    /// per step.
+    fn write_outputs_with(&mut self, vars: &mut Vars, time: f64, with_noise: bool) {
         let s = &self.state;
         let p = &self.params;
         let rotation = physics::rotation(s.attitude);
@@ -560,8 +563,8 @@ impl QuadrotorPlant {
         };
         let specific_force = sensors::specific_force(&rotation, accel_world, p.gravity);
 
-        let n = noise;
-        if n.is_off() {
+        let n = self.noise;
+        if !with_noise || n.is_off() {
             // No noise: the measurements are the true values (no draw, no check per signal),
             // written straight from where they are.
             let mut attitude_m = attitude;
@@ -798,7 +801,7 @@ impl ModelExchange for QuadrotorPlant {
         let mut unit = self.state;
         unit.normalize_attitude();
         let integrated = std::mem::replace(&mut self.state, unit);
-        self.write_outputs_with(vars, time, NoiseStd::default());
+        self.write_outputs_with(vars, time, false);
         self.write_derivatives(vars, &u);
         self.state = integrated;
         let p = &self.params;
