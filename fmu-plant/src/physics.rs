@@ -338,6 +338,21 @@ impl Coefficients {
         ((root[0] + root[2]) - (root[1] + root[3])) * self.speed_per_root_thrust
     }
 
+    /// [`Coefficients::signed_rotor_speed_sum`] on the integrator's path: the plain path
+    /// (`GENERAL` false) has no rotor-speed state (that state makes the path general), so it
+    /// does not test for one.
+    #[inline(always)]
+    fn speed_sum_on<const GENERAL: bool>(&self, t: &[f64; 4]) -> f64 {
+        if GENERAL {
+            return self.signed_rotor_speed_sum(t);
+        }
+        if self.rotor_inertia == 0.0 {
+            return 0.0;
+        }
+        let root = t.map(|t| t.max(0.0).sqrt());
+        ((root[0] + root[2]) - (root[1] + root[3])) * self.speed_per_root_thrust
+    }
+
     pub fn spin_rate_offset(&self, t: &[f64; 4]) -> f64 {
         self.offset_per_speed * self.signed_rotor_speed_sum(t)
     }
@@ -488,7 +503,7 @@ pub fn momentum_form_derivatives_with(c: &Coefficients, y: &State, u: &Input, de
 
 #[inline(always)]
 fn momentum_form<const GENERAL: bool>(c: &Coefficients, y: &State, u: &Input, demanded: &[f64; 4]) -> State {
-    let speed_sum = c.signed_rotor_speed_sum(&y.rotor_thrust);
+    let speed_sum = c.speed_sum_on::<GENERAL>(&y.rotor_thrust);
     let r = y.body_rate[2] + c.offset_per_speed * speed_sum;
     derivatives_without_spin_up::<GENERAL>(c, y, r, u, demanded, speed_sum)
 }
@@ -543,7 +558,7 @@ fn rk4_stages<const GENERAL: bool>(c: &Coefficients, s: &State, u: &Input, h: f6
     let f = |y: &State| momentum_form::<GENERAL>(c, y, u, &demanded);
     // The first stage is at `s` itself: its rotor speeds give the offset,
     // and its yaw rate is r.
-    let speed_sum = c.signed_rotor_speed_sum(&s.rotor_thrust);
+    let speed_sum = c.speed_sum_on::<GENERAL>(&s.rotor_thrust);
     let mut y = *s;
     y.body_rate[2] -= c.offset_per_speed * speed_sum;
     let k1 = derivatives_without_spin_up::<GENERAL>(c, &y, s.body_rate[2], u, &demanded, speed_sum);
@@ -555,7 +570,7 @@ fn rk4_stages<const GENERAL: bool>(c: &Coefficients, s: &State, u: &Input, h: f6
     for t in &mut next.rotor_thrust {
         *t = t.clamp(0.0, c.max_motor_state);
     }
-    next.body_rate[2] += c.spin_rate_offset(&next.rotor_thrust);
+    next.body_rate[2] += c.offset_per_speed * c.speed_sum_on::<GENERAL>(&next.rotor_thrust);
     next
 }
 
