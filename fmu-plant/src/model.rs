@@ -720,8 +720,12 @@ impl Model for QuadrotorPlant {
         // rows read it after the step): the master's inputs, unchanged over the step, so read
         // once, with the scheduled fault from its time on.
         Self::read_input(vars, &mut self.last_input);
-        for k in 0..n {
-            let t = time + k as f64 * dt;
+        // The sub-step's index as a float, counted up (exact: at most max_substeps ≤ 1e9, far
+        // below 2⁵³), not converted from the integer in every sub-step.
+        let mut index = 0.0;
+        for _ in 0..n {
+            let t = time + index * dt;
+            index += 1.0;
             if self.fault_rotor > 0 && t >= self.fault_time {
                 let u = &mut self.last_input;
                 // On the master's value (an earlier sub-step of this step may have applied it).
@@ -738,7 +742,8 @@ impl Model for QuadrotorPlant {
             self.advance(dt, t, log);
         }
         let end = time + step;
-        if !self.gyro_fault_announced && end >= self.gyro_fault_time && self.gyro_fault_time > 0.0 {
+        // gyro_fault_time > 0 first: with the default 0 the rest is not evaluated.
+        if self.gyro_fault_time > 0.0 && !self.gyro_fault_announced && end >= self.gyro_fault_time {
             self.gyro_fault_announced = true;
             log.event(format_args!("gyro fault inputs active from t = {} s", self.gyro_fault_time));
         }
