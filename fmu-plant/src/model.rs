@@ -259,13 +259,14 @@ impl QuadrotorPlant {
 
     /// [`Self::input_from`] into `u`, field by field (each at most 32 bytes: moves, where a
     /// whole `Input` returned and stored is a `memcpy` call).
+    /// The wind first: the last of these rows, so its bounds check covers the others.
     #[inline]
     fn read_input(vars: &Vars, u: &mut Input) {
+        u.wind = vars.take(const { P::Wind.vr() });
         u.motor_cmd = vars.take(const { P::MotorCmd.vr() });
         u.rotor_effectiveness = vars.take(const { P::RotorEffectiveness.vr() });
         u.force_disturbance = vars.take(const { P::ForceDisturbance.vr() });
         u.torque_disturbance = vars.take(const { P::TorqueDisturbance.vr() });
-        u.wind = vars.take(const { P::Wind.vr() });
     }
 
     /// Advances one sub-step of length `dt` under the input `self.last_input`, with the ground
@@ -715,7 +716,9 @@ impl Model for QuadrotorPlant {
 
     fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult {
         let n = fmi2_cs::step_pieces(step, self.integration_step, self.max_substeps, "max_substeps")?;
-        let dt = step / n as f64;
+        // One piece (the usual case) is the step itself: step / 1 without the conversion and
+        // the division.
+        let dt = if n == 1 { step } else { step / n as f64 };
         // The sub-steps' input, built where it is kept (the accelerometer and the derivative
         // rows read it after the step): the master's inputs, unchanged over the step, so read
         // once, with the scheduled fault from its time on.
