@@ -517,3 +517,30 @@ fn acceleration_from_the_rotation_is_the_same_bits() {
         assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{state:?}");
     }
 }
+
+#[test]
+fn is_finite_sees_every_component() {
+    // Finite however large (1e308 twice would overflow a plain sum; x · 0 does not), and any
+    // one of the 17 components infinite or NaN makes the state non-finite.
+    let finite = physics::State {
+        position: [1e308, -1e308, 0.0],
+        velocity: [-0.0, 5e-324, 1.0],
+        attitude: [1.0, 0.0, 0.0, 0.0],
+        body_rate: [1e300, -1e300, 2.0],
+        rotor_thrust: [1e308; 4],
+    };
+    assert!(finite.is_finite());
+    for k in 0..17 {
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            let mut s = finite;
+            match k {
+                0..3 => s.position[k] = bad,
+                3..6 => s.velocity[k - 3] = bad,
+                6..10 => s.attitude[k - 6] = bad,
+                10..13 => s.body_rate[k - 10] = bad,
+                _ => s.rotor_thrust[k - 13] = bad,
+            }
+            assert!(!s.is_finite(), "component {k} = {bad}");
+        }
+    }
+}

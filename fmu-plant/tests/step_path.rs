@@ -31,3 +31,17 @@ fn an_unknown_airframe_preset_is_refused_and_changes_nothing() {
     assert_eq!(h.get("mass"), 2.5, "explicit mass wins");
     assert_eq!(h.get("inertia[3]"), 0.02, "paper 001 inertia filled in");
 }
+
+#[test]
+fn a_scheduled_rotor_fault_inside_a_long_step_scales_the_masters_effectiveness_once() {
+    // One 10 ms communication step of ten 1 ms sub-steps, the fault from 5 ms on. The inputs
+    // are read once per communication step and the fault applied per sub-step on the master's
+    // value: the last sub-step flies 0.5 x 0.8 = 0.4 (exact), not 0.8 x 0.5^5.
+    let mut h = Harness::<Plant>::new();
+    h.set_array("motor_cmd", &[0.46; 4]).set_array("rotor_effectiveness", &[1.0, 0.8, 1.0, 1.0]);
+    h.set("fault_rotor", 2.0).set("fault_time", 0.005).set("fault_effectiveness", 0.5);
+    h.init(0.0);
+    h.step(0.01);
+    assert_eq!(h.get_array::<4>("rotor_health"), [1.0, 0.4, 1.0, 1.0]);
+    assert!(h.last_log_containing("scheduled fault").contains("rotor 2"));
+}

@@ -380,6 +380,31 @@ mod tests {
     }
 
     #[test]
+    fn wrap_angle_is_the_floor_formula_bit_for_bit() {
+        // wrap_angle skips `floor` where it is 0; the formula with it, as it was, gives the same
+        // bits everywhere: at the interval's ends, around them, ±0, far out, NaN.
+        use std::f64::consts::{PI, TAU};
+        let formula = |a: f64| {
+            let w = a - TAU * ((a + PI) / TAU).floor();
+            if w <= -PI { w + TAU } else { w }
+        };
+        let mut angles = vec![0.0, -0.0, PI, -PI, 1e-300, -1e-300, 7.0, -7.0, 1e6, -1e6, 1e300, f64::NAN];
+        for edge in [PI, -PI, 3.0 * PI, -3.0 * PI] {
+            let mut below = edge;
+            let mut above = edge;
+            for _ in 0..4 {
+                below = below.next_down();
+                above = above.next_up();
+                angles.extend([below, above]);
+            }
+        }
+        angles.extend((-2000..=2000).map(|k| f64::from(k) * 0.0123));
+        for a in angles {
+            assert_eq!(wrap_angle(a).to_bits(), formula(a).to_bits(), "{a:e}");
+        }
+    }
+
+    #[test]
     fn thrust_curve_inverse() {
         for a in [0.0, 0.3, 1.0] {
             let p = Params { thrust_curve_quadratic: a, ..Params::paper_002() };
