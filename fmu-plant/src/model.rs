@@ -357,7 +357,9 @@ impl QuadrotorPlant {
     }
 
     /// Free flight over `dt` under the input `self.last_input` (read in place: no copy of the
-    /// input per step), with touch-down detection.
+    /// input per step), with touch-down detection. Inlined into the sub-step loop (its one
+    /// caller per sub-step): as a call it saved and restored registers every step.
+    #[inline(always)]
     fn fly(&mut self, dt: f64, time: f64, log: &mut Log) {
         let p = &self.params;
         let u = &self.last_input;
