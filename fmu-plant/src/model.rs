@@ -448,6 +448,7 @@ impl QuadrotorPlant {
 
     /// Writes every output for the state at `time`, with the sensor noise
     /// of the parameters.
+    #[inline(always)]
     fn write_outputs(&mut self, vars: &mut Vars, time: f64) {
         self.write_outputs_with(vars, time, true);
     }
@@ -523,7 +524,8 @@ impl QuadrotorPlant {
 
     /// [`Self::write_outputs`] with the sensor noise of the parameters (`with_noise`) or none
     /// (Model Exchange). A flag rather than the standard deviations by value: no copy of them
-    /// per step.
+    /// per step. Inlined into its callers (the step's end among them): no call per step.
+    #[inline(always)]
     fn write_outputs_with(&mut self, vars: &mut Vars, time: f64, with_noise: bool) {
         let s = &self.state;
         let p = &self.params;
