@@ -183,8 +183,19 @@ pub struct NoiseStd {
 }
 
 impl NoiseStd {
-    /// Every standard deviation 0 (the default): no draws.
-    const OFF: NoiseStd = NoiseStd { position: 0.0, velocity: 0.0, attitude: 0.0, gyro: 0.0, accelerometer: 0.0 };
+    /// Every standard deviation is 0 (the default; −0 counts as 0): no draws. On the bits, one
+    /// test for all five (a value is ±0 when its bits but the sign are 0) instead of a
+    /// comparison and two branches each; the outputs check it every step.
+    #[inline]
+    fn is_off(&self) -> bool {
+        let n = self;
+        let bits = n.position.to_bits()
+            | n.velocity.to_bits()
+            | n.attitude.to_bits()
+            | n.gyro.to_bits()
+            | n.accelerometer.to_bits();
+        bits << 1 == 0
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -248,13 +259,14 @@ impl QuadrotorPlant {
 
     /// [`Self::input_from`] into `u`, field by field (each at most 32 bytes: moves, where a
     /// whole `Input` returned and stored is a `memcpy` call).
+    /// The wind first: the last of these rows, so its bounds check covers the others.
     #[inline]
     fn read_input(vars: &Vars, u: &mut Input) {
+        u.wind = vars.take(const { P::Wind.vr() });
         u.motor_cmd = vars.take(const { P::MotorCmd.vr() });
         u.rotor_effectiveness = vars.take(const { P::RotorEffectiveness.vr() });
         u.force_disturbance = vars.take(const { P::ForceDisturbance.vr() });
         u.torque_disturbance = vars.take(const { P::TorqueDisturbance.vr() });
-        u.wind = vars.take(const { P::Wind.vr() });
     }
 
     /// Advances one sub-step of length `dt` under the input `self.last_input`, with the ground
@@ -345,7 +357,9 @@ impl QuadrotorPlant {
     }
 
     /// Free flight over `dt` under the input `self.last_input` (read in place: no copy of the
-    /// input per step), with touch-down detection.
+    /// input per step), with touch-down detection. Inlined into the sub-step loop (its one
+    /// caller per sub-step): as a call it saved and restored registers every step.
+    #[inline(always)]
     fn fly(&mut self, dt: f64, time: f64, log: &mut Log) {
         let p = &self.params;
         let u = &self.last_input;
@@ -434,8 +448,9 @@ impl QuadrotorPlant {
 
     /// Writes every output for the state at `time`, with the sensor noise
     /// of the parameters.
+    #[inline(always)]
     fn write_outputs(&mut self, vars: &mut Vars, time: f64) {
-        self.write_outputs_with(vars, time, self.noise);
+        self.write_outputs_with(vars, time, true);
     }
 
     /// The input of the dynamics at a time in Model Exchange: the master's
@@ -507,11 +522,19 @@ impl QuadrotorPlant {
         [rotor, gyro, axis].into_iter().flatten().filter(|&t| t > time).reduce(f64::min)
     }
 
-    fn write_outputs_with(&mut self, vars: &mut Vars, time: f64, noise: NoiseStd) {
+    /// [`Self::write_outputs`] with the sensor noise of the parameters (`with_noise`) or none
+    /// (Model Exchange). A flag rather than the standard deviations by value: no copy of them
+    /// per step. Inlined into its callers (the step's end among them): no call per step.
+    #[inline(always)]
+    fn write_outputs_with(&mut self, vars: &mut Vars, time: f64, with_noise: bool) {
         let s = &self.state;
         let p = &self.params;
         let rotation = physics::rotation(s.attitude);
         let attitude = physics::euler_from_rotation(&rotation);
+        // The last output row first: its bounds check covers every row below it (the outputs
+        // are one block of value references), so the writes after it need none.
+        vars.put(const { P::Crashed.vr() }, [f64::from(u8::from(self.crashed))]);
+        vars.put(const { P::TouchdownSpeed.vr() }, [self.touchdown_speed]);
         vars.put(const { P::Position.vr() }, s.position);
         vars.put(const { P::Velocity.vr() }, s.velocity);
         vars.put(const { P::Attitude.vr() }, attitude);
@@ -519,8 +542,6 @@ impl QuadrotorPlant {
         vars.put(const { P::RotorThrust.vr() }, self.coefficients.rotor_thrusts(&s.rotor_thrust));
         vars.put(const { P::RotorSpeed.vr() }, self.coefficients.rotor_speeds(&s.rotor_thrust));
         vars.put(const { P::RotorHealth.vr() }, self.last_input.rotor_effectiveness.map(|e| e.clamp(0.0, 1.0)));
-        vars.put(const { P::TouchdownSpeed.vr() }, [self.touchdown_speed]);
-        vars.put(const { P::Crashed.vr() }, [f64::from(u8::from(self.crashed))]);
 
         // The gyro fault inputs by their constant value references (no row lookup); the healthy
         // defaults (scale 1, bias 0, drift 0) leave the rate as it is.
@@ -529,7 +550,12 @@ impl QuadrotorPlant {
             drift: vars.take(const { P::GyroDrift.vr() }),
             scale: vars.take(const { P::GyroScale.vr() }),
         };
-        let sensed = self.gyro_axis_fault.sensed_rate(s.body_rate, time);
+        // Without a scheduled axis failure (every mode 0) the rate is sensed as it is and no
+        // reading is held: one comparison instead of two per-axis schedule checks.
+        let axis_faults = self.gyro_axis_fault.mode != [0; 3];
+        let sensed = if axis_faults { self.gyro_axis_fault.sensed_rate(s.body_rate, time) } else { s.body_rate };
+        let hold_stuck =
+            |reading: Vec3| if axis_faults { self.gyro_axis_fault.hold_stuck(reading, time) } else { reading };
         let gyro_true = if fault == GyroFault::NONE {
             sensed
         } else {
@@ -542,20 +568,25 @@ impl QuadrotorPlant {
         };
         let specific_force = sensors::specific_force(&rotation, accel_world, p.gravity);
 
-        let n = noise;
-        let (position, velocity, attitude_m, gyro, accel) = if n == NoiseStd::OFF {
-            // No noise: the measurements are the true values (no draw, no check per signal).
+        let n = self.noise;
+        if !with_noise || n.is_off() {
+            // No noise: the measurements are the true values (no draw, no check per signal),
+            // written straight from where they are.
             let mut attitude_m = attitude;
             attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-            (s.position, s.velocity, attitude_m, self.gyro_axis_fault.hold_stuck(gyro_true, time), specific_force)
-        } else {
-            let position = self.rng.perturb(s.position, n.position);
-            let velocity = self.rng.perturb(s.velocity, n.velocity);
-            let mut attitude_m = self.rng.perturb(attitude, n.attitude);
-            attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
-            let gyro = self.gyro_axis_fault.hold_stuck(self.rng.perturb(gyro_true, n.gyro), time);
-            (position, velocity, attitude_m, gyro, self.rng.perturb(specific_force, n.accelerometer))
-        };
+            vars.put(const { P::PositionMeasured.vr() }, s.position);
+            vars.put(const { P::VelocityMeasured.vr() }, s.velocity);
+            vars.put(const { P::AttitudeMeasured.vr() }, attitude_m);
+            vars.put(const { P::Gyro.vr() }, hold_stuck(gyro_true));
+            vars.put(const { P::Accelerometer.vr() }, specific_force);
+            return;
+        }
+        let position = self.rng.perturb(s.position, n.position);
+        let velocity = self.rng.perturb(s.velocity, n.velocity);
+        let mut attitude_m = self.rng.perturb(attitude, n.attitude);
+        attitude_m[2] = airframe::wrap_angle(attitude_m[2]);
+        let gyro = hold_stuck(self.rng.perturb(gyro_true, n.gyro));
+        let accel = self.rng.perturb(specific_force, n.accelerometer);
         vars.put(const { P::PositionMeasured.vr() }, position);
         vars.put(const { P::VelocityMeasured.vr() }, velocity);
         vars.put(const { P::AttitudeMeasured.vr() }, attitude_m);
@@ -689,15 +720,23 @@ impl Model for QuadrotorPlant {
 
     fn do_step(&mut self, vars: &mut Vars, time: f64, step: f64, log: &mut Log) -> ModelResult {
         let n = fmi2_cs::step_pieces(step, self.integration_step, self.max_substeps, "max_substeps")?;
-        let dt = step / n as f64;
-        for k in 0..n {
-            let t = time + k as f64 * dt;
-            // The sub-step's input, built where it is kept (the accelerometer and the derivative
-            // rows read it after the step): the master's inputs (unchanged over the step) with
-            // the scheduled fault.
-            let u = &mut self.last_input;
-            Self::read_input(vars, u);
+        // One piece (the usual case) is the step itself: step / 1 without the conversion and
+        // the division.
+        let dt = if n == 1 { step } else { step / n as f64 };
+        // The sub-steps' input, built where it is kept (the accelerometer and the derivative
+        // rows read it after the step): the master's inputs, unchanged over the step, so read
+        // once, with the scheduled fault from its time on.
+        Self::read_input(vars, &mut self.last_input);
+        // The sub-step's index as a float, counted up (exact: at most max_substeps ≤ 1e9, far
+        // below 2⁵³), not converted from the integer in every sub-step.
+        let mut index = 0.0;
+        for _ in 0..n {
+            let t = time + index * dt;
+            index += 1.0;
             if self.fault_rotor > 0 && t >= self.fault_time {
+                let u = &mut self.last_input;
+                // On the master's value (an earlier sub-step of this step may have applied it).
+                u.rotor_effectiveness = vars.take(const { P::RotorEffectiveness.vr() });
                 u.rotor_effectiveness[self.fault_rotor - 1] *= self.fault_effectiveness;
                 if !self.rotor_fault_announced {
                     self.rotor_fault_announced = true;
@@ -710,7 +749,8 @@ impl Model for QuadrotorPlant {
             self.advance(dt, t, log);
         }
         let end = time + step;
-        if !self.gyro_fault_announced && end >= self.gyro_fault_time && self.gyro_fault_time > 0.0 {
+        // gyro_fault_time > 0 first: with the default 0 the rest is not evaluated.
+        if self.gyro_fault_time > 0.0 && !self.gyro_fault_announced && end >= self.gyro_fault_time {
             self.gyro_fault_announced = true;
             log.event(format_args!("gyro fault inputs active from t = {} s", self.gyro_fault_time));
         }
@@ -773,7 +813,7 @@ impl ModelExchange for QuadrotorPlant {
         let mut unit = self.state;
         unit.normalize_attitude();
         let integrated = std::mem::replace(&mut self.state, unit);
-        self.write_outputs_with(vars, time, NoiseStd::default());
+        self.write_outputs_with(vars, time, false);
         self.write_derivatives(vars, &u);
         self.state = integrated;
         let p = &self.params;

@@ -284,6 +284,9 @@ impl Params {
 
 /// [`Params::thrust_curve`] from the two parameters it uses, for callers
 /// that keep them apart from a `Params` (the plant's integrator).
+/// `#[inline]`: the plant's RK4 takes it for four rotors per step, and as a call across the
+/// crate boundary it cost the call and its argument moves four times over.
+#[inline]
 pub fn thrust_curve(max_rotor_thrust: f64, quadratic: f64, cmd: f64) -> f64 {
     let u = cmd.clamp(0.0, 1.0);
     max_rotor_thrust * ((1.0 - quadratic) * u + quadratic * u * u)
@@ -291,9 +294,15 @@ pub fn thrust_curve(max_rotor_thrust: f64, quadratic: f64, cmd: f64) -> f64 {
 
 /// Wraps an angle into (−π, π]: the one copy shared by the plant's yaw
 /// output and the controllers' heading errors.
+#[inline]
 pub fn wrap_angle(a: f64) -> f64 {
     let tau = std::f64::consts::TAU;
-    let w = a - tau * ((a + std::f64::consts::PI) / tau).floor();
+    let turns = (a + std::f64::consts::PI) / tau;
+    // An angle already in [−π, π) has 0 turns: floor is 0 on [0, 1) (never −0 here: a + π is
+    // +0 at a = −π), so skip it. Baseline x86-64 has no rounding instruction, and `floor` is a
+    // call of a dozen instructions; the plant wraps its yaw output every step.
+    let whole = if (0.0..1.0).contains(&turns) { 0.0 } else { turns.floor() };
+    let w = a - tau * whole;
     if w <= -std::f64::consts::PI { w + tau } else { w }
 }
 
@@ -368,6 +377,31 @@ mod tests {
         assert!((wrap_angle(-PI) - PI).abs() < 1e-12, "-pi maps to +pi");
         assert!((wrap_angle(PI + 0.5) - (0.5 - PI)).abs() < 1e-12);
         assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrap_angle_is_the_floor_formula_bit_for_bit() {
+        // wrap_angle skips `floor` where it is 0; the formula with it, as it was, gives the same
+        // bits everywhere: at the interval's ends, around them, ±0, far out, NaN.
+        use std::f64::consts::{PI, TAU};
+        let formula = |a: f64| {
+            let w = a - TAU * ((a + PI) / TAU).floor();
+            if w <= -PI { w + TAU } else { w }
+        };
+        let mut angles = vec![0.0, -0.0, PI, -PI, 1e-300, -1e-300, 7.0, -7.0, 1e6, -1e6, 1e300, f64::NAN];
+        for edge in [PI, -PI, 3.0 * PI, -3.0 * PI] {
+            let mut below = edge;
+            let mut above = edge;
+            for _ in 0..4 {
+                below = below.next_down();
+                above = above.next_up();
+                angles.extend([below, above]);
+            }
+        }
+        angles.extend((-2000..=2000).map(|k| f64::from(k) * 0.0123));
+        for a in angles {
+            assert_eq!(wrap_angle(a).to_bits(), formula(a).to_bits(), "{a:e}");
+        }
     }
 
     #[test]
