@@ -183,6 +183,40 @@ fn not_settable(causality: Causality, variability: Variability, state: CallState
 /// this project's runners fits.
 const SET_UNDO: usize = 24;
 
+/// The fewest value references [`consecutive`] takes: a shorter call is cheaper value by value
+/// (its check of the references is vectorized 8 at a time, and the slices have a fixed cost).
+const RUN_MIN: usize = 8;
+
+/// `vrs[0]..vrs[0] + vrs.len()` if `vrs` is that range (value references declared together, as
+/// a master passes an array's or a connection's) and it ends at or below `n`. Without an early
+/// exit, so that it compiles to a few vector operations for the whole slice.
+#[inline]
+fn consecutive(vrs: &[u32], n: usize) -> Option<std::ops::Range<usize>> {
+    if vrs.len() < RUN_MIN {
+        return None;
+    }
+    let (&first, &last) = (vrs.first()?, vrs.last()?);
+    // The ends first: most calls that are not a run are refused without reading the rest.
+    if last.wrapping_sub(first) as usize != vrs.len() - 1 {
+        return None;
+    }
+    // (`k as u32` wraps only for a slice longer than any store, which `end <= n` refuses.)
+    let gaps = vrs.iter().enumerate().fold(0, |acc, (k, &vr)| acc | (vr ^ first.wrapping_add(k as u32)));
+    let start = first as usize;
+    let end = start + vrs.len();
+    (gaps == 0 && end <= n).then_some(start..end)
+}
+
+/// For each value reference and one past the last: how many rows before it `counted` is true of.
+fn prefix_counts(access: &[Access], counted: impl Fn(&Access) -> bool) -> Box<[u32]> {
+    std::iter::once(0)
+        .chain(access.iter().scan(0_u32, |n, a| {
+            *n += u32::from(counted(a));
+            Some(*n)
+        }))
+        .collect()
+}
+
 /// Runs of consecutive value references, `[start, end)`.
 type Runs = Box<[(usize, usize)]>;
 
@@ -254,6 +288,10 @@ pub struct Instance<M: Model> {
     /// pair, two loads by value reference.
     step_lo: Box<[f64]>,
     step_hi: Box<[f64]>,
+    /// Per value reference `vr` (and one past the last): how many value references below `vr`
+    /// are not a Real input settable in step-complete mode without bounds, so that a run of
+    /// value references is all such inputs when the counts at its ends are equal.
+    step_bounded_before: Box<[u32]>,
     /// Co-Simulation: a step ended since the state and derivative rows were last written.
     local_rows_pending: bool,
     /// The outputs in the store passed the finiteness check after a step, and nothing but the
@@ -271,6 +309,8 @@ impl<M: Model> Instance<M> {
         let in_step = |a: &Access| a.real_set_states & CallState::StepComplete as u16 != 0;
         let step_lo = access.iter().map(|a| if in_step(a) { a.lo } else { f64::NAN }).collect();
         let step_hi = access.iter().map(|a| if in_step(a) { a.hi } else { f64::NAN }).collect();
+        let free = |a: &Access| in_step(a) && a.lo == -f64::MAX && a.hi == f64::MAX;
+        let step_bounded_before = prefix_counts(&access, |a| !free(a));
         Instance {
             log,
             core,
@@ -286,6 +326,7 @@ impl<M: Model> Instance<M> {
             real_set,
             step_lo,
             step_hi,
+            step_bounded_before,
             local_rows_pending: false,
             outputs_checked: false,
         }
@@ -597,6 +638,30 @@ impl<M: Model> Instance<M> {
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
         if before_run {
             return self.set_reals_in_full(func, vrs, values);
+        }
+        if self.core.state == CallState::StepComplete
+            && values.len() == vrs.len()
+            && let Some(run) = consecutive(vrs, self.step_lo.len().min(self.step_hi.len()))
+        {
+            // Consecutive value references (a master's inputs, declared together): the bounds
+            // and the store are slices, the check one pass without an early exit, the store one
+            // copy after it (a refused call changes nothing). A run of Real inputs settable here
+            // and without bounds (a prefix count says so) needs only finiteness: a finite sum
+            // (NaN and ±∞ propagate through it; a sum that overflows from finite values only sends
+            // the call to the per-value loop, which accepts it).
+            let bounded = self.step_bounded_before.get(run.end).zip(self.step_bounded_before.get(run.start));
+            let inside = if bounded.is_some_and(|(end, start)| end == start) {
+                values.iter().sum::<f64>().is_finite()
+            } else {
+                let (lo, hi) = (&self.step_lo[run.clone()], &self.step_hi[run.clone()]);
+                values.iter().zip(lo).zip(hi).fold(true, |ok, ((&x, &l), &h)| ok & (x >= l) & (x <= h))
+            };
+            if inside && let Some(store) = self.core.vars.values_mut().get_mut(run) {
+                store.copy_from_slice(values);
+                self.outputs_current = false;
+                self.stale = true;
+                return Status::Ok;
+            }
         }
         if self.core.state == CallState::StepComplete && vrs.len() <= SET_UNDO {
             // One pass: each value checked and stored, the value it replaced kept. The first

@@ -585,3 +585,83 @@ fn state_and_derivative_rows_are_written_when_read_once_per_step() {
     assert_eq!(i.get(Func::GetReal, VarType::Real, &[der, writes], &mut out[..2], |v| v), Fmi2Status::Ok);
     assert_eq!(out[..2], [-x_04, 2.0], "restored rows are current: not rewritten");
 }
+
+fmi2_cs::variables! {
+    pub enum WideVar;
+    WideFree => V::input("free", 10, &[0.0], "Inputs without bounds"),
+    WideBounded => V::input("bounded", 8, &[0.0], "Inputs in [-1, 1], refused outside").range(-1.0, 1.0),
+    WideClamped => V::input("clamped", 8, &[0.0], "Inputs in [-1, 1], clamped").range(-1.0, 1.0).clamped(),
+    WideY => V::output("y", 1, "Always 0"),
+}
+
+/// Enough inputs, declared together, for `fmi2SetReal`'s path for consecutive value references.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+struct Wide;
+
+impl Model for Wide {
+    const MODEL_IDENTIFIER: &'static str = "Wide";
+    const MODEL_NAME: &'static str = "Wide";
+    const GUID: &'static str = "{wide-test}";
+    const DESCRIPTION: &'static str = "many inputs";
+    const VARIABLES: &'static [V] = WideVar::TABLE;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+    fn new(_: &Context) -> Self {
+        Wide
+    }
+
+    fn initialize(&mut self, _: &mut Vars, _: &Context, _: f64, _: &mut Log) -> ModelResult {
+        Ok(())
+    }
+
+    fn do_step(&mut self, _: &mut Vars, _: f64, _: f64, _: &mut Log) -> ModelResult {
+        Ok(())
+    }
+}
+
+/// A call of consecutive value references (checked as slices, stored in one copy) answers as the
+/// value-by-value loop does: refused calls change nothing and are logged, values to clamp are
+/// clamped, a sum of finite values that overflows is still accepted.
+#[test]
+fn set_reals_of_consecutive_value_references_answers_as_value_by_value() {
+    let mut h = Harness::<Wide>::new();
+    h.init(0.0);
+    let vrs = |name: &str, n: usize| -> Vec<u32> { (1..=n).map(|k| h.vr(&format!("{name}[{k}]"))).collect() };
+    let (free, bounded, clamped) = (vrs("free", 10), vrs("bounded", 8), vrs("clamped", 8));
+    assert!(free.windows(2).chain(bounded.windows(2)).all(|w| w[1] == w[0] + 1), "declared together");
+    let ten: Vec<f64> = (1..=10).map(f64::from).collect();
+    assert_eq!(h.instance.set_reals(Func::SetReal, &free, &ten), Fmi2Status::Ok);
+    assert_eq!(h.get_array::<10>("free").to_vec(), ten);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut values = vec![0.5; 10];
+        values[7] = bad;
+        assert_eq!(h.instance.set_reals(Func::SetReal, &free, &values), Fmi2Status::Error);
+        assert!(last(&h).contains("free[8]") && last(&h).contains("not finite"), "{}", last(&h));
+        assert_eq!(h.get_array::<10>("free").to_vec(), ten, "nothing of a refused call stored");
+    }
+    let huge = vec![f64::MAX; 10];
+    assert_eq!(h.instance.set_reals(Func::SetReal, &free, &huge), Fmi2Status::Ok, "{}", last(&h));
+    assert_eq!(h.get_array::<10>("free").to_vec(), huge);
+
+    let inside = [0.5, -0.5, 1.0, -1.0, 0.0, 0.25, -0.25, 0.75];
+    assert_eq!(h.instance.set_reals(Func::SetReal, &bounded, &inside), Fmi2Status::Ok);
+    assert_eq!(h.get_array::<8>("bounded"), inside);
+    let mut outside = inside;
+    outside[3] = -1.5;
+    assert_eq!(h.instance.set_reals(Func::SetReal, &bounded, &outside), Fmi2Status::Error);
+    assert!(last(&h).contains("bounded[4]") && last(&h).contains("outside [-1, 1]"), "{}", last(&h));
+    assert_eq!(h.get_array::<8>("bounded"), inside, "nothing of a refused call stored");
+    assert_eq!(h.instance.set_reals(Func::SetReal, &clamped, &outside), Fmi2Status::Ok);
+    let mut expected = inside;
+    expected[3] = -1.0;
+    assert_eq!(h.get_array::<8>("clamped"), expected);
+
+    // Consecutive, but into the output (y follows clamped[8]) or past the last value reference.
+    let into_output: Vec<u32> = (clamped[0] + 1..=clamped[7] + 1).collect();
+    assert_eq!(h.instance.set_reals(Func::SetReal, &into_output, &[0.0; 8]), Fmi2Status::Error);
+    assert!(last(&h).contains("is an output"), "{}", last(&h));
+    let past_the_end: Vec<u32> = (clamped[7] + 2..clamped[7] + 10).collect();
+    assert_eq!(h.instance.set_reals(Func::SetReal, &past_the_end, &[0.0; 8]), Fmi2Status::Error);
+    assert!(last(&h).contains("unknown value reference"), "{}", last(&h));
+    assert_eq!(h.get_array::<8>("clamped"), expected);
+}
