@@ -173,12 +173,13 @@ impl Metrics {
         let (mut peak_tilt, mut any_flying, mut crashed_at) = (0.0_f64, false, None);
         let mut last = 0.0;
         // The tilt's cosine `c = cos(roll) cos(pitch)` only raises the peak below the smallest
-        // one so far, `min_c`. With `a = max(|roll|, |pitch|)`, `a² ≤ 1/2`: `c ≥ (1 − roll²/2)(1 −
-        // pitch²/2) ≥ 1 − a²`, and the computed c is within 4e-16 of it; so `a² ≤ skip_a2 =
-        // (1 − min_c)/2 − 1e-15` proves `c > min_c` by more than the rounding: such a sample
-        // cannot move the peak and its two cosines and arccosine are skipped (the others are
-        // computed as before, so the peak is the same bits).
-        let (mut min_c, mut skip_a2) = (1.0_f64, -1.0_f64);
+        // one so far, `min_c`. With `s = roll² + pitch² ≤ 2` (so both factors below are ≥ 0):
+        // `c ≥ (1 − roll²/2)(1 − pitch²/2) ≥ 1 − s/2`, and the computed c is within 4e-16 of it
+        // (s's own rounding is far below that); so `s ≤ skip_s = min(2, 2 (1 − min_c)) − 4e-15`
+        // proves `c > min_c` by more than the rounding: such a sample cannot move the peak and
+        // its two cosines and arccosine are skipped (the others are computed as before, so the
+        // peak is the same bits). Only samples tilted about as far as the peak so far are computed.
+        let (mut min_c, mut skip_s) = (1.0_f64, -1.0_f64);
         for k in 0..n {
             let e = ((px[k] - rx[k]).powi(2) + (py[k] - ry[k]).powi(2) + (pz[k] - rz[k]).powi(2)).sqrt();
             sum += e;
@@ -193,14 +194,14 @@ impl Metrics {
                 crashed_at.get_or_insert(time[k]);
             } else {
                 any_flying = true;
-                let a = roll[k].abs().max(pitch[k].abs());
+                let s = roll[k] * roll[k] + pitch[k] * pitch[k];
                 // (a NaN sample leaves the peak alone either way: f64::max drops the NaN)
-                if a * a > skip_a2 {
+                if s > skip_s {
                     let c = (roll[k].cos() * pitch[k].cos()).clamp(-1.0, 1.0);
                     peak_tilt = peak_tilt.max(c.acos().to_degrees());
                     if c < min_c {
                         min_c = c;
-                        skip_a2 = 0.5 * (1.0 - min_c) - 1e-15;
+                        skip_s = (2.0 * (1.0 - min_c)).min(2.0) - 4e-15;
                     }
                 }
             }
