@@ -523,6 +523,7 @@ pub fn get_integer<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, valu
     })
 }
 
+#[inline(always)]
 pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
     let func = Func::GetBoolean;
     get_values::<M, c_int>(c, func, vr, n, value, |inst, vrs, out| inst.get_booleans(func, vrs, out))

@@ -633,6 +633,7 @@ impl<M: Model> Instance<M> {
     /// test outside step-complete mode), and its store. Anything else (a value to clamp or
     /// refuse, a call before initialization ends, where presets run) takes [`Instance::set`],
     /// which gives the same answer as before with its log line.
+    #[inline(always)]
     pub fn set_reals(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
         let state = self.core.state as u16;
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
@@ -928,6 +929,7 @@ impl<M: Model> Instance<M> {
         Ok(self.core.vars.text_of(vr).unwrap_or_default())
     }
 
+    #[inline(always)]
     pub fn do_step(&mut self, current: f64, step: f64) -> Status {
         let expected = self.core.time;
         let end = expected + step;
