@@ -929,7 +929,9 @@ impl<M: Model> Instance<M> {
         Ok(self.core.vars.text_of(vr).unwrap_or_default())
     }
 
-    #[inline(always)]
+    /// Not inlined into `fmi2DoStep`: benches/profile.py tells the model's `Model::do_step` from
+    /// the layer's by this function's calls (inlined, it saved ~7 instructions per call).
+    #[inline(never)]
     pub fn do_step(&mut self, current: f64, step: f64) -> Status {
         let expected = self.core.time;
         let end = expected + step;
