@@ -635,7 +635,6 @@ impl<M: Model> Instance<M> {
     /// which gives the same answer as before with its log line.
     #[inline(always)]
     pub fn set_reals(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
-        let state = self.core.state as u16;
         let before_run = matches!(self.core.state, CallState::Instantiated | CallState::InitializationMode);
         if before_run {
             return self.set_reals_in_full(func, vrs, values);
@@ -664,6 +663,14 @@ impl<M: Model> Instance<M> {
                 return Status::Ok;
             }
         }
+        self.set_reals_value_by_value(func, vrs, values)
+    }
+
+    /// [`Instance::set_reals`] for a call that is not one run of consecutive value references, out
+    /// of line (the run path inlined into `fmi2SetReal` keeps its frame small).
+    #[inline(never)]
+    fn set_reals_value_by_value(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
+        let state = self.core.state as u16;
         if self.core.state == CallState::StepComplete && vrs.len() <= SET_UNDO {
             // One pass: each value checked and stored, the value it replaced kept. The first
             // value that is not plain puts the replaced values back (last first, so a value
