@@ -59,12 +59,13 @@ there, so every function that is not inlined has its (demangled) name:
   those values (counted from the model descriptions as closed_loop.rs selects them); no call is the
   record's alone, so the importer's instructions of the getters stay in the importer row but for
   `fmi2GetBoolean` (inlined lines: by the FMI calls of a step, every call taken as the same path).
-  Writing a record row (into one column-major buffer) is the loop's own, in the next row.
+  The record's rows are the loop's own buffer, written in place by the getters and the loop; the
+  recorded columns are taken out of the rows after the loop (`Rows::columns`, in the last row).
 * runner loop: the rest of `quadsim::closed_loop::run`'s loop (its closure): the reference
   (`Trajectory::at`), the fault schedule, the record's pushes, the progress bar check; without line
   tables also the inlined importer.
-* after the loop: the rest of the program's difference (the metrics over the record, whose cost
-  grows with the steps).
+* after the loop: the rest of the program's difference (the record's columns taken out of the
+  rows, and the metrics over the record: both grow with the steps).
 
 The second table: one `fmi2DoStep` of each FMU of dist/ (the mean over the 30 000 calls of the same
 job, each controller flying the plant; the controllers that crash fly a different trajectory), its
@@ -314,7 +315,7 @@ def closed_loop_table(long: dict, short: dict, n_long: int, n_short: int, counts
         ("recording (the record's `fmi2GetReal`/`fmi2GetBoolean`, both sides)", recording),
         ("runner loop (`quadsim::closed_loop::run`'s own instructions: the record's pushes, the loop; "
          "`reference.at`, the fault schedule)" + ("" if seen else "; the importer, inlined"), runner),
-        ("after the loop (metrics over the record)", after),
+        ("after the loop (the record's columns out of its rows, the metrics over the record)", after),
     ]
     assert abs(sum(x or 0 for _, x in rows) - d["total"]) < 1e-6 * d["total"], "the parts do not add up"
     dosteps = d["plant_dostep"] + d["ctrl_dostep"]
