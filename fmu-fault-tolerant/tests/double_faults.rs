@@ -393,6 +393,8 @@ const DEV_SEED: u64 = 0x27_0001;
 const TEST_SEED: u64 = 0x27_0002;
 /// The TEST sample's seed (gyro cases).
 const GYRO_SEED: u64 = 0x27_0003;
+/// The DEV sample's seed for the gyro cases: [`test_gyro_cases`]' generator (tuned on).
+const DEV_GYRO_SEED: u64 = 0x27_0006;
 
 /// splitmix64.
 struct Rng(u64);
@@ -463,7 +465,16 @@ fn random_double_rotor_cases(seed: u64) -> Vec<Case> {
 /// 1 m step 2 s after the gyro fault; plus an inverted gyro axis (scale −1) and a scale in 0.3–0.7,
 /// each axis, in hover. Noise on, wind up to 5 m/s.
 fn test_gyro_cases() -> Vec<Case> {
-    let mut rng = Rng(GYRO_SEED);
+    gyro_cases(GYRO_SEED)
+}
+
+/// The DEV sample's gyro cases: [`test_gyro_cases`]' generator with [`DEV_GYRO_SEED`] (tuned on).
+fn dev_gyro_cases() -> Vec<Case> {
+    gyro_cases(DEV_GYRO_SEED)
+}
+
+fn gyro_cases(seed: u64) -> Vec<Case> {
+    let mut rng = Rng(seed);
     let mut v = Vec::new();
     for k in 0..3 {
         let axis = ["roll", "pitch", "yaw"][k];
@@ -686,6 +697,17 @@ fn dev_sample_gyro_rotor() {
     assert_eq!(got, DEV_GYRO_ROTOR_MEASURED, "DEV gyro + rotor survivors changed");
 }
 
+/// Survivors measured on [`dev_gyro_cases`].
+const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (34, 42, 0, 0);
+
+#[test]
+#[ignore = "about a minute in release"]
+fn dev_sample_gyro_faults() {
+    let cases = dev_gyro_cases();
+    let got = table(&cases);
+    assert_eq!(summary("DEV gyro", &cases, &got), DEV_GYRO_MEASURED);
+}
+
 /// Survivors measured on [`test_double_rotor_cases`].
 const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (14, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
@@ -734,7 +756,7 @@ fn landing_bound_of_the_infeasible_test_cases() {
 }
 
 /// `CASE=<index of dev_cases> [NOGYRO=1]`, `RAND=<index of dev_double_rotor_cases>`, `GR=<index of
-/// dev_gyro_rotor_cases>` or `LAND=<index of dev_landable_cases>`: prints the trace of one DEV case (for debugging).
+/// dev_gyro_rotor_cases>`, `GY=<index of dev_gyro_cases>` or `LAND=<index of dev_landable_cases>`: prints the trace of one DEV case (for debugging).
 #[test]
 #[ignore = "debugging: CASE=n"]
 fn debug_trace() {
@@ -742,7 +764,9 @@ fn debug_trace() {
     let case = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok());
     let gr = std::env::var("GR").ok().and_then(|c| c.parse::<usize>().ok());
     let land = std::env::var("LAND").ok().and_then(|c| c.parse::<usize>().ok());
+    let gy = std::env::var("GY").ok().and_then(|c| c.parse::<usize>().ok());
     let mut c = match (rand, case) {
+        _ if gy.is_some() => dev_gyro_cases()[gy.unwrap_or(0)].clone(),
         _ if gr.is_some() => dev_gyro_rotor_cases()[gr.unwrap_or(0)].clone(),
         _ if land.is_some() => dev_landable_cases()[land.unwrap_or(0)].clone(),
         (Some(i), _) => dev_double_rotor_cases()[i].clone(),
