@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{0b9d302e-86f5-abaa-80a2-e6b490d8d3bf}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea, ICRA 2014 and IJRR 2016; Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021), holds position and lands on command. A second rotor fault is estimated jointly with the first and every rotor flown on its estimate (flight_mode: four, three, two opposite rotors, emergency landing); a gyro failure is not taken for a rotor loss. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{785e6e91-6425-6872-33a4-77d2658156ff}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea, ICRA 2014 and IJRR 2016; Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021), holds position and lands on command. A second rotor fault is estimated jointly with the first and every rotor flown on its estimate (flight_mode: four, three, two opposite rotors, emergency landing); a gyro failure is not taken for a rotor loss. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFaultTolerant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -388,7 +388,7 @@
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="loss_threshold" valueReference="90" description="Told: a rotor whose rotor_health is below this is treated as lost: commanded to 0, the three-rotor law takes over (latched). Above it the cascaded PID flies on, its command to that rotor divided by the effectiveness. Not told, the three-rotor law takes over when the detector declares a fault (detection_threshold)" causality="parameter" variability="fixed">
+    <ScalarVariable name="loss_threshold" valueReference="90" description="Told: a rotor whose rotor_health is below this is treated as lost: commanded to 0, the three-rotor law takes over (latched). Above it the cascaded PID flies on, its command to that rotor divided by the effectiveness. Not told, the three-rotor law takes over when the detector declares a fault (detection_threshold), and a rotor below the four-rotor limit is still flown in its spin (at a share of its estimate) while its estimate stays above this" causality="parameter" variability="fixed">
       <Real min="0.0" max="1.0" start="0.35"/>
     </ScalarVariable>
     <!-- index 92 -->
@@ -564,11 +564,11 @@
       <Real unit="s"/>
     </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="lost_rotor" valueReference="134" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies" causality="output" variability="discrete">
+    <ScalarVariable name="lost_rotor" valueReference="134" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies and while the spinning law still flies a rotor weakened below the four-rotor limit (not told: commanded to a share of its estimated thrust, counted on in the allocation and the relaxed-hover equilibrium)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
     <!-- index 136 -->
-    <ScalarVariable name="flight_mode" valueReference="135" description="Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 three rotors (one lost, spinning), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)" causality="output" variability="discrete">
+    <ScalarVariable name="flight_mode" valueReference="135" description="Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 spinning (three rotors, one lost; or, not told, four with one weakened below the four-rotor limit flown at a share of its estimate, lost_rotor 0), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
     <!-- index 137 -->

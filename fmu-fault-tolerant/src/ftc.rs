@@ -232,6 +232,12 @@ pub struct ThreeRotorControl {
     /// The thrust (N) each rotor can make: max_rotor_thrust times its effectiveness (estimated,
     /// or told); the allocation keeps within it and the relaxed-hover target is built on it.
     pub rotor_limit: [f64; 4],
+    /// Thrust (N) the rotor flown without still makes when it is only weakened below the
+    /// four-rotor limit (set by the model each sample; 0 = a lost rotor): a fixed feed-forward
+    /// taken out of the wrench before the three-rotor allocation and put into the target's
+    /// equilibrium (the oracle's four-rotor relaxed hover, Mueller & D'Andrea IJRR 2016, in
+    /// which the weakened rotor carries part of the weight).
+    pub lost_rotor_thrust: f64,
     /// The relaxed-hover equilibrium flown with a weakened neighbour of the lost rotor
     /// ([`ThreeRotorControl::weakened_equilibrium`]): its thrusts (N), the lost rotor and the
     /// rotor limits it was computed for (recomputed when they move by more than
@@ -337,6 +343,7 @@ impl ThreeRotorControl {
             landed: false,
             coupling: CouplingEstimate::new(a0, false),
             rotor_limit: [t_max0; 4],
+            lost_rotor_thrust: 0.0,
             equilibrium: [0.0; 4],
             equilibrium_for: (4, [0.0; 4]),
             equilibrium_margin: f64::INFINITY,
@@ -522,9 +529,17 @@ impl ThreeRotorControl {
         // --- total thrust: its component along n_w carries |F|
         let total = (f_norm / n[2].clamp(0.5, 1.0)).clamp(0.0, 3.0 * t_max);
 
+        // --- a weakened rotor flown without at a fixed thrust: its share of ΣT and its torque
+        // (τ = T [y, −x], the plus/cross layout's lever) taken out before the allocation.
+        let t_w = self.lost_rotor_thrust.clamp(0.0, t_max);
+        let pos_w = p.layout.rotor_positions(p.arm_length)[lost];
+        let tau_w = [t_w * pos_w[1], -t_w * pos_w[0]];
+        let tau = [tau[0] - tau_w[0], tau[1] - tau_w[1]];
+
         // --- allocation over the remaining rotors, torque first
         let Allocation { desired, total_thrust: thrust_total, scale, tau_x, tau_y, saturated } =
-            self.allocate(lost, total, tau);
+            self.allocate(lost, (total - t_w).max(0.0), tau);
+        let thrust_total = thrust_total + t_w;
 
         // --- rotor lag: part of the dead-beat inverse
         let decay = (-dt / p.rotor_time_constant).exp();
@@ -535,13 +550,14 @@ impl ThreeRotorControl {
                 cmd[i] = (desired[i] + lead * (desired[i] - self.thrust_estimate[i])).clamp(0.0, t_max);
             }
         }
+        cmd[lost] = t_w;
 
         let tilt_ref = [(-n_w[1]).asin(), (n_w[0] / (1.0 - n_w[1] * n_w[1]).sqrt().max(1e-9)).asin(), 0.0];
         let err = [n[0] - h_t[0], n[1] - h_t[1]];
         FtOutput {
             thrust_cmd: cmd,
             total_thrust: thrust_total,
-            torque: [scale * tau_x, scale * tau_y, tau_z_est],
+            torque: [scale * tau_x + tau_w[0], scale * tau_y + tau_w[1], tau_z_est],
             tilt_ref,
             direction_error: (err[0] * err[0] + err[1] * err[1]).sqrt(),
             saturated,
@@ -753,8 +769,12 @@ impl ThreeRotorControl {
         // the opposite rotor taking what a weakened neighbour cannot (its torque, and the
         // neighbours' difference, then tilt the spin axis further).
         let bias = g.opposite_rotor_thrust.min(self.rotor_limit[o]);
-        let weight = p.mass * p.gravity;
-        let mut tau_s = [0.0, 0.0];
+        // A weakened rotor flown without at `lost_rotor_thrust` carries that much of the weight
+        // and adds its torque to the equilibrium's (the steady Euler equations of the four-rotor
+        // relaxed hover).
+        let t_w = self.lost_rotor_thrust.max(0.0);
+        let weight = p.mass * p.gravity - t_w;
+        let mut tau_s = [t_w * pos[lost][1], -t_w * pos[lost][0]];
         if self.weakened_neighbour(lost)
             && self.equilibrium_for.0 == lost
             && let Some(w) = self.steady_rates(&self.equilibrium)
@@ -853,16 +873,18 @@ impl ThreeRotorControl {
         Some([(tau[0] * dy - c1 * tau[1]) / det, (dx * tau[1] + c2 * tau[0]) / det, r])
     }
 
-    /// The vertical force `ΣT cos tilt − m g` of thrusts `S d` at their equilibrium rates.
+    /// The vertical force `ΣT cos tilt − m g` of thrusts `S d` (and `lost_rotor_thrust` on the
+    /// rotor flown without) at their equilibrium rates.
     fn lift_excess(&self, lost: usize, d: [f64; 3], s: f64) -> Option<f64> {
         let mut t = [0.0; 4];
         for (k, &i) in self.remaining[lost].iter().enumerate() {
             t[i] = s * d[k];
         }
+        t[lost] = self.lost_rotor_thrust.max(0.0);
         let w = self.steady_rates(&t)?;
         let n = norm(w);
         let cos = if n > 0.0 { w[2].abs() / n } else { 1.0 };
-        Some(s * cos - self.airframe.mass * self.airframe.gravity)
+        Some((s + t[lost]) * cos - self.airframe.mass * self.airframe.gravity)
     }
 
     /// Along thrust direction `d` (shares of the three rotors left): the smallest total `S ≥ m g`
@@ -952,6 +974,7 @@ impl ThreeRotorControl {
             for (k, &i) in rem.iter().enumerate() {
                 t[i] = s * d[k];
             }
+            t[lost] = self.lost_rotor_thrust.max(0.0);
         }
         (t, margin)
     }

@@ -40,9 +40,9 @@ controller_core::controller_variables! {
     DetectionTime => V::output("detection_time", 1,
         "Time since initialization at which the detector declared the fault (-1 before)").unit("s").discrete(),
     LostRotor => V::integer_output("lost_rotor",
-        "Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies"),
+        "Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies and while the spinning law still flies a rotor weakened below the four-rotor limit (not told: commanded to a share of its estimated thrust, counted on in the allocation and the relaxed-hover equilibrium)"),
     FlightMode => V::integer_output("flight_mode",
-        "Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 three rotors (one lost, spinning), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)"),
+        "Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 spinning (three rotors, one lost; or, not told, four with one weakened below the four-rotor limit flown at a share of its estimate, lost_rotor 0), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)"),
     ResidualTorque => V::output("residual", 3,
         "Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)")
         .unit("N").discrete(),
@@ -58,7 +58,7 @@ pub struct FaultSettings {
     /// 1 = told: use the rotor_health input; 0 = not told (the default): detect and isolate a lost rotor from the measurements (rotor_health_estimate)
     #[fmi(start = 0, range = (0.0, 1.0))]
     pub fault_information: i32,
-    /// Told: a rotor whose rotor_health is below this is treated as lost: commanded to 0, the three-rotor law takes over (latched). Above it the cascaded PID flies on, its command to that rotor divided by the effectiveness. Not told, the three-rotor law takes over when the detector declares a fault (detection_threshold)
+    /// Told: a rotor whose rotor_health is below this is treated as lost: commanded to 0, the three-rotor law takes over (latched). Above it the cascaded PID flies on, its command to that rotor divided by the effectiveness. Not told, the three-rotor law takes over when the detector declares a fault (detection_threshold), and a rotor below the four-rotor limit is still flown in its spin (at a share of its estimate) while its estimate stays above this
     #[fmi(start = 0.35, range = (0.0, 1.0))]
     pub loss_threshold: f64,
     /// Not told: after a rotor is declared faulty, the vehicle stays on four rotors (the cascaded PID, that rotor's command divided by its effectiveness estimate) while the estimate e keeps four-rotor hover feasible, e*max_rotor_thrust >= (1 + four_rotor_margin) * the hover thrust per rotor (yaw still balanced); below that the three-rotor law takes over (latched). Larger: three-rotor flight sooner
@@ -121,6 +121,19 @@ pub const LOSS_HYSTERESIS: f64 = 0.1;
 /// on the DEV sample of tests/double_faults.rs).
 pub const EMERGENCY_MARGIN: f64 = 0.2;
 pub const EMERGENCY_CONFIRM: f64 = 0.3;
+/// Not told: the share of what a rotor weakened below the four-rotor limit still makes (its
+/// estimate times max_rotor_thrust) that the spinning law asks of it
+/// ([`FtLaw::weakened_rotor_thrust`]). 0.3: the feasibility oracle's best relaxed hover at 0.42
+/// on the default airframe asks 1.22 N of the 3.99 N it makes (chosen on the DEV sample of
+/// tests/double_faults.rs).
+pub const WEAK_SHARE: f64 = 0.15;
+/// Not told: how long (s) the estimate of that rotor must stay below loss_threshold before it is
+/// given up ([`FtLaw::weakened_rotor_thrust`]; set once: six 5 ms samples).
+pub const WEAK_CONFIRM: f64 = 0.03;
+/// Not told: the share of loss_threshold below which that rotor is given up at once (a complete
+/// loss reads 0 within DECISION_WINDOW; a partial one at 0.45 dipped to 0.25 when the law
+/// switched; chosen on the DEV sample of tests/double_faults.rs).
+pub const WEAK_FLOOR: f64 = 0.5;
 
 /// The FMI model.
 pub type QuadFaultTolerant = Sampled<FtLaw>;
@@ -158,6 +171,14 @@ pub struct FtLaw {
     infeasible_since: Option<f64>,
     /// Time since initialization (s).
     clock: f64,
+    /// Not told: the rotor flown without has been given up ([`FtLaw::weakened_rotor_thrust`]),
+    /// and how long its estimate has been below loss_threshold.
+    weak_given_up: bool,
+    weak_below_for: f64,
+    /// Not told: when the three-rotor law engaged, and the thrust (N) it asks of the rotor flown
+    /// without (0: lost).
+    weak_since: Option<f64>,
+    weak_thrust: f64,
     last_ft: FtOutput,
     /// Gyro axes read with their sign inverted (the gyro FDI's scale estimate below
     /// INVERTED_SCALE for INVERTED_CONFIRM), latched, and how long each has looked so.
@@ -190,6 +211,10 @@ impl ControlLaw for FtLaw {
             emergency: false,
             infeasible_since: None,
             clock: 0.0,
+            weak_given_up: false,
+            weak_below_for: 0.0,
+            weak_since: None,
+            weak_thrust: 0.0,
             last_ft: FtOutput::default(),
             inverted: [false; 3],
             inverted_for: [0.0; 3],
@@ -238,6 +263,10 @@ impl ControlLaw for FtLaw {
         self.infeasible_since = None;
         self.weakened_since = None;
         self.clock = 0.0;
+        self.weak_given_up = false;
+        self.weak_below_for = 0.0;
+        self.weak_since = None;
+        self.weak_thrust = 0.0;
         self.inverted = [false; 3];
         self.inverted_for = [0.0; 3];
         self.attitude_lp = [0.0; 2];
@@ -314,7 +343,9 @@ impl ControlLaw for FtLaw {
         vars.set(F::RotorHealthEstimate, &det.health);
         vars.set_scalar(F::DetectedRotor, det.detected.map_or(0.0, |i| (i + 1) as f64));
         vars.set_scalar(F::DetectionTime, det.detection_time);
-        vars.set_scalar(F::LostRotor, self.lost.map_or(0.0, |i| (i + 1) as f64));
+        // A weakened rotor still flown (asked for a thrust) is not lost.
+        let flown = self.second_lost.is_none() && self.weak_thrust > 0.0;
+        vars.set_scalar(F::LostRotor, self.lost.filter(|_| !flown).map_or(0.0, |i| (i + 1) as f64));
         vars.set_scalar(F::FlightMode, self.flight_mode() as f64);
         vars.set(F::ResidualTorque, &det.residual());
         vars.set_scalar(F::ThrustDirectionError, self.last_ft.direction_error);
@@ -613,8 +644,61 @@ impl FtLaw {
     ) -> Diagnostics {
         let t_max = parts.ftc.airframe.max_rotor_thrust;
         parts.ftc.rotor_limit = std::array::from_fn(|i| health[i].max(self.loss_threshold).min(1.0) * t_max);
-        let out = parts.ftc.update(lost, m, r.position, dt, parts.indi.as_ref());
+        let t_w = self.weakened_rotor_thrust(parts, lost, health, m.gyro_failed, dt);
+        // Counted on by the law (its allocation and equilibrium) only from DECISION_WINDOW after
+        // the three-rotor law engaged: until then a complete loss may still read partial, so the
+        // rotor is asked for t_w on top of the three-rotor law's allocation (a complete loss then
+        // leaves the law as it was without it).
+        let since = *self.weak_since.get_or_insert(self.clock);
+        let counted = self.clock - since >= DECISION_WINDOW;
+        parts.ftc.lost_rotor_thrust = if counted { t_w } else { 0.0 };
+        let mut out = parts.ftc.update(lost, m, r.position, dt, parts.indi.as_ref());
+        if !counted && out.thrust_cmd[lost] <= 0.0 {
+            out.thrust_cmd[lost] = t_w;
+        }
+        self.weak_thrust = t_w;
         self.fly_without(parts, &[lost], out, dt, health)
+    }
+
+    /// Not told: the thrust (N) asked of the rotor the spinning law flies without when it is only
+    /// weakened (its estimate at least loss_threshold, below the four-rotor limit): WEAK_SHARE of
+    /// what the estimate says it makes, so the law flies a four-rotor relaxed hover (the
+    /// feasibility oracle's best steady state there, Mueller & D'Andrea IJRR 2016) instead of a
+    /// three-rotor one (with a second rotor weakened too, in the weakened-neighbour
+    /// equilibrium). Not in the emergency landing. The rotor is given up for good (flown
+    /// without, `lost_rotor`) once its estimate has stayed below loss_threshold for WEAK_CONFIRM
+    /// (a complete loss); until then it is asked for WEAK_SHARE of loss_threshold at least (the
+    /// estimate dips for a few samples when the law switches), at once below WEAK_FLOOR of it. While a gyro axis is declared
+    /// failed the estimate rests on a failed sensor and does not give the rotor up.
+    fn weakened_rotor_thrust(
+        &mut self,
+        parts: &Parts,
+        lost: usize,
+        health: &[f64; 4],
+        gyro_failed: [bool; 3],
+        dt: f64,
+    ) -> f64 {
+        let det = &parts.detector;
+        // The detector's estimate itself (also inside DECISION_WINDOW, where `health` is not yet it).
+        let h = det.health[lost];
+        if self.told
+            || self.emergency
+            || self.weak_given_up
+            || det.detected != Some(lost)
+            || health[lost] >= 1.0 && h >= 1.0
+        {
+            return 0.0;
+        }
+        if h >= self.loss_threshold {
+            self.weak_below_for = 0.0;
+        } else if !gyro_failed.iter().any(|&f| f) {
+            self.weak_below_for += dt;
+        }
+        if self.weak_below_for >= WEAK_CONFIRM || h < WEAK_FLOOR * self.loss_threshold {
+            self.weak_given_up = true;
+            return 0.0;
+        }
+        WEAK_SHARE * h.max(self.loss_threshold) * parts.ftc.airframe.max_rotor_thrust
     }
 
     /// The law's thrusts as motor commands, the `lost` rotors at 0, a partly effective rotor
@@ -629,25 +713,29 @@ impl FtLaw {
         dt: f64,
         health: &[f64; 4],
     ) -> Diagnostics {
+        // A rotor flown without is off unless the law still asks it for a thrust (weakened:
+        // FtLaw::weakened_rotor_thrust); then it is commanded as any partly effective rotor.
+        let off = |i: usize| lost.contains(&i) && out.thrust_cmd[i] <= 0.0;
+        // The rotor model (INDI's and the coupling estimate's torque) counts on it only once the
+        // law does (ThreeRotorControl::lost_rotor_thrust).
         let mut model_health = [1.0; 4];
-        for &i in lost {
-            model_health[i] = 0.0;
+        for i in 0..4 {
+            if off(i) || lost.contains(&i) && parts.ftc.lost_rotor_thrust <= 0.0 {
+                model_health[i] = 0.0;
+            }
         }
         let p = parts.pid.mixer.airframe.clone();
         let commanded: [f64; 4] = std::array::from_fn(|i| {
-            let h = health[i].max(self.loss_threshold).max(1e-3);
-            if lost.contains(&i) || h >= 1.0 {
-                out.thrust_cmd[i]
-            } else {
-                (out.thrust_cmd[i] / h).min(p.max_rotor_thrust)
-            }
+            // A weakened rotor still flown: divided by the detector's estimate.
+            let e = if lost.contains(&i) { parts.detector.health[i] } else { health[i] };
+            let h = e.max(self.loss_threshold).max(1e-3);
+            if off(i) || h >= 1.0 { out.thrust_cmd[i] } else { (out.thrust_cmd[i] / h).min(p.max_rotor_thrust) }
         });
         parts.ftc.advance_rotor_model(&out.thrust_cmd, &model_health, dt);
         if dt > 0.0 {
             parts.detector.command(&commanded, dt);
         }
-        let motor_cmd =
-            std::array::from_fn(|i| if lost.contains(&i) { 0.0 } else { p.command_for_thrust(commanded[i]) });
+        let motor_cmd = std::array::from_fn(|i| if off(i) { 0.0 } else { p.command_for_thrust(commanded[i]) });
         let d = Diagnostics {
             motor_cmd,
             thrust: out.total_thrust,

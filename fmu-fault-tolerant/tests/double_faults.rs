@@ -161,6 +161,36 @@
 //!   a step, crashed: 37/42, 41/42; DEV cases of that form were then added, see
 //!   [`dev_gyro_rotor_cases`], and the hold chosen on them.) Scale -1 on roll and pitch and
 //!   0.3-0.7 on every axis survive; yaw -1 needs nothing (the yaw loop is slow).
+//! * DEV gyro ([`dev_gyro_cases`]: the TEST gyro generator with [`DEV_GYRO_SEED`], added for
+//!   this, tuned on): 34/42 before (42/42 without a crash), the eight failures all a partial
+//!   loss of 0.42-0.51 flown on three rotors (the rotor declared lost; two of them also 2.2 and
+//!   7.7 m low on the two-rotor law). A rotor below the four-rotor limit is now still flown in
+//!   the spin (`model::FtLaw::weakened_rotor_thrust`): asked for `model::WEAK_SHARE` of its
+//!   estimated thrust, taken out of the wrench before the three-rotor allocation and put into
+//!   the relaxed-hover target's equilibrium (the steady Euler equations with four rotors,
+//!   Mueller & D'Andrea IJRR 2016; the oracle's best steady state at 0.42 is of this kind,
+//!   four rotors in relaxed hover, the weak rotor at 1.22 of its 3.99 N), and in the
+//!   weakened-neighbour equilibrium's search when a second rotor weakens; `lost_rotor` stays 0
+//!   while it is. It is given up (flown without, `lost_rotor` set) once its estimate stays below
+//!   loss_threshold (0.35) for `WEAK_CONFIRM` (0.03 s, set once) or falls below `WEAK_FLOOR`
+//!   (0.5) of it at once (a complete loss reads 0 within DECISION_WINDOW), not while a gyro axis
+//!   is declared failed; for DECISION_WINDOW after the spinning law engages it is asked for that
+//!   thrust without the law (allocation, rotor model) counting on it, so a complete loss, which
+//!   may still read partial then, flies as before. Chosen on DEV: `WEAK_SHARE` 0.15 — DEV gyro
+//!   38/42 (42/42 without a crash); the issue's cases 28/32, DEV random 15/27 (17/27), 0/9, gyro +
+//!   rotor 35/35, landable 0/8, all unchanged. E.g. a dead yaw gyro 1.46 s after rotor 1 at 0.45:
+//!   rotor 1 at 0.64 N, its neighbours 8.0 N, the opposite 1.0 N, 14.5 rad/s, 10.00 m held.
+//!   Tried and not kept: 0.3 (DEV gyro 41/42, DEV random 15/27 (18/27), the other lists the
+//!   same), 0.25 (DEV not run) and 0.2 (DEV random 14/27, gyro 40/42) leave partial_loss's rotor
+//!   at 0.4 (spinning at 12.7-13.5 rad/s) 0.063, 0.049 and 0.038 m off at the end against the
+//!   0.037 m its row allows (0.15: 0.027 m); the spin-axis integral of the weakened-neighbour equilibrium also
+//!   with the weak rotor flown (0.3: the same 0.063 m); the rotor asked only once the
+//!   declaration had settled (DECISION_WINDOW: `lost_rotor` set during it, DEV gyro 34/42); the
+//!   rotor counted on from the first sample (a complete loss, still read at 0.36-0.37 for a few
+//!   samples, was asked for about 1 N: beyond_design_point's yaw inertia x0.7 INDI and mass x0.9
+//!   "neither", not told, 4/4 -> 0/4, a 0.5 rad/s gyro bias at a loss 4/4 -> 3/4; left out of the
+//!   allocation but not of the rotor model: the INDI row still 0/4). The DEV random "rotor 4 at 0.39 then
+//!   rotor 1 at 0.65" still crashes (rotor 4's estimate falls below 0.35 and it is given up).
 //!
 //! Survival: no crash, altitude within 1 m of the reference from the first fault on, horizontal
 //! error < 1 m at the end. Feasibility: the oracle `crates/feasibility` ([`feasible`]): a steady
@@ -698,7 +728,7 @@ fn dev_sample_gyro_rotor() {
 }
 
 /// Survivors measured on [`dev_gyro_cases`].
-const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (34, 42, 0, 0);
+const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (38, 42, 0, 0);
 
 #[test]
 #[ignore = "about a minute in release"]

@@ -4,10 +4,15 @@
 //! opposite rotor while the estimate settles (DECISION_WINDOW), then the vehicle stays on four
 //! rotors with that rotor's command divided by the estimate as long as four-rotor hover is
 //! feasible — e T_max >= (1 + four_rotor_margin) m g / 4, e >= 0.48 on the default airframe —
-//! and goes to the three-rotor law (spinning) only below.
+//! and goes to the spinning law only below: there, while the estimate stays above loss_threshold
+//! (0.35), the weakened rotor is still flown in the spin at WEAK_SHARE of its estimated thrust
+//! (a four-rotor relaxed hover, issue 27; `lost_rotor` 0), below it the rotor is flown without
+//! (three rotors, `lost_rotor` the rotor).
 //!
 //! Measured (each rotor, 5 ms steps, Jacobi exchange; [`MEASURED`]): every e in 0..0.9 survived;
-//! e <= 0.4 flown on three rotors (altitude dip 0.020-0.038 m); e = 0.5: dip 0.151 m, spin
+//! e <= 0.3 flown on three rotors (altitude dip 0.020-0.038 m), e = 0.4 (before issue 27 on three
+//! rotors: 0.028 m, late error 0.025 m) spinning on four at 13.9 rad/s, the weakened rotor at
+//! 0.15 of its estimate (0.025 m, late error 0.027 m: the row's bounds kept); e = 0.5: dip 0.151 m, spin
 //! 4.6e-6 rad/s, 0.014 m from the target 5-10 s after the fault; e = 0.6: 0.044 m, 0.0008 m
 //! (before this: crashed, the reflex kept yaw off for good); e = 0.8 spins the most on four
 //! rotors, 8.7e-4 rad/s. Bounds: the measured value + 50 %.
@@ -57,12 +62,16 @@ fn partial_losses_not_told_fly_on_four_rotors_while_they_can() {
                 o.lost_rotor
             );
             let four_rotors = effectiveness >= 0.5;
+            // Below the four-rotor limit but above loss_threshold: spinning, the rotor still flown.
+            let weakened_flown = effectiveness > 0.35 && !four_rotors;
             let (altitude, late, spin) = MEASURED[tenths as usize];
             let ok = o.survived()
                 && o.max_altitude_deviation < MARGIN * altitude
                 && o.late_position_error < MARGIN * late
                 && if four_rotors {
                     o.lost_rotor == 0 && o.yaw_rate.abs() < MARGIN * spin
+                } else if weakened_flown {
+                    o.lost_rotor == 0 && o.yaw_rate.abs() > 5.0
                 } else {
                     o.lost_rotor == rotor
                 };
