@@ -179,6 +179,8 @@ pub struct FtLaw {
     /// without (0: lost).
     weak_since: Option<f64>,
     weak_thrust: f64,
+    /// ... and the estimate of that rotor it is flown on (1 before).
+    weak_estimate: f64,
     last_ft: FtOutput,
     /// Gyro axes read with their sign inverted (the gyro FDI's scale estimate below
     /// INVERTED_SCALE for INVERTED_CONFIRM), latched, and how long each has looked so.
@@ -215,6 +217,7 @@ impl ControlLaw for FtLaw {
             weak_below_for: 0.0,
             weak_since: None,
             weak_thrust: 0.0,
+            weak_estimate: 1.0,
             last_ft: FtOutput::default(),
             inverted: [false; 3],
             inverted_for: [0.0; 3],
@@ -267,6 +270,7 @@ impl ControlLaw for FtLaw {
         self.weak_below_for = 0.0;
         self.weak_since = None;
         self.weak_thrust = 0.0;
+        self.weak_estimate = 1.0;
         self.inverted = [false; 3];
         self.inverted_for = [0.0; 3];
         self.attitude_lp = [0.0; 2];
@@ -644,7 +648,7 @@ impl FtLaw {
     ) -> Diagnostics {
         let t_max = parts.ftc.airframe.max_rotor_thrust;
         parts.ftc.rotor_limit = std::array::from_fn(|i| health[i].max(self.loss_threshold).min(1.0) * t_max);
-        let t_w = self.weakened_rotor_thrust(parts, lost, health, m.gyro_failed, dt);
+        let t_w = self.weakened_rotor_thrust(parts, lost, m.gyro_failed, dt);
         // Counted on by the law (its allocation and equilibrium) only from DECISION_WINDOW after
         // the three-rotor law engaged: until then a complete loss may still read partial, so the
         // rotor is asked for t_w on top of the three-rotor law's allocation (a complete loss then
@@ -670,23 +674,13 @@ impl FtLaw {
     /// (a complete loss); until then it is asked for WEAK_SHARE of loss_threshold at least (the
     /// estimate dips for a few samples when the law switches), at once below WEAK_FLOOR of it. While a gyro axis is declared
     /// failed the estimate rests on a failed sensor and does not give the rotor up.
-    fn weakened_rotor_thrust(
-        &mut self,
-        parts: &Parts,
-        lost: usize,
-        health: &[f64; 4],
-        gyro_failed: [bool; 3],
-        dt: f64,
-    ) -> f64 {
+    fn weakened_rotor_thrust(&mut self, parts: &Parts, lost: usize, gyro_failed: [bool; 3], dt: f64) -> f64 {
         let det = &parts.detector;
-        // The detector's estimate itself (also inside DECISION_WINDOW, where `health` is not yet it).
-        let h = det.health[lost];
-        if self.told
-            || self.emergency
-            || self.weak_given_up
-            || det.detected != Some(lost)
-            || health[lost] >= 1.0 && h >= 1.0
-        {
+        // The detector's estimate itself (also inside DECISION_WINDOW, where the flight's health is
+        // not yet it); while it reads 1 (the detector starting its estimate again, as when a gyro
+        // axis fails) the last one is held.
+        let h = if det.health[lost] < 1.0 { det.health[lost] } else { self.weak_estimate };
+        if self.told || self.emergency || self.weak_given_up || det.detected != Some(lost) || h >= 1.0 {
             return 0.0;
         }
         if h >= self.loss_threshold {
@@ -698,7 +692,8 @@ impl FtLaw {
             self.weak_given_up = true;
             return 0.0;
         }
-        WEAK_SHARE * h.max(self.loss_threshold) * parts.ftc.airframe.max_rotor_thrust
+        self.weak_estimate = h.max(self.loss_threshold);
+        WEAK_SHARE * self.weak_estimate * parts.ftc.airframe.max_rotor_thrust
     }
 
     /// The law's thrusts as motor commands, the `lost` rotors at 0, a partly effective rotor
@@ -727,7 +722,7 @@ impl FtLaw {
         let p = parts.pid.mixer.airframe.clone();
         let commanded: [f64; 4] = std::array::from_fn(|i| {
             // A weakened rotor still flown: divided by the detector's estimate.
-            let e = if lost.contains(&i) { parts.detector.health[i] } else { health[i] };
+            let e = if lost.contains(&i) { self.weak_estimate } else { health[i] };
             let h = e.max(self.loss_threshold).max(1e-3);
             if off(i) || h >= 1.0 { out.thrust_cmd[i] } else { (out.thrust_cmd[i] / h).min(p.max_rotor_thrust) }
         });

@@ -176,8 +176,10 @@
 //!   (0.5) of it at once (a complete loss reads 0 within DECISION_WINDOW), not while a gyro axis
 //!   is declared failed; for DECISION_WINDOW after the spinning law engages it is asked for that
 //!   thrust without the law (allocation, rotor model) counting on it, so a complete loss, which
-//!   may still read partial then, flies as before. Chosen on DEV: `WEAK_SHARE` 0.15 — DEV gyro
-//!   38/42 (42/42 without a crash); the issue's cases 28/32, DEV random 15/27 (17/27), 0/9, gyro +
+//!   may still read partial then, flies as before. While the detector's estimate of it reads 1
+//!   (the estimate started again, as when a gyro axis fails) the last one is held (DEV gyro 38 ->
+//!   40/42). Chosen on DEV: `WEAK_SHARE` 0.15 — DEV gyro 40/42 (42/42 without a crash); the
+//!   issue's cases 28/32, DEV random 15/27 (17/27), 0/9, gyro +
 //!   rotor 35/35, landable 0/8, all unchanged. E.g. a dead yaw gyro 1.46 s after rotor 1 at 0.45:
 //!   rotor 1 at 0.64 N, its neighbours 8.0 N, the opposite 1.0 N, 14.5 rad/s, 10.00 m held.
 //!   Tried and not kept: 0.3 (DEV gyro 41/42, DEV random 15/27 (18/27), the other lists the
@@ -191,6 +193,10 @@
 //!   "neither", not told, 4/4 -> 0/4, a 0.5 rad/s gyro bias at a loss 4/4 -> 3/4; left out of the
 //!   allocation but not of the rotor model: the INDI row still 0/4). The DEV random "rotor 4 at 0.39 then
 //!   rotor 1 at 0.65" still crashes (rotor 4's estimate falls below 0.35 and it is given up).
+//!   The two DEV gyro failures left: rotor 1 at 0.42, a roll gyro stuck 2.85 s later (once the
+//!   axis is declared failed the estimate falls to 0.17, below WEAK_FLOOR: given up; the floor is
+//!   kept with a failed gyro, so that a complete loss is not flown on then), and a dead roll gyro,
+//!   rotor 2 at 0.42 2 s later, in a step (flown on the two-rotor law, 2.1 m low).
 //!
 //! Survival: no crash, altitude within 1 m of the reference from the first fault on, horizontal
 //! error < 1 m at the end. Feasibility: the oracle `crates/feasibility` ([`feasible`]): a steady
@@ -728,7 +734,7 @@ fn dev_sample_gyro_rotor() {
 }
 
 /// Survivors measured on [`dev_gyro_cases`].
-const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (38, 42, 0, 0);
+const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (40, 42, 0, 0);
 
 #[test]
 #[ignore = "about a minute in release"]
