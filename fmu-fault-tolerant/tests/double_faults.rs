@@ -152,9 +152,10 @@
 //!   gyroscopic and damping terms (its filter takes torque / inertia as the angular acceleration;
 //!   a pitch gyro was declared failed in the spin of one landable case): 15/27 (17/27), two
 //!   surviving cases now flown on the two-rotor law, landable 0/8.
-//! * TEST gyro: 38/42 (42/42 without a crash). The four that score false have a partial rotor
-//!   loss of 0.41-0.43 (below the four-rotor limit 0.48: flown on three rotors by design, which
-//!   counts as a rotor declared lost; three of them hold the 1 m band). The dead pitch gyro
+//! * TEST gyro: 38/42 (42/42 without a crash), measured with the law before the weakened rotor
+//!   was flown in the spin (DEV gyro below; TEST not run since). The four that score false have
+//!   a partial rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: then flown on three
+//!   rotors, which counts as a rotor declared lost; three of them hold the 1 m band). The dead pitch gyro
 //!   followed by rotor 3 at 68 % (before: flown on two rotors, rotors 1 and 3 not told apart) now
 //!   survives on four. (Before this work: 37/42, 42/42 without a crash; with the pair told apart
 //!   but not yet the hold below, a roll gyro stuck at -0.29 rad/s 1.9 s after rotor 2 at 79 %, in
