@@ -193,7 +193,10 @@
 //!   samples, was asked for about 1 N: beyond_design_point's yaw inertia x0.7 INDI and mass x0.9
 //!   "neither", not told, 4/4 -> 0/4, a 0.5 rad/s gyro bias at a loss 4/4 -> 3/4; left out of the
 //!   allocation but not of the rotor model: the INDI row still 0/4). The DEV random "rotor 4 at 0.39 then
-//!   rotor 1 at 0.65" still crashes (rotor 4's estimate falls below 0.35 and it is given up).
+//!   rotor 1 at 0.65" still crashes: rotor 4 is now flown at 0.56 N, at 5 rad/s of spin when
+//!   rotor 1 weakens 1.06 s later; the thrust direction then diverges (0.66 rad in 0.4 s) and
+//!   rotor 4's estimate falls below WEAK_FLOOR: given up, a crash (the spin-up, not the steady
+//!   state, binds). `WEAK_CONFIRM` 0.1 s measured the same on every DEV list.
 //!   The two DEV gyro failures left: rotor 1 at 0.42, a roll gyro stuck 2.85 s later (once the
 //!   axis is declared failed the estimate falls to 0.17, below WEAK_FLOOR: given up; the floor is
 //!   kept with a failed gyro, so that a complete loss is not flown on then), and a dead roll gyro,
