@@ -152,15 +152,55 @@
 //!   gyroscopic and damping terms (its filter takes torque / inertia as the angular acceleration;
 //!   a pitch gyro was declared failed in the spin of one landable case): 15/27 (17/27), two
 //!   surviving cases now flown on the two-rotor law, landable 0/8.
-//! * TEST gyro: 38/42 (42/42 without a crash). The four that score false have a partial rotor
-//!   loss of 0.41-0.43 (below the four-rotor limit 0.48: flown on three rotors by design, which
-//!   counts as a rotor declared lost; three of them hold the 1 m band). The dead pitch gyro
+//! * TEST gyro: 38/42 (42/42 without a crash), measured with the law before the weakened rotor
+//!   was flown in the spin (DEV gyro below; TEST not run since). The four that score false have
+//!   a partial rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: then flown on three
+//!   rotors, which counts as a rotor declared lost; three of them hold the 1 m band). The dead pitch gyro
 //!   followed by rotor 3 at 68 % (before: flown on two rotors, rotors 1 and 3 not told apart) now
 //!   survives on four. (Before this work: 37/42, 42/42 without a crash; with the pair told apart
 //!   but not yet the hold below, a roll gyro stuck at -0.29 rad/s 1.9 s after rotor 2 at 79 %, in
 //!   a step, crashed: 37/42, 41/42; DEV cases of that form were then added, see
 //!   [`dev_gyro_rotor_cases`], and the hold chosen on them.) Scale -1 on roll and pitch and
 //!   0.3-0.7 on every axis survive; yaw -1 needs nothing (the yaw loop is slow).
+//! * DEV gyro ([`dev_gyro_cases`]: the TEST gyro generator with [`DEV_GYRO_SEED`], added for
+//!   this, tuned on): 34/42 before (42/42 without a crash), the eight failures all a partial
+//!   loss of 0.42-0.51 flown on three rotors (the rotor declared lost; two of them also 2.2 and
+//!   7.7 m low on the two-rotor law). A rotor below the four-rotor limit is now still flown in
+//!   the spin (`model::FtLaw::weakened_rotor_thrust`): asked for `model::WEAK_SHARE` of its
+//!   estimated thrust, taken out of the wrench before the three-rotor allocation and put into
+//!   the relaxed-hover target's equilibrium (the steady Euler equations with four rotors,
+//!   Mueller & D'Andrea IJRR 2016; the oracle's best steady state at 0.42 is of this kind,
+//!   four rotors in relaxed hover, the weak rotor at 1.22 of its 3.99 N), and in the
+//!   weakened-neighbour equilibrium's search when a second rotor weakens; `lost_rotor` stays 0
+//!   while it is. It is given up (flown without, `lost_rotor` set) once its estimate stays below
+//!   loss_threshold (0.35) for `WEAK_CONFIRM` (0.03 s, set once) or falls below `WEAK_FLOOR`
+//!   (0.5) of it at once (a complete loss reads 0 within DECISION_WINDOW), not while a gyro axis
+//!   is declared failed; for DECISION_WINDOW after the spinning law engages it is asked for that
+//!   thrust without the law (allocation, rotor model) counting on it, so a complete loss, which
+//!   may still read partial then, flies as before. While the detector's estimate of it reads 1
+//!   (the estimate started again, as when a gyro axis fails) the last one is held (DEV gyro 38 ->
+//!   40/42). Chosen on DEV: `WEAK_SHARE` 0.15 — DEV gyro 40/42 (42/42 without a crash); the
+//!   issue's cases 28/32, DEV random 15/27 (17/27), 0/9, gyro +
+//!   rotor 35/35, landable 0/8, all unchanged. E.g. a dead yaw gyro 1.46 s after rotor 1 at 0.45:
+//!   rotor 1 at 0.64 N, its neighbours 8.0 N, the opposite 1.0 N, 14.5 rad/s, 10.00 m held.
+//!   Tried and not kept: 0.3 (DEV gyro 41/42, DEV random 15/27 (18/27), the other lists the
+//!   same), 0.25 (DEV not run) and 0.2 (DEV random 14/27, gyro 40/42) leave partial_loss's rotor
+//!   at 0.4 (spinning at 12.7-13.5 rad/s) 0.063, 0.049 and 0.038 m off at the end against the
+//!   0.037 m its row allows (0.15: 0.027 m); the spin-axis integral of the weakened-neighbour equilibrium also
+//!   with the weak rotor flown (0.3: the same 0.063 m); the rotor asked only once the
+//!   declaration had settled (DECISION_WINDOW: `lost_rotor` set during it, DEV gyro 34/42); the
+//!   rotor counted on from the first sample (a complete loss, still read at 0.36-0.37 for a few
+//!   samples, was asked for about 1 N: beyond_design_point's yaw inertia x0.7 INDI and mass x0.9
+//!   "neither", not told, 4/4 -> 0/4, a 0.5 rad/s gyro bias at a loss 4/4 -> 3/4; left out of the
+//!   allocation but not of the rotor model: the INDI row still 0/4). The DEV random "rotor 4 at 0.39 then
+//!   rotor 1 at 0.65" still crashes: rotor 4 is now flown at 0.56 N, at 5 rad/s of spin when
+//!   rotor 1 weakens 1.06 s later; the thrust direction then diverges (0.66 rad in 0.4 s) and
+//!   rotor 4's estimate falls below WEAK_FLOOR: given up, a crash (the spin-up, not the steady
+//!   state, binds). `WEAK_CONFIRM` 0.1 s measured the same on every DEV list.
+//!   The two DEV gyro failures left: rotor 1 at 0.42, a roll gyro stuck 2.85 s later (once the
+//!   axis is declared failed the estimate falls to 0.17, below WEAK_FLOOR: given up; the floor is
+//!   kept with a failed gyro, so that a complete loss is not flown on then), and a dead roll gyro,
+//!   rotor 2 at 0.42 2 s later, in a step (flown on the two-rotor law, 2.1 m low).
 //!
 //! Survival: no crash, altitude within 1 m of the reference from the first fault on, horizontal
 //! error < 1 m at the end. Feasibility: the oracle `crates/feasibility` ([`feasible`]): a steady
@@ -393,6 +433,8 @@ const DEV_SEED: u64 = 0x27_0001;
 const TEST_SEED: u64 = 0x27_0002;
 /// The TEST sample's seed (gyro cases).
 const GYRO_SEED: u64 = 0x27_0003;
+/// The DEV sample's seed for the gyro cases: [`test_gyro_cases`]' generator (tuned on).
+const DEV_GYRO_SEED: u64 = 0x27_0006;
 
 /// splitmix64.
 struct Rng(u64);
@@ -463,7 +505,16 @@ fn random_double_rotor_cases(seed: u64) -> Vec<Case> {
 /// 1 m step 2 s after the gyro fault; plus an inverted gyro axis (scale −1) and a scale in 0.3–0.7,
 /// each axis, in hover. Noise on, wind up to 5 m/s.
 fn test_gyro_cases() -> Vec<Case> {
-    let mut rng = Rng(GYRO_SEED);
+    gyro_cases(GYRO_SEED)
+}
+
+/// The DEV sample's gyro cases: [`test_gyro_cases`]' generator with [`DEV_GYRO_SEED`] (tuned on).
+fn dev_gyro_cases() -> Vec<Case> {
+    gyro_cases(DEV_GYRO_SEED)
+}
+
+fn gyro_cases(seed: u64) -> Vec<Case> {
+    let mut rng = Rng(seed);
     let mut v = Vec::new();
     for k in 0..3 {
         let axis = ["roll", "pitch", "yaw"][k];
@@ -686,6 +737,17 @@ fn dev_sample_gyro_rotor() {
     assert_eq!(got, DEV_GYRO_ROTOR_MEASURED, "DEV gyro + rotor survivors changed");
 }
 
+/// Survivors measured on [`dev_gyro_cases`].
+const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (40, 42, 0, 0);
+
+#[test]
+#[ignore = "about a minute in release"]
+fn dev_sample_gyro_faults() {
+    let cases = dev_gyro_cases();
+    let got = table(&cases);
+    assert_eq!(summary("DEV gyro", &cases, &got), DEV_GYRO_MEASURED);
+}
+
 /// Survivors measured on [`test_double_rotor_cases`].
 const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (14, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
@@ -734,7 +796,7 @@ fn landing_bound_of_the_infeasible_test_cases() {
 }
 
 /// `CASE=<index of dev_cases> [NOGYRO=1]`, `RAND=<index of dev_double_rotor_cases>`, `GR=<index of
-/// dev_gyro_rotor_cases>` or `LAND=<index of dev_landable_cases>`: prints the trace of one DEV case (for debugging).
+/// dev_gyro_rotor_cases>`, `GY=<index of dev_gyro_cases>` or `LAND=<index of dev_landable_cases>`: prints the trace of one DEV case (for debugging).
 #[test]
 #[ignore = "debugging: CASE=n"]
 fn debug_trace() {
@@ -742,7 +804,9 @@ fn debug_trace() {
     let case = std::env::var("CASE").ok().and_then(|c| c.parse::<usize>().ok());
     let gr = std::env::var("GR").ok().and_then(|c| c.parse::<usize>().ok());
     let land = std::env::var("LAND").ok().and_then(|c| c.parse::<usize>().ok());
+    let gy = std::env::var("GY").ok().and_then(|c| c.parse::<usize>().ok());
     let mut c = match (rand, case) {
+        _ if gy.is_some() => dev_gyro_cases()[gy.unwrap_or(0)].clone(),
         _ if gr.is_some() => dev_gyro_rotor_cases()[gr.unwrap_or(0)].clone(),
         _ if land.is_some() => dev_landable_cases()[land.unwrap_or(0)].clone(),
         (Some(i), _) => dev_double_rotor_cases()[i].clone(),
