@@ -152,10 +152,13 @@
 //!   gyroscopic and damping terms (its filter takes torque / inertia as the angular acceleration;
 //!   a pitch gyro was declared failed in the spin of one landable case): 15/27 (17/27), two
 //!   surviving cases now flown on the two-rotor law, landable 0/8.
-//! * TEST gyro: 38/42 (42/42 without a crash), measured with the law before the weakened rotor
-//!   was flown in the spin (DEV gyro below; TEST not run since). The four that score false have
-//!   a partial rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: then flown on three
-//!   rotors, which counts as a rotor declared lost; three of them hold the 1 m band). The dead pitch gyro
+//! * TEST gyro: 41/42 (42/42 without a crash), measured once after the weakened rotor was flown
+//!   in the spin (DEV gyro below; the law was not changed after it). Before that: 38/42, the four
+//!   that scored false a partial rotor loss of 0.41-0.43 (below the four-rotor limit 0.48: then
+//!   flown on three rotors, which counts as a rotor declared lost). The one left: a roll gyro
+//!   stuck at 0.2 rad/s at 4 s, then rotor 4 at 0.43 at 5.41 s, in a step: flown on the
+//!   two-rotor law (flight_mode 2, the rotor declared lost), 0.40 m off in altitude, no crash.
+//!   TEST double rotor with this law: 14/21 (16/21 without a crash), 0/15, as before. The dead pitch gyro
 //!   followed by rotor 3 at 68 % (before: flown on two rotors, rotors 1 and 3 not told apart) now
 //!   survives on four. (Before this work: 37/42, 42/42 without a crash; with the pair told apart
 //!   but not yet the hold below, a roll gyro stuck at -0.29 rad/s 1.9 s after rotor 2 at 79 %, in
@@ -751,7 +754,7 @@ fn dev_sample_gyro_faults() {
 /// Survivors measured on [`test_double_rotor_cases`].
 const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (14, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
-const TEST_GYRO_MEASURED: (usize, usize, usize, usize) = (38, 42, 0, 0);
+const TEST_GYRO_MEASURED: (usize, usize, usize, usize) = (41, 42, 0, 0);
 
 #[test]
 #[ignore = "about a minute in release: scripts/test.sh runs it"]
