@@ -28,7 +28,7 @@ use std::time::Instant;
 
 use crate::fmu::{Causality, Fmu, FmuError, Kind, StepOutcome};
 use crate::mapping::Mapping;
-use crate::scenario::{Scenario, StartValue};
+use crate::scenario::{Reference, Scenario, StartValue};
 
 /// The signals a run records, as in `studies/scenario.py` (bases; arrays are expanded), and
 /// what [`crate::Metrics`] reads besides (`detection_time`, a controller output where it exists),
@@ -318,7 +318,8 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let o_r = o_b + rec_plant_bool.len();
     let o_f = o_r + 4;
     let o_u = o_f + fault_names.len();
-    let scratch_len = o_u + nu;
+    // (the commands as set only through a mapping: unmapped, they are the controller's outputs)
+    let scratch_len = o_u + if mapped { nu } else { 0 };
     let gather: Vec<usize> = sources
         .iter()
         .map(|src| match *src {
@@ -404,6 +405,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
         let mut progress = Progress::new(&controller.model_identifier, t_end, options.progress);
         let mut reference_row = 0_usize;
+        // A held reference is the same at every step: looked up once.
+        let hold = matches!(s.reference, Reference::Hold { .. }).then(|| reference.at(0.0));
+        let in_order = ref_slots == [0, 1, 2, 3];
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
@@ -415,7 +419,10 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             let (fault_out, u_out) = rest.split_at_mut(o_u - o_f);
 
             p.get_reals(&p_vrs, &mut head[o_p..])?;
-            let r = reference.at_forward(t, &mut reference_row);
+            let r = match hold {
+                Some(r) => r,
+                None => reference.at_forward(t, &mut reference_row),
+            };
             if mapped {
                 r_out.copy_from_slice(&r);
                 c_set_values[..ny].copy_from_slice(&head[o_p..][..ny]);
@@ -427,8 +434,14 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 }
                 c.set_reals(&c_set_vrs, &c_set_values)?;
             } else {
-                for (v, slot) in head[o_q..o_p].iter_mut().zip(&ref_slots) {
-                    *v = r[*slot];
+                match <&mut [f64; 4]>::try_from(&mut head[o_q..o_p]) {
+                    // The four references in their own order (every controller of this project).
+                    Ok(q) if in_order => *q = r,
+                    _ => {
+                        for (v, slot) in head[o_q..o_p].iter_mut().zip(&ref_slots) {
+                            *v = r[*slot];
+                        }
+                    }
                 }
                 c.set_reals(&c_loop_vrs, &head[o_q..o_p + ny])?;
             }
@@ -445,7 +458,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             if faults_changed {
                 plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
             }
-            p_set_values[..nu].copy_from_slice(u);
+            copy_small(&mut p_set_values[..nu], u);
             p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
 
             if !rec_plant_bool.is_empty() {
@@ -459,7 +472,10 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                     *v = faults.value(k).unwrap_or(f64::NAN);
                 }
             }
-            u_out.copy_from_slice(u);
+            if mapped {
+                // The commands as set are recorded only through a mapping (`Source::Command`).
+                copy_small(u_out, u);
+            }
             time.push(t);
             progress.update(t);
 
@@ -513,6 +529,16 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         wall_s: wall.elapsed().as_secs_f64(),
         steps,
     })
+}
+
+/// `dst.copy_from_slice(src)`, with four values (the motor commands) as two vector moves instead
+/// of a call of `memcpy`.
+#[inline(always)]
+fn copy_small(dst: &mut [f64], src: &[f64]) {
+    match (<&mut [f64; 4]>::try_from(&mut *dst), <&[f64; 4]>::try_from(src)) {
+        (Ok(d), Ok(s)) => *d = *s,
+        _ => dst.copy_from_slice(src),
+    }
 }
 
 /// The index of `vr` in `vrs`, appended if it is not there yet.
