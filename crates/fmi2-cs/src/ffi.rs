@@ -206,6 +206,29 @@ fn with_handle<M: Model>(
     }
 }
 
+/// The step lane of the exported getters: the instance behind `c` when its entry would pass
+/// straight to the body (rule 3's tag matches, call logging is off, `func` is allowed in the
+/// instance's state), else `None` and the caller takes its full entry ([`with_instance`]), which
+/// checks and answers everything again. The lane and the body run in it only read the instance and
+/// call nothing, so the function needs no frame of callee-saved registers and no panic boundary:
+/// nothing in it can panic (every index is in range by a test before it).
+#[inline(always)]
+fn plain_entry<'a, M: Model>(c: Fmi2Component, func: Func) -> Option<&'a Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let handle = c.cast::<Handle<M>>();
+    // SAFETY: as in `with_handle`: `c` is non-null and, by the FMI contract, a live Handle<M> of
+    // this library; `tag` is its first field, read before anything else.
+    if unsafe { (*handle).tag } != tag::<M>() {
+        return None;
+    }
+    // SAFETY: as above; a shared reference for this call only (the master does not call one
+    // instance concurrently, and the lane writes nothing of it).
+    let inst = unsafe { &(*handle).instance };
+    inst.entry_is_plain(func).then_some(inst)
+}
+
 /// Rule 2 for arrays: a slice from a pointer and length (NULL is allowed
 /// for an empty array).
 ///
@@ -504,7 +527,25 @@ fn set_values<M: Model, T: Copy>(
     })
 }
 
+#[inline(always)]
 pub fn get_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status {
+    // The step lane ([`plain_entry`]); a call it does not answer takes the full entry.
+    if !vr.is_null()
+        && !value.is_null()
+        && let Some(inst) = plain_entry::<M>(c, Func::GetReal)
+    {
+        // SAFETY: both non-null; the master provides n value references and room for n values
+        // (FMI contract).
+        let (vrs, out) = unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(value, n)) };
+        if inst.get_reals_plain(vrs, out) {
+            return Fmi2Status::Ok;
+        }
+    }
+    get_real_in_full::<M>(c, vr, n, value)
+}
+
+#[inline(never)]
+fn get_real_in_full<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status {
     let func = Func::GetReal;
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);
@@ -525,6 +566,23 @@ pub fn get_integer<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, valu
 
 #[inline(always)]
 pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+    // The step lane, as in `get_real`.
+    if !vr.is_null()
+        && !value.is_null()
+        && let Some(inst) = plain_entry::<M>(c, Func::GetBoolean)
+    {
+        // SAFETY: both non-null; the master provides n value references and room for n values
+        // (FMI contract).
+        let (vrs, out) = unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(value, n)) };
+        if inst.get_booleans_plain(vrs, out) {
+            return Fmi2Status::Ok;
+        }
+    }
+    get_boolean_in_full::<M>(c, vr, n, value)
+}
+
+#[inline(never)]
+fn get_boolean_in_full<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
     let func = Func::GetBoolean;
     get_values::<M, c_int>(c, func, vr, n, value, |inst, vrs, out| inst.get_booleans(func, vrs, out))
 }

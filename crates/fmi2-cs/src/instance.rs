@@ -373,6 +373,18 @@ impl<M: Model> Instance<M> {
         self.check_state_in_full(func)
     }
 
+    /// Whether the entry of `func` would pass straight to its body: call logging off (no
+    /// `logCalls` line to write) and a state `func` is allowed in (as [`Instance::check_state`]
+    /// passes it). The exported getters' step lane ([`crate::ffi`]) asks this before anything
+    /// that can call out.
+    #[inline(always)]
+    pub fn entry_is_plain(&self, func: Func) -> bool {
+        let allowed = func.allowed_states();
+        !self.log.is_enabled(crate::log::Category::Calls)
+            && allowed & ME_ONLY == 0
+            && allowed & self.core.state as u16 != 0
+    }
+
     #[cold]
     #[inline(never)]
     fn check_state_in_full(&mut self, func: Func) -> Result<(), Status> {
@@ -733,32 +745,43 @@ impl<M: Model> Instance<M> {
     /// finite, outside initialization mode (where outputs are computed on demand) and in
     /// Co-Simulation (Model Exchange evaluates on demand). Anything else takes [`Instance::get`].
     pub fn get_reals(&mut self, func: Func, vrs: &[u32], out: &mut [f64]) -> Status {
+        if self.get_reals_plain(vrs, out) {
+            return Status::Ok;
+        }
         if self.core.state != CallState::InitializationMode && !self.model_exchange {
-            // One pass without an early exit: every value copied, whether all are plain Reals
-            // with finite values one sum (`plain_zero`); the value references in range one flag.
-            // A call that is not all plain and finite is answered by the full loop below, from
-            // an output cleared first, so nothing non-finite leaves even then.
-            let values = self.core.vars.values();
-            let n = self.plain_zero.len().min(values.len());
-            let (plain_zero, values) = (&self.plain_zero[..n], &values[..n]);
-            let mut all = vrs.len() == out.len();
-            let mut zeros = 0.0;
-            for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-                let vr = vr as usize;
-                if vr < n {
-                    let x = values[vr];
-                    *slot = x;
-                    zeros += x * plain_zero[vr];
-                } else {
-                    all = false;
-                }
-            }
-            if all && zeros == 0.0 {
-                return Status::Ok;
-            }
+            // What the fast loop wrote, cleared: nothing non-finite leaves even on the full path.
             out.fill(0.0);
         }
         self.get_reals_in_full(func, vrs, out)
+    }
+
+    /// [`Instance::get_reals`]'s fast loop alone: whether it answered the call (every value
+    /// written to `out`). It only reads the instance and calls nothing, so the exported
+    /// `fmi2GetReal` runs it before its full entry ([`crate::ffi`]). One pass without an early
+    /// exit: every value copied, whether all are plain Reals with finite values one sum
+    /// (`plain_zero`); the value references in range one flag. A call that is not all plain and
+    /// finite is answered by the full loop ([`Instance::get`]), from an output cleared first.
+    #[inline(always)]
+    pub fn get_reals_plain(&self, vrs: &[u32], out: &mut [f64]) -> bool {
+        if self.core.state == CallState::InitializationMode || self.model_exchange {
+            return false;
+        }
+        let values = self.core.vars.values();
+        let n = self.plain_zero.len().min(values.len());
+        let (plain_zero, values) = (&self.plain_zero[..n], &values[..n]);
+        let mut all = vrs.len() == out.len();
+        let mut zeros = 0.0;
+        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let vr = vr as usize;
+            if vr < n {
+                let x = values[vr];
+                *slot = x;
+                zeros += x * plain_zero[vr];
+            } else {
+                all = false;
+            }
+        }
+        all && zeros == 0.0
     }
 
     /// [`Instance::get_reals`] beyond its fast loop, out of line and cold (as
@@ -773,25 +796,32 @@ impl<M: Model> Instance<M> {
     /// variables, outside initialization mode and in Co-Simulation (as [`Instance::get_reals`]).
     /// A call that is not all of them is answered by [`Instance::get`], from the start.
     pub fn get_booleans(&mut self, func: Func, vrs: &[u32], out: &mut [std::ffi::c_int]) -> Status {
-        if self.core.state != CallState::InitializationMode && !self.model_exchange {
-            let values = self.core.vars.values();
-            let n = self.boolean.len().min(values.len());
-            let (boolean, values) = (&self.boolean[..n], &values[..n]);
-            let mut all = vrs.len() == out.len();
-            for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-                let vr = vr as usize;
-                if vr < n {
-                    *slot = std::ffi::c_int::from(values[vr] != 0.0);
-                    all &= boolean[vr];
-                } else {
-                    all = false;
-                }
-            }
-            if all {
-                return Status::Ok;
-            }
+        if self.get_booleans_plain(vrs, out) {
+            return Status::Ok;
         }
         self.get_booleans_in_full(func, vrs, out)
+    }
+
+    /// [`Instance::get_booleans`]'s fast loop alone (as [`Instance::get_reals_plain`]).
+    #[inline(always)]
+    pub fn get_booleans_plain(&self, vrs: &[u32], out: &mut [std::ffi::c_int]) -> bool {
+        if self.core.state == CallState::InitializationMode || self.model_exchange {
+            return false;
+        }
+        let values = self.core.vars.values();
+        let n = self.boolean.len().min(values.len());
+        let (boolean, values) = (&self.boolean[..n], &values[..n]);
+        let mut all = vrs.len() == out.len();
+        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let vr = vr as usize;
+            if vr < n {
+                *slot = std::ffi::c_int::from(values[vr] != 0.0);
+                all &= boolean[vr];
+            } else {
+                all = false;
+            }
+        }
+        all
     }
 
     /// [`Instance::get_booleans`] beyond its fast loop, out of line (the fast path's function
