@@ -229,6 +229,23 @@ fn plain_entry<'a, M: Model>(c: Fmi2Component, func: Func) -> Option<&'a Instanc
     inst.entry_is_plain(func).then_some(inst)
 }
 
+/// [`plain_entry`] for a lane that stores (`fmi2SetReal`'s).
+#[inline(always)]
+fn plain_entry_mut<'a, M: Model>(c: Fmi2Component, func: Func) -> Option<&'a mut Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let handle = c.cast::<Handle<M>>();
+    // SAFETY: as in `plain_entry`.
+    if unsafe { (*handle).tag } != tag::<M>() {
+        return None;
+    }
+    // SAFETY: as in `with_handle`: the master does not call one instance concurrently, so no
+    // other reference exists; this one lives only for this call.
+    let inst = unsafe { &mut (*handle).instance };
+    if inst.entry_is_plain(func) { Some(inst) } else { None }
+}
+
 /// Rule 2 for arrays: a slice from a pointer and length (NULL is allowed
 /// for an empty array).
 ///
@@ -608,7 +625,25 @@ pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value
     })
 }
 
+#[inline(always)]
 pub fn set_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
+    // The step lane, as in `get_real`: a call its fast paths do not answer is left unchanged and
+    // takes the full entry.
+    if !vr.is_null()
+        && !value.is_null()
+        && let Some(inst) = plain_entry_mut::<M>(c, Func::SetReal)
+    {
+        // SAFETY: both non-null; n value references and n values (FMI contract).
+        let (vrs, values) = unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(value, n)) };
+        if inst.set_reals_plain(vrs, values) {
+            return Fmi2Status::Ok;
+        }
+    }
+    set_real_in_full::<M>(c, vr, n, value)
+}
+
+#[inline(never)]
+fn set_real_in_full<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
     let func = Func::SetReal;
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);

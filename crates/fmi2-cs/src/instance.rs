@@ -183,6 +183,10 @@ fn not_settable(causality: Causality, variability: Variability, state: CallState
 /// this project's runners fits.
 const SET_UNDO: usize = 24;
 
+/// The most values [`Instance::set_reals_plain`] checks all before it stores any (no undo list:
+/// a short call is cheaper read twice than with the replaced values kept).
+const SET_CHECK_FIRST: usize = 8;
+
 /// The fewest value references [`consecutive`] takes: a shorter call is cheaper value by value
 /// (its check of the references is vectorized 8 at a time, and the slices have a fixed cost).
 const RUN_MIN: usize = 8;
@@ -651,10 +655,23 @@ impl<M: Model> Instance<M> {
         if before_run {
             return self.set_reals_in_full(func, vrs, values);
         }
-        if self.core.state == CallState::StepComplete
-            && values.len() == vrs.len()
-            && let Some(run) = consecutive(vrs, self.step_lo.len().min(self.step_hi.len()))
-        {
+        if self.set_reals_plain(vrs, values) {
+            return Status::Ok;
+        }
+        self.set_reals_value_by_value(func, vrs, values)
+    }
+
+    /// [`Instance::set_reals`]'s step-complete fast paths alone: whether they answered the call
+    /// (every value stored). A call they do not answer is left unchanged (each path checks every
+    /// value before it stores any). Nothing in it can panic (every index is tested or taken with
+    /// `get`), so the exported `fmi2SetReal` runs it before its full entry ([`crate::ffi`]).
+    #[inline(always)]
+    pub fn set_reals_plain(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        if self.core.state != CallState::StepComplete || values.len() != vrs.len() {
+            return false;
+        }
+        let n = self.step_lo.len().min(self.step_hi.len());
+        let done = if let Some(run) = consecutive(vrs, n) {
             // Consecutive value references (a master's inputs, declared together): the bounds
             // and the store are slices, the check one pass without an early exit, the store one
             // copy after it (a refused call changes nothing). A run of Real inputs settable here
@@ -665,21 +682,52 @@ impl<M: Model> Instance<M> {
             let inside = if bounded.is_some_and(|(end, start)| end == start) {
                 values.iter().sum::<f64>().is_finite()
             } else {
-                let (lo, hi) = (&self.step_lo[run.clone()], &self.step_hi[run.clone()]);
-                values.iter().zip(lo).zip(hi).fold(true, |ok, ((&x, &l), &h)| ok & (x >= l) & (x <= h))
+                match (self.step_lo.get(run.clone()), self.step_hi.get(run.clone())) {
+                    (Some(lo), Some(hi)) => {
+                        values.iter().zip(lo).zip(hi).fold(true, |ok, ((&x, &l), &h)| ok & (x >= l) & (x <= h))
+                    }
+                    _ => false,
+                }
             };
-            if inside && let Some(store) = self.core.vars.values_mut().get_mut(run) {
-                store.copy_from_slice(values);
-                self.outputs_current = false;
-                self.stale = true;
-                return Status::Ok;
+            match self.core.vars.values_mut().get_mut(run) {
+                // (the lengths are equal by `consecutive`; tested, so that the copy cannot panic)
+                Some(store) if inside && store.len() == values.len() => {
+                    store.copy_from_slice(values);
+                    true
+                }
+                _ => false,
             }
+        } else if vrs.len() <= SET_CHECK_FIRST {
+            // A short call (the plant's commands and fault inputs): every value checked, then
+            // every value stored, in order (a value reference given twice keeps its last value,
+            // as one store after the other).
+            let store = self.core.vars.values_mut();
+            let n = n.min(store.len());
+            let (lo, hi) = (&self.step_lo[..n], &self.step_hi[..n]);
+            let inside = vrs.iter().zip(values).all(|(&vr, &x)| {
+                let vr = vr as usize;
+                vr < n && x >= lo[vr] && x <= hi[vr]
+            });
+            if inside {
+                for (&vr, &x) in vrs.iter().zip(values) {
+                    if let Some(slot) = store.get_mut(vr as usize) {
+                        *slot = x;
+                    }
+                }
+            }
+            inside
+        } else {
+            false
+        };
+        if done {
+            self.outputs_current = false;
+            self.stale = true;
         }
-        self.set_reals_value_by_value(func, vrs, values)
+        done
     }
 
-    /// [`Instance::set_reals`] for a call that is not one run of consecutive value references, out
-    /// of line (the run path inlined into `fmi2SetReal` keeps its frame small).
+    /// [`Instance::set_reals`] for a call its fast paths ([`Instance::set_reals_plain`]) do not
+    /// answer, out of line (the fast paths inlined into `fmi2SetReal` keep its frame small).
     #[inline(never)]
     fn set_reals_value_by_value(&mut self, func: Func, vrs: &[u32], values: &[f64]) -> Status {
         let state = self.core.state as u16;
