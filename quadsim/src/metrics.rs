@@ -195,8 +195,10 @@ impl Metrics {
             } else {
                 any_flying = true;
                 let s = roll[k] * roll[k] + pitch[k] * pitch[k];
-                // (a NaN sample leaves the peak alone either way: f64::max drops the NaN)
-                if s > skip_s {
+                // (a NaN sample leaves the peak alone either way: f64::max drops the NaN). A level
+                // sample (roll and pitch ±0, a hover before any disturbance) has c = cos 0 cos 0 = 1
+                // and a tilt of 0, which moves neither the peak (≥ 0) nor `min_c` (≤ 1): skipped too.
+                if s > skip_s && (roll[k] != 0.0 || pitch[k] != 0.0) {
                     let c = (roll[k].cos() * pitch[k].cos()).clamp(-1.0, 1.0);
                     peak_tilt = peak_tilt.max(c.acos().to_degrees());
                     if c < min_c {
