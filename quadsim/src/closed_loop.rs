@@ -408,6 +408,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         // A held reference is the same at every step: looked up once.
         let hold = matches!(s.reference, Reference::Hold { .. }).then(|| reference.at(0.0));
         let in_order = ref_slots == [0, 1, 2, 3];
+        let end_tolerance = 1e-9 * t_end.abs().max(1.0);
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
@@ -458,8 +459,13 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             if faults_changed {
                 plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
             }
-            copy_small(&mut p_set_values[..nu], u);
-            p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
+            if faults.active_vrs.is_empty() {
+                // No fault input set yet: the commands alone, as they are.
+                p.set_reals(&c2p_to, u)?;
+            } else {
+                copy_small(&mut p_set_values[..nu], u);
+                p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
+            }
 
             if !rec_plant_bool.is_empty() {
                 p.get_booleans(&rec_plant_bool, &mut rec_b)?;
@@ -479,7 +485,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             time.push(t);
             progress.update(t);
 
-            let Some(h) = crate::scenario::next_step(t, t_end, s.step) else {
+            // `scenario::next_step(t, t_end, step)` with its tolerance taken out of the loop.
+            let remaining = t_end - t;
+            let Some(h) = (if remaining <= end_tolerance { None } else { Some(s.step.min(remaining)) }) else {
                 progress.update(t_end);
                 return Ok((String::new(), steps));
             };
