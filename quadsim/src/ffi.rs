@@ -65,49 +65,54 @@ unsafe extern "C" {
     fn free(p: *mut c_void);
 }
 
-/// What an FMI function answered: an `fmi2Status`, or a number outside it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
-    Pending,
-    /// Not an `fmi2Status` value.
-    Invalid(c_int),
-}
+/// What an FMI function answered: the `int` itself, an `fmi2Status` ([`Status::Ok`] ..
+/// [`Status::Pending`]) or a number outside it. A plain `int` rather than an enum, so the step
+/// path's check of each call is one comparison ([`Status::is_ok`]) with nothing converted.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Status(c_int);
 
+#[allow(non_upper_case_globals)]
 impl Status {
+    pub const Ok: Self = Self(0);
+    pub const Warning: Self = Self(1);
+    pub const Discard: Self = Self(2);
+    pub const Error: Self = Self(3);
+    pub const Fatal: Self = Self(4);
+    pub const Pending: Self = Self(5);
+
+    #[inline(always)]
     fn from_c(code: c_int) -> Self {
-        match code {
-            0 => Self::Ok,
-            1 => Self::Warning,
-            2 => Self::Discard,
-            3 => Self::Error,
-            4 => Self::Fatal,
-            5 => Self::Pending,
-            n => Self::Invalid(n),
-        }
+        Self(code)
     }
 
     /// `fmi2OK` or `fmi2Warning`: the call did what was asked.
+    #[inline(always)]
     pub fn is_ok(self) -> bool {
-        matches!(self, Self::Ok | Self::Warning)
+        (self.0 as u32) <= 1
+    }
+
+    /// The `int` the function answered.
+    pub fn code(self) -> c_int {
+        self.0
+    }
+
+    fn name(self) -> Option<&'static str> {
+        ["fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending"].get(self.0 as usize).copied()
     }
 }
 
 impl fmt::Display for Status {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Ok => f.write_str("fmi2OK"),
-            Self::Warning => f.write_str("fmi2Warning"),
-            Self::Discard => f.write_str("fmi2Discard"),
-            Self::Error => f.write_str("fmi2Error"),
-            Self::Fatal => f.write_str("fmi2Fatal"),
-            Self::Pending => f.write_str("fmi2Pending"),
-            Self::Invalid(n) => write!(f, "{n} (not an fmi2Status)"),
+        match self.name() {
+            Some(name) => f.write_str(name),
+            None => write!(f, "{} (not an fmi2Status)", self.0),
         }
+    }
+}
+
+impl fmt::Debug for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
     }
 }
 
