@@ -6,7 +6,12 @@
 //! 1. *Panic boundary.* The body runs inside [`std::panic::catch_unwind`];
 //!    a panic is logged, puts the instance into the `Fatal` state and
 //!    returns `fmi2Fatal`. Nothing unwinds into the C caller (the profiles
-//!    keep `panic = "unwind"` so that this catch is possible).
+//!    keep `panic = "unwind"` so that this catch is possible). The one
+//!    exception is the step lane of `fmi2GetReal`, `fmi2GetBoolean` and
+//!    `fmi2SetReal` (`plain_entry`), which runs before that entry: it only
+//!    moves plain values, every index in it is tested first and it calls
+//!    nothing that can panic, so there is nothing to catch; a call it does
+//!    not answer takes the full entry, inside the catch.
 //! 2. *Null checks.* Every pointer argument is checked before use by the
 //!    [`non_null!`] rule; an array pointer may be NULL only when its length
 //!    is 0. A NULL component is answered with `fmi2Error` (there is no
