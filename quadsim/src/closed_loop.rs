@@ -409,6 +409,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         let hold = matches!(s.reference, Reference::Hold { .. }).then(|| reference.at(0.0));
         let in_order = ref_slots == [0, 1, 2, 3];
         let end_tolerance = 1e-9 * t_end.abs().max(1.0);
+        // The loop's value references as slices (pointer and length at hand, not behind the Vecs).
+        let (p_vrs, c_vrs, c_loop_vrs, c2p_to, rec_plant_bool) =
+            (&p_vrs[..], &c_vrs[..], &c_loop_vrs[..], &c2p_to[..], &rec_plant_bool[..]);
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
@@ -419,7 +422,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             let (r_out, rest) = rest.split_at_mut(4);
             let (fault_out, u_out) = rest.split_at_mut(o_u - o_f);
 
-            p.get_reals(&p_vrs, &mut head[o_p..])?;
+            p.get_reals(p_vrs, &mut head[o_p..])?;
             let r = match hold {
                 Some(r) => r,
                 None => reference.at_forward(t, &mut reference_row),
@@ -444,9 +447,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                         }
                     }
                 }
-                c.set_reals(&c_loop_vrs, &head[o_q..o_p + ny])?;
+                c.set_reals(c_loop_vrs, &head[o_q..o_p + ny])?;
             }
-            c.get_reals(&c_vrs, ctrl_out)?;
+            c.get_reals(c_vrs, ctrl_out)?;
             let u: &[f64] = if mapped {
                 for ((v, x), (a, b)) in u_mapped.iter_mut().zip(&ctrl_out[..nu]).zip(&out_affine) {
                     *v = *a * *x + *b;
@@ -461,16 +464,21 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             }
             if faults.active_vrs.is_empty() {
                 // No fault input set yet: the commands alone, as they are.
-                p.set_reals(&c2p_to, u)?;
+                p.set_reals(c2p_to, u)?;
             } else {
                 copy_small(&mut p_set_values[..nu], u);
                 p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
             }
 
             if !rec_plant_bool.is_empty() {
-                p.get_booleans(&rec_plant_bool, &mut rec_b)?;
-                for (v, b) in bools.iter_mut().zip(&rec_b) {
+                p.get_booleans(rec_plant_bool, &mut rec_b)?;
+                if let ([v], [b]) = (&mut *bools, rec_b.as_slice()) {
+                    // One flag (`crashed`, the plant's only Boolean output).
                     *v = f64::from(u8::from(*b != 0));
+                } else {
+                    for (v, b) in bools.iter_mut().zip(&rec_b) {
+                        *v = f64::from(u8::from(*b != 0));
+                    }
                 }
             }
             if record_faults {
@@ -504,7 +512,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                         *v = *a * *v + *b;
                     }
                 }
-                p.set_reals(&c2p_to, u)?;
+                p.set_reals(c2p_to, u)?;
                 if p.do_step(t, h)? == StepOutcome::Discarded {
                     progress.finish();
                     return Ok((format!("{}.doStep discarded at t={t:.6} s", plant.model_identifier), steps));
