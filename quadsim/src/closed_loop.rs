@@ -28,7 +28,7 @@ use std::time::Instant;
 
 use crate::fmu::{Causality, Fmu, FmuError, Kind, StepOutcome};
 use crate::mapping::Mapping;
-use crate::scenario::{Scenario, StartValue};
+use crate::scenario::{Reference, Scenario, StartValue};
 
 /// The signals a run records, as in `studies/scenario.py` (bases; arrays are expanded), and
 /// what [`crate::Metrics`] reads besides (`detection_time`, a controller output where it exists),
@@ -318,7 +318,8 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let o_r = o_b + rec_plant_bool.len();
     let o_f = o_r + 4;
     let o_u = o_f + fault_names.len();
-    let scratch_len = o_u + nu;
+    // (the commands as set only through a mapping: unmapped, they are the controller's outputs)
+    let scratch_len = o_u + if mapped { nu } else { 0 };
     let gather: Vec<usize> = sources
         .iter()
         .map(|src| match *src {
@@ -404,6 +405,13 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
         let mut progress = Progress::new(&controller.model_identifier, t_end, options.progress);
         let mut reference_row = 0_usize;
+        // A held reference is the same at every step: looked up once.
+        let hold = matches!(s.reference, Reference::Hold { .. }).then(|| reference.at(0.0));
+        let in_order = ref_slots == [0, 1, 2, 3];
+        let end_tolerance = 1e-9 * t_end.abs().max(1.0);
+        // The loop's value references as slices (pointer and length at hand, not behind the Vecs).
+        let (p_vrs, c_vrs, c_loop_vrs, c2p_to, rec_plant_bool) =
+            (&p_vrs[..], &c_vrs[..], &c_loop_vrs[..], &c2p_to[..], &rec_plant_bool[..]);
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
@@ -414,8 +422,11 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             let (r_out, rest) = rest.split_at_mut(4);
             let (fault_out, u_out) = rest.split_at_mut(o_u - o_f);
 
-            p.get_reals(&p_vrs, &mut head[o_p..])?;
-            let r = reference.at_forward(t, &mut reference_row);
+            p.get_reals(p_vrs, &mut head[o_p..])?;
+            let r = match hold {
+                Some(r) => r,
+                None => reference.at_forward(t, &mut reference_row),
+            };
             if mapped {
                 r_out.copy_from_slice(&r);
                 c_set_values[..ny].copy_from_slice(&head[o_p..][..ny]);
@@ -427,12 +438,18 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 }
                 c.set_reals(&c_set_vrs, &c_set_values)?;
             } else {
-                for (v, slot) in head[o_q..o_p].iter_mut().zip(&ref_slots) {
-                    *v = r[*slot];
+                match <&mut [f64; 4]>::try_from(&mut head[o_q..o_p]) {
+                    // The four references in their own order (every controller of this project).
+                    Ok(q) if in_order => *q = r,
+                    _ => {
+                        for (v, slot) in head[o_q..o_p].iter_mut().zip(&ref_slots) {
+                            *v = r[*slot];
+                        }
+                    }
                 }
-                c.set_reals(&c_loop_vrs, &head[o_q..o_p + ny])?;
+                c.set_reals(c_loop_vrs, &head[o_q..o_p + ny])?;
             }
-            c.get_reals(&c_vrs, ctrl_out)?;
+            c.get_reals(c_vrs, ctrl_out)?;
             let u: &[f64] = if mapped {
                 for ((v, x), (a, b)) in u_mapped.iter_mut().zip(&ctrl_out[..nu]).zip(&out_affine) {
                     *v = *a * *x + *b;
@@ -445,13 +462,23 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             if faults_changed {
                 plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
             }
-            p_set_values[..nu].copy_from_slice(u);
-            p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
+            if faults.active_vrs.is_empty() {
+                // No fault input set yet: the commands alone, as they are.
+                p.set_reals(c2p_to, u)?;
+            } else {
+                copy_small(&mut p_set_values[..nu], u);
+                p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
+            }
 
             if !rec_plant_bool.is_empty() {
-                p.get_booleans(&rec_plant_bool, &mut rec_b)?;
-                for (v, b) in bools.iter_mut().zip(&rec_b) {
+                p.get_booleans(rec_plant_bool, &mut rec_b)?;
+                if let ([v], [b]) = (&mut *bools, rec_b.as_slice()) {
+                    // One flag (`crashed`, the plant's only Boolean output).
                     *v = f64::from(u8::from(*b != 0));
+                } else {
+                    for (v, b) in bools.iter_mut().zip(&rec_b) {
+                        *v = f64::from(u8::from(*b != 0));
+                    }
                 }
             }
             if record_faults {
@@ -459,11 +486,16 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                     *v = faults.value(k).unwrap_or(f64::NAN);
                 }
             }
-            u_out.copy_from_slice(u);
+            if mapped {
+                // The commands as set are recorded only through a mapping (`Source::Command`).
+                copy_small(u_out, u);
+            }
             time.push(t);
             progress.update(t);
 
-            let Some(h) = crate::scenario::next_step(t, t_end, s.step) else {
+            // `scenario::next_step(t, t_end, step)` with its tolerance taken out of the loop.
+            let remaining = t_end - t;
+            let Some(h) = (if remaining <= end_tolerance { None } else { Some(s.step.min(remaining)) }) else {
                 progress.update(t_end);
                 return Ok((String::new(), steps));
             };
@@ -480,7 +512,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                         *v = *a * *v + *b;
                     }
                 }
-                p.set_reals(&c2p_to, u)?;
+                p.set_reals(c2p_to, u)?;
                 if p.do_step(t, h)? == StepOutcome::Discarded {
                     progress.finish();
                     return Ok((format!("{}.doStep discarded at t={t:.6} s", plant.model_identifier), steps));
@@ -513,6 +545,16 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         wall_s: wall.elapsed().as_secs_f64(),
         steps,
     })
+}
+
+/// `dst.copy_from_slice(src)`, with four values (the motor commands) as two vector moves instead
+/// of a call of `memcpy`.
+#[inline(always)]
+fn copy_small(dst: &mut [f64], src: &[f64]) {
+    match (<&mut [f64; 4]>::try_from(&mut *dst), <&[f64; 4]>::try_from(src)) {
+        (Ok(d), Ok(s)) => *d = *s,
+        _ => dst.copy_from_slice(src),
+    }
 }
 
 /// The index of `vr` in `vrs`, appended if it is not there yet.

@@ -6,7 +6,12 @@
 //! 1. *Panic boundary.* The body runs inside [`std::panic::catch_unwind`];
 //!    a panic is logged, puts the instance into the `Fatal` state and
 //!    returns `fmi2Fatal`. Nothing unwinds into the C caller (the profiles
-//!    keep `panic = "unwind"` so that this catch is possible).
+//!    keep `panic = "unwind"` so that this catch is possible). The one
+//!    exception is the step lane of `fmi2GetReal`, `fmi2GetBoolean` and
+//!    `fmi2SetReal` (`plain_entry`), which runs before that entry: it only
+//!    moves plain values, every index in it is tested first and it calls
+//!    nothing that can panic, so there is nothing to catch; a call it does
+//!    not answer takes the full entry, inside the catch.
 //! 2. *Null checks.* Every pointer argument is checked before use by the
 //!    [`non_null!`] rule; an array pointer may be NULL only when its length
 //!    is 0. A NULL component is answered with `fmi2Error` (there is no
@@ -204,6 +209,46 @@ fn with_handle<M: Model>(
             Fmi2Status::Fatal
         }
     }
+}
+
+/// The step lane of the exported getters: the instance behind `c` when its entry would pass
+/// straight to the body (rule 3's tag matches, call logging is off, `func` is allowed in the
+/// instance's state), else `None` and the caller takes its full entry ([`with_instance`]), which
+/// checks and answers everything again. The lane and the body run in it only read the instance and
+/// call nothing, so the function needs no frame of callee-saved registers and no panic boundary:
+/// nothing in it can panic (every index is in range by a test before it).
+#[inline(always)]
+fn plain_entry<'a, M: Model>(c: Fmi2Component, func: Func) -> Option<&'a Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let handle = c.cast::<Handle<M>>();
+    // SAFETY: as in `with_handle`: `c` is non-null and, by the FMI contract, a live Handle<M> of
+    // this library; `tag` is its first field, read before anything else.
+    if unsafe { (*handle).tag } != tag::<M>() {
+        return None;
+    }
+    // SAFETY: as above; a shared reference for this call only (the master does not call one
+    // instance concurrently, and the lane writes nothing of it).
+    let inst = unsafe { &(*handle).instance };
+    inst.entry_is_plain(func).then_some(inst)
+}
+
+/// [`plain_entry`] for a lane that stores (`fmi2SetReal`'s).
+#[inline(always)]
+fn plain_entry_mut<'a, M: Model>(c: Fmi2Component, func: Func) -> Option<&'a mut Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let handle = c.cast::<Handle<M>>();
+    // SAFETY: as in `plain_entry`.
+    if unsafe { (*handle).tag } != tag::<M>() {
+        return None;
+    }
+    // SAFETY: as in `with_handle`: the master does not call one instance concurrently, so no
+    // other reference exists; this one lives only for this call.
+    let inst = unsafe { &mut (*handle).instance };
+    if inst.entry_is_plain(func) { Some(inst) } else { None }
 }
 
 /// Rule 2 for arrays: a slice from a pointer and length (NULL is allowed
@@ -504,7 +549,25 @@ fn set_values<M: Model, T: Copy>(
     })
 }
 
+#[inline(always)]
 pub fn get_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status {
+    // The step lane ([`plain_entry`]); a call it does not answer takes the full entry.
+    if !vr.is_null()
+        && !value.is_null()
+        && let Some(inst) = plain_entry::<M>(c, Func::GetReal)
+    {
+        // SAFETY: both non-null; the master provides n value references and room for n values
+        // (FMI contract).
+        let (vrs, out) = unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(value, n)) };
+        if inst.get_reals_plain(vrs, out) {
+            return Fmi2Status::Ok;
+        }
+    }
+    get_real_in_full::<M>(c, vr, n, value)
+}
+
+#[inline(never)]
+fn get_real_in_full<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut f64) -> Fmi2Status {
     let func = Func::GetReal;
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);
@@ -525,6 +588,23 @@ pub fn get_integer<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, valu
 
 #[inline(always)]
 pub fn get_boolean<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
+    // The step lane, as in `get_real`.
+    if !vr.is_null()
+        && !value.is_null()
+        && let Some(inst) = plain_entry::<M>(c, Func::GetBoolean)
+    {
+        // SAFETY: both non-null; the master provides n value references and room for n values
+        // (FMI contract).
+        let (vrs, out) = unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts_mut(value, n)) };
+        if inst.get_booleans_plain(vrs, out) {
+            return Fmi2Status::Ok;
+        }
+    }
+    get_boolean_in_full::<M>(c, vr, n, value)
+}
+
+#[inline(never)]
+fn get_boolean_in_full<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *mut c_int) -> Fmi2Status {
     let func = Func::GetBoolean;
     get_values::<M, c_int>(c, func, vr, n, value, |inst, vrs, out| inst.get_booleans(func, vrs, out))
 }
@@ -550,7 +630,25 @@ pub fn get_string<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value
     })
 }
 
+#[inline(always)]
 pub fn set_real<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
+    // The step lane, as in `get_real`: a call its fast paths do not answer is left unchanged and
+    // takes the full entry.
+    if !vr.is_null()
+        && !value.is_null()
+        && let Some(inst) = plain_entry_mut::<M>(c, Func::SetReal)
+    {
+        // SAFETY: both non-null; n value references and n values (FMI contract).
+        let (vrs, values) = unsafe { (std::slice::from_raw_parts(vr, n), std::slice::from_raw_parts(value, n)) };
+        if inst.set_reals_plain(vrs, values) {
+            return Fmi2Status::Ok;
+        }
+    }
+    set_real_in_full::<M>(c, vr, n, value)
+}
+
+#[inline(never)]
+fn set_real_in_full<M: Model>(c: Fmi2Component, vr: *const c_uint, n: usize, value: *const f64) -> Fmi2Status {
     let func = Func::SetReal;
     with_instance::<M>(c, func, |inst| {
         non_null!(inst, func, vr, n);
