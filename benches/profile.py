@@ -180,7 +180,10 @@ def callgrind(quadsim: Path, plant: Path, controller: Path, out_dir: Path, tag: 
            "--no-csv"]
     if duration is not None:
         cmd += ["--duration", repr(duration)]
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    # Without quadsim's FMU cache, so both runs unpack the FMUs the same way and the difference
+    # does not depend on which of them found the cache empty (a fill costs about 3,000 per step).
+    env = {**os.environ, "QUADSIM_CACHE_DIR": "off"}
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env)
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)}: exit {proc.returncode}\n{proc.stderr[-2000:]}")
     line = json.loads(proc.stdout.strip().splitlines()[-1])
