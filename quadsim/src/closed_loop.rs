@@ -138,23 +138,19 @@ impl Rows {
         }
         let rows = &self.data[..n * self.width];
         for (column, &i) in data.chunks_exact_mut(n).zip(gather) {
-            // Eight rows at a time, one bounds check for the eight.
+            // Four rows at a time, one bounds check for the four.
             let w = self.width;
-            let mut groups = column.chunks_exact_mut(8);
+            let mut quads = column.chunks_exact_mut(4);
             let mut at = i;
-            for g in &mut groups {
-                let r = &rows[at..=at + 7 * w];
-                g[0] = r[0];
-                g[1] = r[w];
-                g[2] = r[2 * w];
-                g[3] = r[3 * w];
-                g[4] = r[4 * w];
-                g[5] = r[5 * w];
-                g[6] = r[6 * w];
-                g[7] = r[7 * w];
-                at += 8 * w;
+            for q in &mut quads {
+                let r = &rows[at..=at + 3 * w];
+                q[0] = r[0];
+                q[1] = r[w];
+                q[2] = r[2 * w];
+                q[3] = r[3 * w];
+                at += 4 * w;
             }
-            for slot in groups.into_remainder() {
+            for slot in quads.into_remainder() {
                 *slot = rows[at];
                 at += w;
             }
