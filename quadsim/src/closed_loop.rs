@@ -98,64 +98,44 @@ impl Record {
     }
 }
 
-/// The record while a run fills it: one row of the loop's buffer per communication point, which
-/// the FMUs' getters and the loop write in place (nothing is copied per step); the recorded
-/// columns are taken out after the loop ([`Rows::columns`]).
-struct Rows {
+/// The record's buffer while a run fills it: `width` columns of `stride` rows.
+struct Columns {
     data: Vec<f64>,
-    width: usize,
+    stride: usize,
+    /// The scratch index of every column.
+    plan: Vec<usize>,
 }
 
-impl Rows {
-    /// Room for `capacity` rows of `width` values.
-    fn new(width: usize, capacity: usize) -> Self {
-        Rows { data: vec![0.0; width * capacity.max(1)], width }
+impl Columns {
+    fn new(gather: &[usize], stride: usize) -> Self {
+        let mut c = Columns { data: Vec::new(), stride: 0, plan: Vec::new() };
+        c.resize(gather, stride.max(1));
+        c
     }
 
-    /// Row `k` (zeros until written), after rows `0..k`; more room if the run outgrows its
-    /// capacity.
-    #[inline]
-    fn row(&mut self, k: usize) -> &mut [f64] {
-        let start = k * self.width;
-        if start + self.width > self.data.len() {
-            self.grow();
-        }
-        &mut self.data[start..][..self.width]
-    }
-
+    /// Room for `stride` rows, what was written kept.
     #[cold]
-    #[inline(never)]
-    fn grow(&mut self) {
-        let n = self.data.len();
-        self.data.resize(2 * n + self.width, 0.0);
+    fn resize(&mut self, gather: &[usize], stride: usize) {
+        let mut data = vec![0.0; stride * gather.len()];
+        for j in 0..gather.len() {
+            let old = &self.data[j * self.stride..][..self.stride];
+            data[j * stride..][..self.stride].copy_from_slice(old);
+        }
+        self.data = data;
+        self.stride = stride;
+        self.plan = gather.to_vec();
     }
 
-    /// The values at `gather[j]` of rows `0..n`, column after column.
-    fn columns(&self, gather: &[usize], n: usize) -> Vec<f64> {
-        let mut data = vec![0.0; n * gather.len()];
-        if n == 0 {
-            return data;
+    /// Row `k` (below `stride`) from `scratch`.
+    #[inline]
+    fn write(&mut self, k: usize, scratch: &[f64]) {
+        // Column by column: `k < stride` once, then each column's slot without a bounds check.
+        if k >= self.stride {
+            return;
         }
-        let rows = &self.data[..n * self.width];
-        for (column, &i) in data.chunks_exact_mut(n).zip(gather) {
-            // Four rows at a time, one bounds check for the four.
-            let w = self.width;
-            let mut quads = column.chunks_exact_mut(4);
-            let mut at = i;
-            for q in &mut quads {
-                let r = &rows[at..=at + 3 * w];
-                q[0] = r[0];
-                q[1] = r[w];
-                q[2] = r[2 * w];
-                q[3] = r[3 * w];
-                at += 4 * w;
-            }
-            for slot in quads.into_remainder() {
-                *slot = rows[at];
-                at += w;
-            }
+        for (column, &i) in self.data.chunks_exact_mut(self.stride).zip(&self.plan) {
+            column[k] = scratch[i];
         }
-        data
     }
 }
 
@@ -344,7 +324,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let hover = number("mass")? * number("gravity")? / (4.0 * number("max_rotor_thrust")?);
     let capacity = (t_end / s.step).ceil() as usize + 2;
     let mut time = Vec::with_capacity(capacity);
-    let mut rows = Rows::new(scratch_len, capacity);
+    let mut columns = Columns::new(&gather, capacity);
 
     let mut p = plant.instantiate("plant")?;
     let mut c = controller.instantiate("controller")?;
@@ -381,6 +361,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         c.initialize(controller, &c_start, &c_init, 0.0, t_end)?;
 
         // --- the loop: no allocation from here on ----------------------------------------------
+        let mut scratch = vec![0.0; scratch_len];
         let mut c_set_values = vec![0.0; c_set_vrs.len()];
         // The controller's inputs in the order of the record buffer's head (unmapped runs): the
         // references, then the plant outputs. The order of values in one call changes nothing.
@@ -411,8 +392,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         let mut t = 0.0_f64;
         let mut steps = 0_u64;
         loop {
-            // This communication point's row of the record, written in place.
-            let (head, rest) = rows.row(time.len()).split_at_mut(o_c);
+            let (head, rest) = scratch.split_at_mut(o_c);
             let (ctrl_out, rest) = rest.split_at_mut(o_b - o_c);
             let (bools, rest) = rest.split_at_mut(o_r - o_b);
             let (r_out, rest) = rest.split_at_mut(4);
@@ -477,7 +457,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                     }
                 }
             }
-            if record_faults {
+            if record_faults && (faults_changed || steps == 0) {
                 for (k, v) in fault_out.iter_mut().enumerate() {
                     *v = faults.value(k).unwrap_or(f64::NAN);
                 }
@@ -486,6 +466,11 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 // The commands as set are recorded only through a mapping (`Source::Command`).
                 copy_small(u_out, u);
             }
+            let k = time.len();
+            if k == columns.stride {
+                columns.resize(&gather, 2 * k);
+            }
+            columns.write(k, &scratch);
             time.push(t);
             progress.update(t);
 
@@ -530,13 +515,12 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let _ = c.terminate();
     let _ = p.terminate();
     let (stop_reason, steps) = result?;
-    let n = time.len();
     Ok(Record {
         controller: controller.model_identifier.clone(),
         names,
         time,
-        data: rows.columns(&gather, n),
-        stride: n,
+        data: columns.data,
+        stride: columns.stride,
         stop_reason,
         wall_s: wall.elapsed().as_secs_f64(),
         steps,
