@@ -59,13 +59,16 @@ there, so every function that is not inlined has its (demangled) name:
   those values (counted from the model descriptions as closed_loop.rs selects them); no call is the
   record's alone, so the importer's instructions of the getters stay in the importer row but for
   `fmi2GetBoolean` (inlined lines: by the FMI calls of a step, every call taken as the same path).
-  The record's rows are the loop's own buffer, written in place by the getters and the loop; the
-  recorded columns are taken out of the rows after the loop (`Rows::columns`, in the last row).
+  Writing a record row (the recorded values of the loop's buffer into one column-major buffer) is
+  the loop's own, in the next row. (Writing the whole buffer as rows and taking the columns out
+  after the loop counted about 100 fewer instructions per step, but the run took 1.37x the wall
+  time, 0.0213 s against 0.0156 s for `quadsim run --no-csv`: the rows of the whole run do not
+  stay in cache.)
 * runner loop: the rest of `quadsim::closed_loop::run`'s loop (its closure): the reference
   (`Trajectory::at`), the fault schedule, the record's pushes, the progress bar check; without line
   tables also the inlined importer.
-* after the loop: the rest of the program's difference (the record's columns taken out of the
-  rows, and the metrics over the record: both grow with the steps).
+* after the loop: the rest of the program's difference (the metrics over the record, whose cost
+  grows with the steps).
 
 The second table: one `fmi2DoStep` of each FMU of dist/ (the mean over the 30 000 calls of the same
 job, each controller flying the plant; the controllers that crash fly a different trajectory), its
@@ -318,7 +321,7 @@ def closed_loop_table(long: dict, short: dict, n_long: int, n_short: int, counts
         ("recording (the record's `fmi2GetReal`/`fmi2GetBoolean`, both sides)", recording),
         ("runner loop (`quadsim::closed_loop::run`'s own instructions: the record's pushes, the loop; "
          "`reference.at`, the fault schedule)" + ("" if seen else "; the importer, inlined"), runner),
-        ("after the loop (the record's columns out of its rows, the metrics over the record)", after),
+        ("after the loop (metrics over the record)", after),
     ]
     assert abs(sum(x or 0 for _, x in rows) - d["total"]) < 1e-6 * d["total"], "the parts do not add up"
     dosteps = d["plant_dostep"] + d["ctrl_dostep"]
