@@ -705,6 +705,16 @@ pub fn verdict_with(p: &Params, effectiveness: [f64; 4], opts: &Options) -> Verd
 /// can hold at best in a steady descent: the rest of the weight goes into the translational drag,
 /// [`steady_sink`]. A grid, so a lower bound on the true maximum (finer with `levels`).
 pub fn most_steady_lift(p: &Params, e: [f64; 4], levels: usize) -> f64 {
+    most_lift_on_grid(p, e, levels, |t, sum| {
+        steady_rates(p, t).into_iter().fold(0.0, |best: f64, w| best.max(sum * cos_tilt(w)))
+    })
+}
+
+/// The grid of [`most_steady_lift`] and [`most_lift_at_spin`]: thrusts `Tᵢ ∈ [0, eᵢ T_max]` on
+/// `levels + 1` values per rotor in use (a rotor with `eᵢ = 0` only at 0), and the best of
+/// `lift(T, ΣT)` over them; a thrust set whose sum cannot beat the best so far is skipped (the
+/// vertical lift is at most the sum).
+fn most_lift_on_grid(p: &Params, e: [f64; 4], levels: usize, lift: impl Fn(&[f64; 4], f64) -> f64) -> f64 {
     let e = e.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 });
     let n = levels.max(1);
     let top = |i: usize| if e[i] > 0.0 { n } else { 0 };
@@ -719,9 +729,7 @@ pub fn most_steady_lift(p: &Params, e: [f64; 4], levels: usize) -> f64 {
                     if sum <= best {
                         continue;
                     }
-                    for w in steady_rates(p, &t) {
-                        best = best.max(sum * cos_tilt(w));
-                    }
+                    best = best.max(lift(&t, sum));
                 }
             }
         }
@@ -741,28 +749,10 @@ pub fn most_steady_lift(p: &Params, e: [f64; 4], levels: usize) -> f64 {
 /// is slow (tests/oracle.rs). A grid, as [`most_steady_lift`]; the spin-up reaction torque and the
 /// rates' own transient are not in it.
 pub fn most_lift_at_spin(p: &Params, e: [f64; 4], r: f64, levels: usize) -> f64 {
-    let e = e.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 });
-    let n = levels.max(1);
-    let top = |i: usize| if e[i] > 0.0 { n } else { 0 };
-    let mut best: f64 = 0.0;
-    for i0 in 0..=top(0) {
-        for i1 in 0..=top(1) {
-            for i2 in 0..=top(2) {
-                for i3 in 0..=top(3) {
-                    let idx = [i0, i1, i2, i3];
-                    let t: [f64; 4] = std::array::from_fn(|k| e[k] * p.max_rotor_thrust * idx[k] as f64 / n as f64);
-                    let sum: f64 = t.iter().sum();
-                    if sum <= best {
-                        continue;
-                    }
-                    if let Some((pp, q)) = roll_pitch_rates(p, rotor_torque(p, &t), rotor_momentum(p, &t), r) {
-                        best = best.max(sum * cos_tilt([pp, q, r]));
-                    }
-                }
-            }
-        }
-    }
-    best
+    most_lift_on_grid(p, e, levels, |t, sum| {
+        roll_pitch_rates(p, rotor_torque(p, t), rotor_momentum(p, t), r)
+            .map_or(0.0, |(pp, q)| sum * cos_tilt([pp, q, r]))
+    })
 }
 
 /// The steady vertical descent (m/s, ≥ 0) that a vertical `lift` (N) leaves: the rest of the weight
