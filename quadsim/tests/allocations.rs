@@ -9,15 +9,11 @@ use std::path::Path;
 use fmi2_testkit::CountingAllocator;
 use quadsim::{Fmu, Options, Scenario};
 
+mod common;
+use common::dist;
+
 #[global_allocator]
 static ALLOCATOR: CountingAllocator = CountingAllocator;
-
-fn dist() -> std::path::PathBuf {
-    match std::env::var_os("QUAD_FMU_DIR") {
-        Some(d) if !d.is_empty() => d.into(),
-        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"),
-    }
-}
 
 fn scenario(file: &str) -> Scenario {
     Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios").join(file)).unwrap()

@@ -3,39 +3,11 @@
 //! same bytes, in input order, whatever N.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+
 use std::process::{Command, Output, Stdio};
 
-fn dist() -> PathBuf {
-    let dir: PathBuf = match std::env::var_os("QUAD_FMU_DIR") {
-        Some(d) if !d.is_empty() => d.into(),
-        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"),
-    };
-    assert!(
-        dir.join("fmus.json").is_file(),
-        "{}: no packaged FMUs: run `cargo run --release -p packaging`",
-        dir.display()
-    );
-    dir
-}
-
-/// A fresh folder for one test, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("quadsim-cli-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Self(dir)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::*;
 
 fn quadsim(args: &[&str], stdin: Option<&str>) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_quadsim"))

@@ -13,32 +13,8 @@ use std::process::Command;
 use quadsim::Fmu;
 use quadsim::fmu::{CACHE_ENTRIES, CACHE_MARKER, Unpack, Unpacked};
 
-fn dist() -> PathBuf {
-    let dir: PathBuf = match std::env::var_os("QUAD_FMU_DIR") {
-        Some(d) if !d.is_empty() => d.into(),
-        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"),
-    };
-    assert!(dir.join("fmus.json").is_file(), "{}: run `cargo run --release -p packaging`", dir.display());
-    dir
-}
-
-/// A fresh folder for one test, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("quadsim-fmu-cache-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Self(dir)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::*;
 
 /// The names in a folder, sorted.
 fn names(dir: &Path) -> Vec<String> {

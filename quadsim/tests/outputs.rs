@@ -2,15 +2,11 @@
 //! then written anew: cheaper on ext4 than truncating them), with the same bytes; an output that
 //! is a symbolic link is written through, not replaced.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn dist() -> PathBuf {
-    match std::env::var_os("QUAD_FMU_DIR") {
-        Some(d) if !d.is_empty() => d.into(),
-        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist"),
-    }
-}
+mod common;
+use common::dist;
 
 fn run(out: &Path, cache: &Path) {
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/rotor_loss_12s.json");
