@@ -323,7 +323,7 @@ const TOUCH_AFTER: std::time::Duration = std::time::Duration::from_secs(600);
 
 /// What of an FMU is unpacked, and where the cache keeps it: part of every entry's key, so a
 /// change here never reads an entry laid out another way.
-const CACHE_LAYOUT: &str = "quadsim fmu cache 2: modelDescription.xml, binaries/<platform>/, resources/";
+const CACHE_LAYOUT: &str = "quadsim fmu cache 3: modelDescription.xml, binaries/<platform>/, resources/";
 
 /// Where [`Fmu::load_with`] unpacks an FMU.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -384,64 +384,27 @@ fn fnv128(parts: &[&[u8]]) -> u128 {
     h
 }
 
-/// The cache key of an FMU's content: a hash of its zip central directory (every entry's name,
-/// sizes, CRC-32, method, times and offset), the archive's size, the platform and
-/// [`CACHE_LAYOUT`]. `None` for what this small reader does not take (zip64, a directory that
-/// does not fit where the end record says): such an FMU is unpacked to a temporary folder.
+/// The cache key of an FMU's content: a hash of what its zip central directory says of every
+/// entry (name, CRC-32, sizes, compression method, offset), read with the `zip` crate that
+/// unpacks it, the archive's size, the platform and [`CACHE_LAYOUT`]. `None` for a file the
+/// `zip` crate does not read: the temporary unpacking then reports why.
 fn content_key(file: &std::fs::File, len: u64, platform: &str) -> Option<u128> {
-    use std::io::{Read, Seek, SeekFrom};
-    const EOCD: usize = 22;
-    let read_tail = |n: u64| -> Option<Vec<u8>> {
-        let mut f = file;
-        f.seek(SeekFrom::Start(len - n)).ok()?;
-        let mut buf = vec![0; usize::try_from(n).ok()?];
-        f.read_exact(&mut buf).ok()?;
-        Some(buf)
-    };
-    // The end-of-central-directory record: within the last 4 KiB for a short archive comment,
-    // else within the last 64 KiB + 22 bytes (the longest comment).
-    let mut tail = read_tail(len.min(4096))?;
-    let find = |tail: &[u8]| {
-        (0..=tail.len().checked_sub(EOCD)?).rev().find(|&i| {
-            let comment = usize::from(u16::from_le_bytes([tail[i + 20], tail[i + 21]]));
-            tail[i..i + 4] == *b"PK\x05\x06" && i + EOCD + comment == tail.len()
-        })
-    };
-    let mut at = find(&tail);
-    if at.is_none() && len > 4096 {
-        tail = read_tail(len.min(65535 + EOCD as u64))?;
-        at = find(&tail);
-    }
-    let at = at?;
-    let eocd = &tail[at..at + EOCD];
-    let u16_at = |i: usize| u16::from_le_bytes([eocd[i], eocd[i + 1]]);
-    let u32_at = |i: usize| u32::from_le_bytes([eocd[i], eocd[i + 1], eocd[i + 2], eocd[i + 3]]);
-    let (entries, cd_size, cd_offset) = (u16_at(10), u64::from(u32_at(12)), u64::from(u32_at(16)));
-    // Zip64 (or a multi-disk archive): not read here.
-    if entries == u16::MAX || cd_size == u64::from(u32::MAX) || cd_offset == u64::from(u32::MAX) || u16_at(4) != 0 {
-        return None;
-    }
-    let tail_start = len - tail.len() as u64;
-    let eocd_pos = tail_start + at as u64;
-    if cd_offset.checked_add(cd_size)? != eocd_pos {
-        return None;
-    }
-    let cd = if cd_offset >= tail_start {
-        tail[usize::try_from(cd_offset - tail_start).ok()?..at].to_vec()
-    } else {
-        if cd_size > 16 << 20 {
-            return None;
+    let mut archive = zip::ZipArchive::new(file).ok()?;
+    let mut entries = Vec::new();
+    for i in 0..archive.len() {
+        let e = archive.by_index_raw(i).ok()?;
+        let mut row = e.name_raw().to_vec();
+        for x in [u64::from(e.crc32()), e.compressed_size(), e.size(), e.header_start()] {
+            row.extend_from_slice(&x.to_le_bytes());
         }
-        let mut f = file;
-        f.seek(SeekFrom::Start(cd_offset)).ok()?;
-        let mut buf = vec![0; usize::try_from(cd_size).ok()?];
-        f.read_exact(&mut buf).ok()?;
-        buf
-    };
-    if entries > 0 && !cd.starts_with(b"PK\x01\x02") {
-        return None;
+        row.extend_from_slice(format!("{:?}", e.compression()).as_bytes());
+        entries.push(row);
     }
-    Some(fnv128(&[CACHE_LAYOUT.as_bytes(), platform.as_bytes(), &len.to_le_bytes(), &cd, eocd]))
+    let mut parts: Vec<&[u8]> = vec![CACHE_LAYOUT.as_bytes(), platform.as_bytes()];
+    let len = len.to_le_bytes();
+    parts.push(&len);
+    parts.extend(entries.iter().map(Vec::as_slice));
+    Some(fnv128(&parts))
 }
 
 /// Unpacks what the runner reads of the FMU into `dir` (`modelDescription.xml`,
