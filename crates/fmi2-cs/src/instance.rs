@@ -192,8 +192,9 @@ const SET_CHECK_FIRST: usize = 8;
 const RUN_MIN: usize = 8;
 
 /// `vrs[0]..vrs[0] + vrs.len()` if `vrs` is that range (value references declared together, as
-/// a master passes an array's or a connection's) and it ends at or below `n`. Without an early
-/// exit, so that it compiles to a few vector operations for the whole slice.
+/// a master passes an array's or a connection's), at least [`RUN_MIN`] long, and it ends at or
+/// below `n`. Without an early exit, so that it compiles to a few vector operations for the whole
+/// slice.
 #[inline]
 fn consecutive(vrs: &[u32], n: usize) -> Option<std::ops::Range<usize>> {
     if vrs.len() < RUN_MIN {
@@ -209,6 +210,47 @@ fn consecutive(vrs: &[u32], n: usize) -> Option<std::ops::Range<usize>> {
     let start = first as usize;
     let end = start + vrs.len();
     (gaps == 0 && end <= n).then_some(start..end)
+}
+
+/// Whether every value is finite, by a finite sum (NaN and ±∞ propagate through it; a sum that
+/// overflows from finite values says no, and the caller's slower path answers): four independent
+/// sums, two vector additions per four values, so that the additions are not one chain of
+/// dependent ones (~4 cycles each; one sum of the 19 values of a controller's call was a visible
+/// share of the closed loop's time). The last four values start the sums (for four or more): the
+/// fours before them are added to them, so the values of an incomplete four are in the sum with
+/// no loop of their own, some of them twice (which changes nothing of what the test says).
+/// Fewer than four: one test per value.
+#[inline(always)]
+fn all_finite(values: &[f64]) -> bool {
+    let Some(&last) = values.last_chunk::<4>() else { return values.iter().fold(true, |ok, &x| ok & x.is_finite()) };
+    let mut sums = last;
+    for c in values.as_chunks::<4>().0 {
+        sums[0] += c[0];
+        sums[1] += c[1];
+        sums[2] += c[2];
+        sums[3] += c[3];
+    }
+    ((sums[0] + sums[2]) + (sums[1] + sums[3])).is_finite()
+}
+
+/// `dst[k] = src[k]` for every `k` of both: a short copy of the step lane, inline rather than a
+/// call of `memcpy`. For equal lengths of four or more, four at a time and then the last four
+/// (which may copy a few values twice: no loop for the rest); else one by one. Panic-free: no
+/// length to assert, the last fours taken with `last_chunk`.
+#[inline(always)]
+fn copy(dst: &mut [f64], src: &[f64]) {
+    if dst.len() != src.len() || src.len() < 4 {
+        for (d, &x) in dst.iter_mut().zip(src) {
+            *d = x;
+        }
+        return;
+    }
+    for (d, s) in dst.as_chunks_mut::<4>().0.iter_mut().zip(src.as_chunks::<4>().0) {
+        *d = *s;
+    }
+    if let (Some(d), Some(s)) = (dst.last_chunk_mut::<4>(), src.last_chunk::<4>()) {
+        *d = *s;
+    }
 }
 
 /// For each value reference and one past the last: how many rows before it `counted` is true of.
@@ -675,12 +717,11 @@ impl<M: Model> Instance<M> {
             // Consecutive value references (a master's inputs, declared together): the bounds
             // and the store are slices, the check one pass without an early exit, the store one
             // copy after it (a refused call changes nothing). A run of Real inputs settable here
-            // and without bounds (a prefix count says so) needs only finiteness: a finite sum
-            // (NaN and ±∞ propagate through it; a sum that overflows from finite values only sends
-            // the call to the per-value loop, which accepts it).
+            // and without bounds (a prefix count says so) needs only finiteness ([`all_finite`]:
+            // no chain of dependent additions).
             let bounded = self.step_bounded_before.get(run.end).zip(self.step_bounded_before.get(run.start));
             let inside = if bounded.is_some_and(|(end, start)| end == start) {
-                values.iter().sum::<f64>().is_finite()
+                all_finite(values)
             } else {
                 match (self.step_lo.get(run.clone()), self.step_hi.get(run.clone())) {
                     (Some(lo), Some(hi)) => {
@@ -690,9 +731,9 @@ impl<M: Model> Instance<M> {
                 }
             };
             match self.core.vars.values_mut().get_mut(run) {
-                // (the lengths are equal by `consecutive`; tested, so that the copy cannot panic)
-                Some(store) if inside && store.len() == values.len() => {
-                    store.copy_from_slice(values);
+                // (the lengths are equal by `consecutive`; `copy` cannot panic in any case)
+                Some(store) if inside => {
+                    copy(store, values);
                     true
                 }
                 _ => false,
@@ -806,9 +847,10 @@ impl<M: Model> Instance<M> {
     /// [`Instance::get_reals`]'s fast loop alone: whether it answered the call (every value
     /// written to `out`). It only reads the instance and calls nothing, so the exported
     /// `fmi2GetReal` runs it before its full entry ([`crate::ffi`]). One pass without an early
-    /// exit: every value copied, whether all are plain Reals with finite values one sum
-    /// (`plain_zero`); the value references in range one flag. A call that is not all plain and
-    /// finite is answered by the full loop ([`Instance::get`]), from an output cleared first.
+    /// exit: every value copied, whether all are plain Reals with finite values four sums
+    /// (`plain_zero`: each ±0 when they are); the value references in range one flag. A call
+    /// that is not all plain and finite is answered by the full loop ([`Instance::get`]), from an
+    /// output cleared first.
     #[inline(always)]
     pub fn get_reals_plain(&self, vrs: &[u32], out: &mut [f64]) -> bool {
         if self.core.state == CallState::InitializationMode || self.model_exchange {
@@ -818,18 +860,35 @@ impl<M: Model> Instance<M> {
         let n = self.plain_zero.len().min(values.len());
         let (plain_zero, values) = (&self.plain_zero[..n], &values[..n]);
         let mut all = vrs.len() == out.len();
-        let mut zeros = 0.0;
-        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+        // Four sums of the `x · plain_zero` (value k into sum k mod 4 for the fours, the rest into
+        // the first): no chain of dependent additions through the whole call (~4 cycles each).
+        // (`j < 4` indexes arrays of four: no index to test.)
+        let mut zeros = [0.0_f64; 4];
+        let (vr4, vr_rest) = vrs.as_chunks::<4>();
+        let (out4, out_rest) = out.as_chunks_mut::<4>();
+        for (v4, o4) in vr4.iter().zip(out4) {
+            for j in 0..4 {
+                let vr = v4[j] as usize;
+                if vr < n {
+                    let x = values[vr];
+                    o4[j] = x;
+                    zeros[j] += x * plain_zero[vr];
+                } else {
+                    all = false;
+                }
+            }
+        }
+        for (&vr, slot) in vr_rest.iter().zip(out_rest.iter_mut()) {
             let vr = vr as usize;
             if vr < n {
                 let x = values[vr];
                 *slot = x;
-                zeros += x * plain_zero[vr];
+                zeros[0] += x * plain_zero[vr];
             } else {
                 all = false;
             }
         }
-        all && zeros == 0.0
+        all && (zeros[0] + zeros[1]) + (zeros[2] + zeros[3]) == 0.0
     }
 
     /// [`Instance::get_reals`] beyond its fast loop, out of line and cold (as
@@ -1352,6 +1411,26 @@ mod tests {
         V::state("x", 1, "state"),
         V::derivative("der_x", "x", 1, "derivative"),
     ];
+
+    /// `all_finite` and `copy` treat the last four values apart from the fours before them: every
+    /// length up to three fours and a half, every position of a value that is not finite.
+    #[test]
+    fn all_finite_and_copy_see_every_value() {
+        for len in 0..=14 {
+            let values: Vec<f64> = (0..len).map(|k| k as f64 - 3.5).collect();
+            assert!(all_finite(&values), "{len} finite values");
+            for k in 0..len {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut v = values.clone();
+                    v[k] = bad;
+                    assert!(!all_finite(&v), "{len} values, value {k} = {bad}");
+                }
+            }
+            let mut dst = vec![f64::NAN; len];
+            copy(&mut dst, &values);
+            assert_eq!(dst, values, "copy of {len}");
+        }
+    }
 
     /// The settable states of each row, worked by hand from FMI 2.0.4 Table 'Variability ×
     /// causality' and §3.2.3: the fast path may accept a value only there.

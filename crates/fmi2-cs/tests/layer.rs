@@ -665,3 +665,98 @@ fn set_reals_of_consecutive_value_references_answers_as_value_by_value() {
     assert!(last(&h).contains("unknown value reference"), "{}", last(&h));
     assert_eq!(h.get_array::<8>("clamped"), expected);
 }
+
+/// The step lane's run path for `fmi2SetReal` ([`Instance::set_reals_plain`]): a call of one run
+/// is answered there and stored; a run with a NaN, ±∞ or a value outside its bounds, at any
+/// position (the finiteness test and the copy treat the last four values apart), is not, and
+/// nothing of it is stored (the full path then refuses it, as value by value); a call of two runs
+/// is left to the per-value path, which stores it.
+#[test]
+fn set_reals_plain_answers_a_run_and_declines_what_it_must_not_store() {
+    let mut h = Harness::<Wide>::new();
+    h.init(0.0);
+    let vrs = |name: &str, n: usize| -> Vec<u32> { (1..=n).map(|k| h.vr(&format!("{name}[{k}]"))).collect() };
+    let (free, bounded) = (vrs("free", 10), vrs("bounded", 8));
+    let ten: Vec<f64> = (1..=10).map(f64::from).collect();
+    assert!(h.instance.set_reals_plain(&free, &ten), "one run");
+    assert_eq!(h.get_array::<10>("free").to_vec(), ten);
+    let eight = [0.5, -0.5, 1.0, -1.0, 0.0, 0.25, -0.25, 0.75];
+    assert!(h.instance.set_reals_plain(&bounded, &eight), "one run with bounds");
+    assert_eq!(h.get_array::<8>("bounded"), eight);
+    for k in 0..10 {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut values = ten.clone();
+            values[k] = bad;
+            assert!(!h.instance.set_reals_plain(&free, &values), "free[{}] = {bad}", k + 1);
+            assert_eq!(h.get_array::<10>("free").to_vec(), ten, "nothing stored");
+            assert_eq!(h.instance.set_reals(Func::SetReal, &free, &values), Fmi2Status::Error);
+            assert_eq!(h.get_array::<10>("free").to_vec(), ten, "nothing stored");
+        }
+    }
+    for k in 0..8 {
+        for bad in [f64::NAN, 1.0 + 1e-12, -1.5] {
+            let mut values = eight;
+            values[k] = bad;
+            assert!(!h.instance.set_reals_plain(&bounded, &values), "bounded[{}] = {bad}", k + 1);
+            assert_eq!(h.get_array::<8>("bounded"), eight, "nothing stored");
+        }
+    }
+    // Two runs: free[1..=6] then bounded[3..=6].
+    let two: Vec<u32> = free[..6].iter().chain(&bounded[2..6]).copied().collect();
+    let values = [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 0.5, -0.5, 0.25, -0.25];
+    assert_eq!(h.instance.set_reals(Func::SetReal, &two, &values), Fmi2Status::Ok);
+    assert_eq!(h.get_array::<10>("free")[..6], values[..6]);
+    assert_eq!(h.get_array::<8>("bounded")[2..6], values[6..]);
+}
+
+/// The Real read fast path ([`Instance::get_reals_plain`], four values at a time into four sums)
+/// answers every call of plain Reals as the per-value loop does, whatever its length and order,
+/// and declines a call with an unknown value reference at any position.
+#[test]
+fn get_reals_plain_reads_as_value_by_value() {
+    let mut h = Harness::<Wide>::new();
+    h.init(0.0);
+    assert_eq!(h.vr("y"), 26, "the inputs are value references 0..26, the output 26");
+    let inputs: Vec<u32> = (0..26).collect();
+    let values: Vec<f64> = (0..26).map(|k| if k < 10 { 1e3 * k as f64 - 0.5 } else { 0.05 * k as f64 - 1.0 }).collect();
+    assert_eq!(h.instance.set_reals(Func::SetReal, &inputs, &values), Fmi2Status::Ok);
+    for len in 0..=27_u32 {
+        let orders: [Vec<u32>; 3] =
+            [(0..len).collect(), (0..len).rev().collect(), (0..len).map(|k| (k * 7) % 27).collect()];
+        for vrs in orders {
+            let mut fast = vec![f64::NAN; vrs.len()];
+            assert!(h.instance.get_reals_plain(&vrs, &mut fast), "{vrs:?}");
+            let mut slow = vec![f64::NAN; vrs.len()];
+            assert_eq!(h.instance.get(Func::GetReal, VarType::Real, &vrs, &mut slow, |v| v), Fmi2Status::Ok);
+            assert_eq!(fast, slow, "{vrs:?}");
+        }
+    }
+    for k in 0..9 {
+        let mut vrs: Vec<u32> = (0..9).collect();
+        vrs[k] = 27;
+        assert!(!h.instance.get_reals_plain(&vrs, &mut [0.0; 9]), "unknown value reference at {k}");
+    }
+}
+
+/// A call of five or more values with a state or derivative row still to be written after a step
+/// (not plain) is declined by the fast path at any position, and `fmi2GetReal` answers it as
+/// before: the rows written once, the values of the reached state.
+#[test]
+fn get_reals_plain_declines_rows_to_be_written() {
+    let mut h = Harness::<Decay>::new();
+    h.init(0.0);
+    let (x, der, writes) = (h.vr("x"), h.vr("der(x)"), h.vr("writes"));
+    for k in 0..6 {
+        assert_eq!(h.instance.do_step(0.1 * k as f64, 0.1), Fmi2Status::Ok);
+        let mut vrs = vec![writes; 6];
+        vrs[k] = if k % 2 == 0 { x } else { der };
+        assert!(!h.instance.get_reals_plain(&vrs, &mut [0.0; 6]), "{vrs:?}");
+        let mut out = [0.0; 6];
+        assert_eq!(h.instance.get_reals(Func::GetReal, &vrs, &mut out), Fmi2Status::Ok);
+        let reached = (-0.1 * (k + 1) as f64).exp();
+        let expected = if k % 2 == 0 { reached } else { -reached };
+        assert!((out[k] - expected).abs() < 1e-15, "{out:?}");
+        let before = if k == 0 { 0.0 } else { k as f64 };
+        assert!(out.iter().enumerate().all(|(j, &v)| j == k || v == before || v == before + 1.0), "{out:?}");
+    }
+}
