@@ -51,24 +51,29 @@ there, so every function that is not inlined has its (demangled) name:
   runner loop row). Any of its functions that a build does not inline and the loop calls (picked
   by the module paths, by the FMI call in the name) count too: their inclusive cost minus the
   libraries' functions they call.
-* recording: the record's own reads, both sides of the ABI: `fmi2GetBoolean` of `crashed`, and
-  its share of each FMU's `fmi2GetReal`. `quadsim run --no-csv` records what the metrics read of
-  `RECORD` (`RECORD_OF_RUN_FOR_METRICS`; with the CSV, all of `RECORD` and the fault inputs). The loop reads each FMU once
+* recording: the reads for the metrics, both sides of the ABI: `fmi2GetBoolean` of `crashed`, and
+  their share of each FMU's `fmi2GetReal`. `quadsim run --no-csv` keeps no record: the loop scores
+  the run as it flies (`quadsim::metrics::Scorer`) from what it reads of `RECORD_FOR_METRICS`
+  (with the CSV, all of `RECORD` and the fault inputs). The loop reads each FMU once
   per step, the connection's values and then the recorded ones the connection does not take
   (quadsim/src/closed_loop.rs), so the record's share of the libraries' cost is in proportion to
   those values (counted from the model descriptions as closed_loop.rs selects them); no call is the
   record's alone, so the importer's instructions of the getters stay in the importer row but for
   `fmi2GetBoolean` (inlined lines: by the FMI calls of a step, every call taken as the same path).
-  Writing a record row (the recorded values of the loop's buffer into one column-major buffer) is
-  the loop's own, in the next row. (Writing the whole buffer as rows and taking the columns out
+  Writing a record row (with the CSV: the recorded values of the loop's buffer into one
+  column-major buffer) is the loop's own, in the runner loop row.
+* scoring: `Scorer::push`, inlined into the loop: the loop's own instructions on lines of
+  `quadsim/src/metrics.rs` (with line tables; without, in the runner loop row). Keeping no record
+  for `--no-csv` took the run from 1,103 to 282 page faults (`perf stat -e page-faults`): the
+  columns of every step were fresh memory the kernel had to clear. (Writing the whole buffer as rows and taking the columns out
   after the loop counted about 100 fewer instructions per step, but the run took 1.37x the wall
   time, 0.0213 s against 0.0156 s for `quadsim run --no-csv`: the rows of the whole run do not
   stay in cache.)
 * runner loop: the rest of `quadsim::closed_loop::run`'s loop (its closure): the reference
   (`Trajectory::at`), the fault schedule, the record's pushes, the progress bar check; without line
   tables also the inlined importer.
-* after the loop: the rest of the program's difference (the metrics over the record, whose cost
-  grows with the steps).
+* after the loop: the rest of the program's difference (the scorer's end: the late window's mean
+  over the position errors it kept; it grows with the steps).
 
 The second table: one `fmi2DoStep` of each FMU of dist/ (the mean over the 30 000 calls of the same
 job, each controller flying the plant; the controllers that crash fly a different trajectory), its
@@ -98,9 +103,9 @@ SCENARIO = ROOT / "scenarios" / "rotor_loss_12s.json"
 DOC = ROOT / "docs" / "benchmarks.md"
 BEGIN, END = "<!-- profile:begin -->", "<!-- profile:end -->"
 SHORT = 0.01  # s: the run whose cost is subtracted
-# quadsim/src/closed_loop.rs RECORD_OF_RUN_FOR_METRICS: what `quadsim run --no-csv` records (the part of
-# RECORD the metrics read; Options::metrics_only)
-RECORD = ["position", "attitude", "motor_cmd", "crashed", "position_ref", "yaw_ref"]
+# quadsim/src/closed_loop.rs RECORD_FOR_METRICS: what `quadsim run --no-csv` reads besides the
+# connection, to score the run (it keeps no record)
+RECORD = ["position", "attitude", "crashed", "position_ref", "yaw_ref", "motor_cmd", "detection_time"]
 MODEL_DO_STEP = r"as fmi2_cs::Model>::do_step$"
 INSTANCE_DO_STEP = r"^fmi2_cs::instance::Instance<M>::do_step$"
 # the stepping loop (quadsim::closed_loop::run's closure; the other closure of that name is not
@@ -112,6 +117,7 @@ IMPORTER = re.compile(r"^<?quadsim::(fmu|ffi)::")
 IMPORTER_NOT_ON_THE_STEP = re.compile(r"::(Fmu|Library|ModelDescription|TempDir)\b|"
                                       r"Slave::(initialize|set_values|terminate)|Instance::new|::logger|::fmt$")
 IMPORTER_FILES = r"quadsim/src/(ffi|fmu)\.rs$"
+SCORER_FILES = r"quadsim/src/metrics\.rs$"
 IMPORTER_KINDS = ("dostep", "set", "get", "getb", "check")
 
 
@@ -254,6 +260,7 @@ class Parts:
         # where it is inlined into the loop: the loop's own instructions on lines of
         # quadsim/src/ffi.rs and fmu.rs (only with line tables in the binary; 0 without)
         v["imp_inlined"] = self.p.self_in_files(eo, LOOP, IMPORTER_FILES)
+        v["scoring"] = self.p.self_in_files(eo, LOOP, SCORER_FILES)
         v["lines"] = any(f not in (None, "???") for (o, _, f) in self.p.self_by_file if o == eo)
         return v
 
@@ -302,7 +309,7 @@ def closed_loop_table(long: dict, short: dict, n_long: int, n_short: int, counts
     importer = imp_visible - rec_imp + d["imp_inlined"] - rec_inlined
     in_loop = (d["plant_dostep"] + d["ctrl_dostep"] + d["plant_set"] + d["ctrl_set"] + d["plant_get"]
                + d["ctrl_get"] + d["plant_getb"] + imp_visible)
-    runner = d["loop"] - in_loop - d["imp_inlined"]
+    runner = d["loop"] - in_loop - d["imp_inlined"] - d["scoring"]
     after = d["total"] - d["loop"]
     seen = long["lines"] or imp_visible != 0
     importer_label = ("importer (`quadsim::fmu::Slave` over `quadsim::ffi::Instance`: lengths, the call through "
@@ -318,10 +325,13 @@ def closed_loop_table(long: dict, short: dict, n_long: int, n_short: int, counts
         ("controller FMI layer (the rest of its `fmi2DoStep`)", ctrl_layer),
         ("FMI layer, connections (`fmi2SetReal`/`fmi2GetReal` in both libraries)", connections),
         (importer_label, importer if seen else None),
-        ("recording (the record's `fmi2GetReal`/`fmi2GetBoolean`, both sides)", recording),
-        ("runner loop (`quadsim::closed_loop::run`'s own instructions: the record's pushes, the loop; "
-         "`reference.at`, the fault schedule)" + ("" if seen else "; the importer, inlined"), runner),
-        ("after the loop (metrics over the record)", after),
+        ("reads for the metrics (their share of `fmi2GetReal`, `fmi2GetBoolean` of `crashed`; both sides)",
+         recording),
+        ("scoring (`metrics::Scorer::push`, inlined into the loop: its lines of `quadsim/src/metrics.rs`)",
+         d["scoring"] if long["lines"] else None),
+        ("runner loop (`quadsim::closed_loop::run`'s own instructions: the loop, the times, "
+         "`reference.at`, the fault schedule)" + ("" if seen else "; the importer and the scorer, inlined"), runner),
+        ("after the loop (the scorer's end: the late window over the kept errors)", after),
     ]
     assert abs(sum(x or 0 for _, x in rows) - d["total"]) < 1e-6 * d["total"], "the parts do not add up"
     dosteps = d["plant_dostep"] + d["ctrl_dostep"]
@@ -373,7 +383,7 @@ def render(rows, summary, fmu_rows, scenario_rel: str, valgrind: str, counts: di
         f"total / (plant model + controller law) = {summary['ratio_models']:.2f}.",
         f"Values per call in the loop (from the model descriptions): controller `fmi2SetReal` {counts['ctrl_set']}, "
         f"plant `fmi2GetReal` {counts['p2c'] + counts['rec_plant_only']} in one call ({counts['p2c']} for the "
-        f"connection, {counts['rec_plant_only']} more for the record), controller `fmi2GetReal` "
+        f"connection, {counts['rec_plant_only']} more for the metrics), controller `fmi2GetReal` "
         f"{counts['c2p'] + counts['rec_ctrl_only']} in one call ({counts['c2p']} for the connection, "
         f"{counts['rec_ctrl_real']} recorded, {counts['rec_ctrl_only']} of them not connected), plant "
         f"`fmi2GetBoolean` {counts['rec_plant_bool']}.",

@@ -10,9 +10,11 @@
 //!   1. read the plant outputs the controller takes (same names);
 //!   2. set them and the reference r(t_k) on the controller (one fmi2SetReal);
 //!   3. read the controller's `motor_cmd`;
-//!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant (one
-//!      fmi2SetReal);
-//!   5. record;
+//!   4. set it and the fault values active at t_k (`t_k ≥ t_event − 1e-9`) on the plant (the
+//!      Python master in one fmi2SetReal at every step; this loop sets the fault values only at
+//!      the steps where the schedule changes them, in a second call: the plant sees the same
+//!      values);
+//!   5. score and record;
 //!   6. controller.doStep(t_k, h_k), plant.doStep(t_k, h_k) (the scenario's `order`: `jacobi`; with
 //!      `gauss_seidel` the controller's output after its step is set on the plant before the
 //!      plant's step); t_{k+1} = t_k + h_k,
@@ -20,7 +22,8 @@
 //!
 //! The loop looks nothing up and allocates nothing: value references, buffers and the
 //! reference trajectory ([`Scenario::trajectory`]) are resolved before it, and the record
-//! (only the signals asked for, see [`Options::record_all`]) is reserved for the whole run.
+//! (only when asked for, see [`Options::record_all`]) is reserved for the whole run. The
+//! metrics are scored as the run flies ([`Scorer`]), from the values the loop read anyway.
 
 #![forbid(unsafe_code)]
 
@@ -28,6 +31,7 @@ use std::time::Instant;
 
 use crate::fmu::{Causality, Fmu, FmuError, Kind, StepOutcome};
 use crate::mapping::Mapping;
+use crate::metrics::{Metrics, Sample, Scorer};
 use crate::scenario::{Reference, Scenario, StartValue};
 
 /// The signals a run records, as in `studies/scenario.py` (bases; arrays are expanded), and
@@ -46,11 +50,8 @@ pub const RECORD: [&str; 10] = [
     "detection_time",
 ];
 
-/// The signals of [`RECORD`] that [`crate::Metrics`] reads ([`Options::metrics_only`]).
-pub const RECORD_OF_RUN_FOR_METRICS: [&str; 6] =
-    ["position", "attitude", "motor_cmd", "crashed", "position_ref", "yaw_ref"];
-
-/// What a run without [`Options::record_all`] records: the signals [`crate::Metrics`] reads.
+/// The signals [`crate::Metrics`] reads (each FMU's outputs of these bases and the reference):
+/// what a run without [`Options::record_all`] reads besides the connection, to score it.
 pub const RECORD_FOR_METRICS: [&str; 7] =
     ["position", "attitude", "crashed", "position_ref", "yaw_ref", "motor_cmd", "detection_time"];
 
@@ -66,6 +67,9 @@ pub struct Record {
     stride: usize,
     /// Why the run ended before `duration` (a discarded step), empty otherwise.
     pub stop_reason: String,
+    /// The run's metrics, scored as it flew (`None` when the FMUs lack a signal they need,
+    /// [`RECORD_FOR_METRICS`]); the same as [`Metrics::of`] this record when it holds every signal.
+    pub metrics: Option<Metrics>,
     /// Wall time of the stepping loop, initialization included, s.
     pub wall_s: f64,
     pub steps: u64,
@@ -79,7 +83,17 @@ impl Record {
         for c in columns {
             data.extend(c.iter().copied().chain(std::iter::repeat(f64::NAN)).take(stride));
         }
-        Record { controller, names, time, data, stride, stop_reason: String::new(), wall_s: 0.0, steps: 0 }
+        Record {
+            controller,
+            names,
+            time,
+            data,
+            stride,
+            stop_reason: String::new(),
+            metrics: None,
+            wall_s: 0.0,
+            steps: 0,
+        }
     }
 
     /// The column of `name`.
@@ -147,12 +161,56 @@ pub struct Options<'a> {
     pub mapping: Option<&'a Mapping>,
     /// Draw a progress bar on stderr.
     pub progress: bool,
-    /// Record every signal of [`RECORD`] and the scheduled fault inputs (off: only
-    /// [`RECORD_FOR_METRICS`]); either way at every communication point.
+    /// Record every signal of [`RECORD`] and the scheduled fault inputs at every communication
+    /// point (for a CSV); off, the record holds only the times (the metrics are scored either way).
     pub record_all: bool,
-    /// With [`Options::record_all`]: record only [`RECORD_OF_RUN_FOR_METRICS`] (what the metrics
-    /// read of it, for a run whose record is not written out; the metrics come out the same).
-    pub metrics_only: bool,
+}
+
+/// Where the scorer finds each value of a [`Sample`] in the loop's buffer (`usize::MAX`: not
+/// read, NaN).
+struct ScorePlan {
+    position: Group<3>,
+    reference: Group<4>,
+    attitude: Group<3>,
+    crashed: usize,
+    motor_cmd: Option<Group<4>>,
+    detection_time: Option<usize>,
+}
+
+/// `N` values of the buffer: at `slots`, or one run of it from `run` (read with one test).
+struct Group<const N: usize> {
+    slots: [usize; N],
+    run: Option<usize>,
+}
+
+impl<const N: usize> Group<N> {
+    fn new(slots: [usize; N]) -> Self {
+        let run = slots.iter().enumerate().all(|(j, &i)| i == slots[0].wrapping_add(j)).then_some(slots[0]);
+        Group { slots, run }
+    }
+
+    #[inline]
+    fn read(&self, buffer: &[f64]) -> [f64; N] {
+        if let Some(values) = self.run.and_then(|i| buffer.get(i..)?.first_chunk::<N>()) {
+            return *values;
+        }
+        self.slots.map(|i| buffer.get(i).copied().unwrap_or(f64::NAN))
+    }
+}
+
+impl ScorePlan {
+    #[inline]
+    fn sample(&self, buffer: &[f64]) -> Sample {
+        let x = |i: usize| buffer.get(i).copied().unwrap_or(f64::NAN);
+        Sample {
+            position: self.position.read(buffer),
+            reference: self.reference.read(buffer),
+            attitude: self.attitude.read(buffer),
+            crashed: x(self.crashed) != 0.0,
+            motor_cmd: self.motor_cmd.as_ref().map_or([f64::NAN; 4], |c| c.read(buffer)),
+            detection_time: self.detection_time.map_or(f64::NAN, x),
+        }
+    }
 }
 
 /// Where a recorded column's values come from at each step.
@@ -209,11 +267,8 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let mut names: Vec<String> = Vec::new();
     let mut sources: Vec<Source> = Vec::new();
     let (mut rec_plant_real, mut rec_plant_bool, mut rec_ctrl) = (Vec::new(), Vec::new(), Vec::new());
-    let record: &[&str] = match (options.record_all, options.metrics_only) {
-        (true, false) => &RECORD,
-        (true, true) => &RECORD_OF_RUN_FOR_METRICS,
-        (false, _) => &RECORD_FOR_METRICS,
-    };
+    // Read at every step: what the record takes, or what the metrics read (a subset of it).
+    let record: &[&str] = if options.record_all { &RECORD } else { &RECORD_FOR_METRICS };
     for &base in record {
         for n in plant.array(base) {
             let v = plant.var(&n)?;
@@ -264,7 +319,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             sources.push(Source::Reference(ref_slots[k]));
         }
     }
-    if options.record_all && !options.metrics_only {
+    if options.record_all {
         for (k, n) in fault_names.iter().enumerate() {
             names.push(n.clone());
             sources.push(Source::Fault(k));
@@ -311,7 +366,32 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             Source::Command(j) => o_u + j,
         })
         .collect();
-    let record_faults = options.record_all && !options.metrics_only && !fault_names.is_empty();
+    let record_faults = options.record_all && !fault_names.is_empty();
+    // What the scorer reads of the buffer: where each signal of a [`Sample`] is, if the FMUs have
+    // it (a missing one the metrics need: no metrics, as `Metrics::of` a record without it).
+    let at = |name: &str| names.iter().position(|n| n == name).map(|j| gather[j]);
+    let steps_reference = matches!(s.reference, Reference::Steps { .. });
+    let score_plan: Option<ScorePlan> = (|| {
+        let need = |name: &str| at(name);
+        // yaw and yaw_ref only for a "steps" reference (the step response's axis may be yaw).
+        let maybe = |name: &str| if steps_reference { at(name) } else { Some(at(name).unwrap_or(usize::MAX)) };
+        let cmd: Vec<usize> = (1..=4).filter_map(|i| at(&format!("motor_cmd[{i}]"))).collect();
+        Some(ScorePlan {
+            position: Group::new([need("position[1]")?, need("position[2]")?, need("position[3]")?]),
+            reference: Group::new([
+                need("position_ref[1]")?,
+                need("position_ref[2]")?,
+                need("position_ref[3]")?,
+                maybe("yaw_ref")?,
+            ]),
+            attitude: Group::new([need("attitude[1]")?, need("attitude[2]")?, maybe("attitude[3]")?]),
+            crashed: need("crashed")?,
+            motor_cmd: <[usize; 4]>::try_from(cmd.as_slice()).ok().map(Group::new),
+            detection_time: at("detection_time"),
+        })
+    })();
+    // Without the record, the buffer is read only by the scorer: no column is kept.
+    let (names, gather) = if options.record_all { (names, gather) } else { (Vec::new(), Vec::new()) };
 
     // --- initialization ----------------------------------------------------------------------
     let plant_start = s.plant_start_values();
@@ -325,6 +405,9 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let capacity = (t_end / s.step).ceil() as usize + 2;
     let mut time = Vec::with_capacity(capacity);
     let mut columns = Columns::new(&gather, capacity);
+    let mut scorer = score_plan
+        .as_ref()
+        .map(|plan| Scorer::new(s, capacity, plan.motor_cmd.is_some(), plan.detection_time.is_some()));
 
     let mut p = plant.instantiate("plant")?;
     let mut c = controller.instantiate("controller")?;
@@ -368,18 +451,6 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         let c_loop_vrs: Vec<u32> = c_set_vrs[ny..].iter().chain(&c_set_vrs[..ny]).copied().collect();
         let mut u_mapped = vec![0.0; nu];
         let mut rec_b = vec![0_i32; rec_plant_bool.len()];
-        // The plant's inputs of one fmi2SetReal: the commands, then the fault inputs the schedule
-        // has set so far (in this order, as two calls would set them); the references are
-        // rebuilt when the schedule changes, within the capacity reserved here.
-        let mut p_set_vrs: Vec<u32> = Vec::with_capacity(nu + fault_names.len());
-        let mut p_set_values = vec![0.0; nu + fault_names.len()];
-        let plant_inputs = |vrs: &mut Vec<u32>, values: &mut [f64], faults: &FaultSchedule| {
-            vrs.clear();
-            vrs.extend_from_slice(&c2p_to);
-            vrs.extend_from_slice(&faults.active_vrs);
-            values[nu..][..faults.active_values.len()].copy_from_slice(&faults.active_values);
-        };
-        plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
         let mut progress = Progress::new(&controller.model_identifier, t_end, options.progress);
         let mut reference_row = 0_usize;
         // A held reference is the same at every step: looked up once.
@@ -434,16 +505,15 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
             } else {
                 &ctrl_out[..nu]
             };
+            // The commands, as they are; the fault inputs only when the schedule changes them (a
+            // co-simulation slave keeps an input's value until it is set again; no command is a
+            // fault input, so the order of the two calls changes nothing). The Python master sets
+            // both in one call at every step: the same values, the same bits (the 854-case batch
+            // compared by md5, 660 of its cases with scheduled faults).
+            p.set_reals(c2p_to, u)?;
             let faults_changed = faults.advance(t);
             if faults_changed {
-                plant_inputs(&mut p_set_vrs, &mut p_set_values, &faults);
-            }
-            if faults.active_vrs.is_empty() {
-                // No fault input set yet: the commands alone, as they are.
-                p.set_reals(c2p_to, u)?;
-            } else {
-                copy_small(&mut p_set_values[..nu], u);
-                p.set_reals(&p_set_vrs, &p_set_values[..p_set_vrs.len()])?;
+                p.set_reals(&faults.active_vrs, &faults.active_values)?;
             }
 
             if !rec_plant_bool.is_empty() {
@@ -466,11 +536,16 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
                 // The commands as set are recorded only through a mapping (`Source::Command`).
                 copy_small(u_out, u);
             }
-            let k = time.len();
-            if k == columns.stride {
-                columns.resize(&gather, 2 * k);
+            if !gather.is_empty() {
+                let k = time.len();
+                if k == columns.stride {
+                    columns.resize(&gather, 2 * k);
+                }
+                columns.write(k, &scratch);
             }
-            columns.write(k, &scratch);
+            if let (Some(scorer), Some(plan)) = (&mut scorer, &score_plan) {
+                scorer.push(t, &plan.sample(&scratch));
+            }
             time.push(t);
             progress.update(t);
 
@@ -515,6 +590,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
     let _ = c.terminate();
     let _ = p.terminate();
     let (stop_reason, steps) = result?;
+    let metrics = scorer.and_then(|scorer| scorer.finish(s, &time, &stop_reason));
     Ok(Record {
         controller: controller.model_identifier.clone(),
         names,
@@ -522,6 +598,7 @@ pub fn run(s: &Scenario, plant: &Fmu, controller: &Fmu, options: Options<'_>) ->
         data: columns.data,
         stride: columns.stride,
         stop_reason,
+        metrics,
         wall_s: wall.elapsed().as_secs_f64(),
         steps,
     })

@@ -151,73 +151,198 @@ fn step_metrics(t: &[f64], y: &[f64], t_step: f64, y0: f64, y1: f64, band: f64) 
     (rise, overshoot.max(0.0), settle)
 }
 
-impl Metrics {
-    /// Computes the metrics from a record holding `position[1..3]`, `position_ref[1..3]`,
-    /// `attitude[1..2]` and `crashed`.
-    pub fn of(s: &Scenario, r: &Record) -> Option<Self> {
-        let col = |n: &str| r.column(n);
-        let (px, py, pz) = (col("position[1]")?, col("position[2]")?, col("position[3]")?);
-        let (rx, ry, rz) = (col("position_ref[1]")?, col("position_ref[2]")?, col("position_ref[3]")?);
-        let (roll, pitch, crashed) = (col("attitude[1]")?, col("attitude[2]")?, col("crashed")?);
-        let n = r.time.len();
-        if n == 0 {
-            return None;
+/// One communication point as the metrics read it: the plant's `position[1..3]` and
+/// `attitude[1..3]`, the reference `position_ref[1..3]` and `yaw_ref` as the controller takes it,
+/// `crashed`, `motor_cmd[1..4]` and `detection_time` (each read only where the scorer was told
+/// the run has it).
+#[derive(Debug, Clone, Copy)]
+pub struct Sample {
+    pub position: [f64; 3],
+    pub reference: [f64; 4],
+    pub attitude: [f64; 3],
+    pub crashed: bool,
+    pub motor_cmd: [f64; 4],
+    pub detection_time: f64,
+}
+
+/// The metrics of a run, accumulated one communication point at a time ([`Scorer::push`]) and
+/// taken at its end ([`Scorer::finish`]): the closed loop scores as it flies, so a run that writes
+/// no record keeps none (issue 26: "records only what is asked"); [`Metrics::of`] feeds a recorded
+/// run through the same scorer, so both give the same bits. What it keeps per point: the position
+/// error (the late window, the last min(10 s, half the run), is known only at the end) and, for a
+/// "steps" reference, the four tracked signals (the step's axis and its last set-point change are
+/// known only at the end).
+#[derive(Debug, Clone)]
+pub struct Scorer {
+    n: usize,
+    errors: Vec<f64>,
+    /// A "steps" reference: x, y, z and yaw of every point.
+    tracked: Option<[Vec<f64>; 4]>,
+    /// A "steps" reference: the last point's reference ...
+    target: [f64; 4],
+    /// ... and the last point whose reference differs from the one before.
+    last_change: Option<usize>,
+    sum: f64,
+    sum_sq: f64,
+    max: f64,
+    last: f64,
+    last_z: f64,
+    peak_tilt: f64,
+    any_flying: bool,
+    crashed_at: Option<f64>,
+    min_c: f64,
+    skip_s: f64,
+    /// The first fault (any) and the first rotor fault, less the 1e-9 s by which a point at the
+    /// fault's time counts as after it; the altitude lost after each.
+    first_fault: f64,
+    fault_from: f64,
+    fault_loss: f64,
+    rotor_from: f64,
+    after_rotor_fault: bool,
+    rotor_loss: f64,
+    /// The first point 5 s after the rotor fault: its position error.
+    rotor_5s_from: f64,
+    error_5s: Option<f64>,
+    /// `motor_cmd[1..4]` recorded: their sum and the points with one saturated.
+    effort: Option<(f64, usize)>,
+    /// `detection_time` recorded: its last value.
+    detection: Option<f64>,
+}
+
+impl Scorer {
+    /// A scorer for a run of `s` of about `capacity` points (reserved up front: no allocation
+    /// while it stays within), with or without `motor_cmd[1..4]` and `detection_time`.
+    pub fn new(s: &Scenario, capacity: usize, motor_cmd: bool, detection_time: bool) -> Self {
+        let steps = matches!(s.reference, Reference::Steps { .. });
+        let (first, rotor) = (first_fault_time(s), rotor_fault_time(s));
+        Scorer {
+            n: 0,
+            errors: Vec::with_capacity(capacity),
+            tracked: steps.then(|| std::array::from_fn(|_| Vec::with_capacity(capacity))),
+            target: [f64::NAN; 4],
+            last_change: None,
+            sum: 0.0,
+            sum_sq: 0.0,
+            max: 0.0,
+            last: 0.0,
+            last_z: f64::NAN,
+            peak_tilt: 0.0,
+            any_flying: false,
+            crashed_at: None,
+            min_c: 1.0,
+            skip_s: -1.0,
+            first_fault: first,
+            fault_from: first - 1e-9,
+            fault_loss: 0.0,
+            rotor_from: rotor - 1e-9,
+            after_rotor_fault: false,
+            rotor_loss: f64::NEG_INFINITY,
+            rotor_5s_from: rotor + 5.0 - 1e-9,
+            error_5s: None,
+            effort: motor_cmd.then_some((0.0, 0)),
+            detection: detection_time.then_some(f64::NAN),
         }
-        // Every column cut to the record's length up front: the loop below indexes them without
-        // a bounds check each.
-        let (time, px, py, pz) = (&r.time[..n], &px[..n], &py[..n], &pz[..n]);
-        let (rx, ry, rz, roll, pitch, crashed) = (&rx[..n], &ry[..n], &rz[..n], &roll[..n], &pitch[..n], &crashed[..n]);
-        let t_last = time[n - 1];
-        let late_from = t_last - (t_last / 2.0).min(10.0);
-        let (mut sum, mut sum_sq, mut max, mut late_sum, mut late_n) = (0.0, 0.0, 0.0_f64, 0.0, 0_usize);
-        let (mut peak_tilt, mut any_flying, mut crashed_at) = (0.0_f64, false, None);
-        let mut last = 0.0;
-        // The tilt's cosine `c = cos(roll) cos(pitch)` only raises the peak below the smallest
-        // one so far, `min_c`. With `s = roll² + pitch² ≤ 2` (so both factors below are ≥ 0):
-        // `c ≥ (1 − roll²/2)(1 − pitch²/2) ≥ 1 − s/2`, and the computed c is within 4e-16 of it
-        // (s's own rounding is far below that); so `s ≤ skip_s = min(2, 2 (1 − min_c)) − 4e-15`
-        // proves `c > min_c` by more than the rounding: such a sample cannot move the peak and
-        // its two cosines and arccosine are skipped (the others are computed as before, so the
-        // peak is the same bits). Only samples tilted about as far as the peak so far are computed.
-        let (mut min_c, mut skip_s) = (1.0_f64, -1.0_f64);
-        for k in 0..n {
-            let e = ((px[k] - rx[k]).powi(2) + (py[k] - ry[k]).powi(2) + (pz[k] - rz[k]).powi(2)).sqrt();
-            sum += e;
-            sum_sq += e * e;
-            max = max.max(e);
-            if time[k] >= late_from {
-                late_sum += e;
-                late_n += 1;
-            }
-            last = e;
-            if crashed[k] != 0.0 {
-                crashed_at.get_or_insert(time[k]);
-            } else {
-                any_flying = true;
-                let s = roll[k] * roll[k] + pitch[k] * pitch[k];
-                // (a NaN sample leaves the peak alone either way: f64::max drops the NaN). A level
-                // sample (roll and pitch ±0, a hover before any disturbance) has c = cos 0 cos 0 = 1
-                // and a tilt of 0, which moves neither the peak (≥ 0) nor `min_c` (≤ 1): skipped too.
-                if s > skip_s && (roll[k] != 0.0 || pitch[k] != 0.0) {
-                    let c = (roll[k].cos() * pitch[k].cos()).clamp(-1.0, 1.0);
-                    peak_tilt = peak_tilt.max(c.acos().to_degrees());
-                    if c < min_c {
-                        min_c = c;
-                        skip_s = (2.0 * (1.0 - min_c)).min(2.0) - 4e-15;
-                    }
+    }
+
+    /// The point at time `t` (after every earlier one).
+    #[inline]
+    pub fn push(&mut self, t: f64, x: &Sample) {
+        let (p, r) = (&x.position, &x.reference);
+        let e = ((p[0] - r[0]).powi(2) + (p[1] - r[1]).powi(2) + (p[2] - r[2]).powi(2)).sqrt();
+        self.sum += e;
+        self.sum_sq += e * e;
+        self.max = self.max.max(e);
+        self.last = e;
+        self.last_z = p[2];
+        self.errors.push(e);
+        if x.crashed {
+            self.crashed_at.get_or_insert(t);
+        } else {
+            self.any_flying = true;
+            let [roll, pitch, _] = x.attitude;
+            // The tilt's cosine `c = cos(roll) cos(pitch)` only raises the peak below the smallest
+            // one so far, `min_c`. With `s = roll² + pitch² ≤ 2` (so both factors below are ≥ 0):
+            // `c ≥ (1 − roll²/2)(1 − pitch²/2) ≥ 1 − s/2`, and the computed c is within 4e-16 of
+            // it (s's own rounding is far below that); so `s ≤ skip_s = min(2, 2 (1 − min_c)) −
+            // 4e-15` proves `c > min_c` by more than the rounding: such a sample cannot move the
+            // peak and its two cosines and arccosine are skipped (the others are computed as
+            // before, so the peak is the same bits). Only samples tilted about as far as the peak
+            // so far are computed.
+            let s = roll * roll + pitch * pitch;
+            // (a NaN sample leaves the peak alone either way: f64::max drops the NaN). A level
+            // sample (roll and pitch ±0, a hover before any disturbance) has c = cos 0 cos 0 = 1
+            // and a tilt of 0, which moves neither the peak (≥ 0) nor `min_c` (≤ 1): skipped too.
+            if s > self.skip_s && (roll != 0.0 || pitch != 0.0) {
+                let c = (roll.cos() * pitch.cos()).clamp(-1.0, 1.0);
+                self.peak_tilt = self.peak_tilt.max(c.acos().to_degrees());
+                if c < self.min_c {
+                    self.min_c = c;
+                    self.skip_s = (2.0 * (1.0 - self.min_c)).min(2.0) - 4e-15;
                 }
             }
         }
-        let mut m = Self {
+        // After a fault: from the first point at or after its time (`t ≥ t_fault − 1e-9`).
+        let below = r[2] - p[2];
+        if t >= self.fault_from {
+            self.fault_loss = self.fault_loss.max(below);
+        }
+        if t >= self.rotor_from {
+            self.after_rotor_fault = true;
+            self.rotor_loss = self.rotor_loss.max(below);
+            if self.error_5s.is_none() && t >= self.rotor_5s_from {
+                self.error_5s = Some(e);
+            }
+        }
+        if let Some((sum, saturated)) = &mut self.effort {
+            let mut sat = false;
+            for &u in &x.motor_cmd {
+                *sum += u;
+                // (both comparisons, no branch between them: the same answer)
+                sat |= (u <= SATURATION_TOLERANCE) | (u >= 1.0 - SATURATION_TOLERANCE);
+            }
+            *saturated += usize::from(sat);
+        }
+        if let Some(d) = &mut self.detection {
+            *d = x.detection_time;
+        }
+        if let Some(tracked) = &mut self.tracked {
+            if self.n > 0 && (0..4).any(|a| r[a] != self.target[a]) {
+                self.last_change = Some(self.n);
+            }
+            for (series, y) in tracked.iter_mut().zip([p[0], p[1], p[2], x.attitude[2]]) {
+                series.push(y);
+            }
+            self.target = *r;
+        }
+        self.n += 1;
+    }
+
+    /// The metrics of the points pushed, at the times `time` (one per point); `stop_reason` as
+    /// [`Record::stop_reason`]. `None` without a point.
+    pub fn finish(self, s: &Scenario, time: &[f64], stop_reason: &str) -> Option<Metrics> {
+        let n = self.n;
+        if n == 0 || time.len() != n {
+            return None;
+        }
+        let t_last = time[n - 1];
+        let late_from = t_last - (t_last / 2.0).min(10.0);
+        let (mut late_sum, mut late_n) = (0.0, 0_usize);
+        for (&t, &e) in time.iter().zip(&self.errors) {
+            if t >= late_from {
+                late_sum += e;
+                late_n += 1;
+            }
+        }
+        let mut m = Metrics {
             outcome: Outcome::Lost,
-            mean_position_error_m: sum / n as f64,
-            rms_position_error_m: (sum_sq / n as f64).sqrt(),
-            max_position_error_m: max,
+            mean_position_error_m: self.sum / n as f64,
+            rms_position_error_m: (self.sum_sq / n as f64).sqrt(),
+            max_position_error_m: self.max,
             mean_position_error_late_m: late_sum / late_n.max(1) as f64,
-            final_position_error_m: last,
-            peak_tilt_deg: if any_flying { peak_tilt } else { f64::NAN },
-            crashed: crashed_at.is_some(),
-            crashed_at_s: crashed_at,
+            final_position_error_m: self.last,
+            peak_tilt_deg: if self.any_flying { self.peak_tilt } else { f64::NAN },
+            crashed: self.crashed_at.is_some(),
+            crashed_at_s: self.crashed_at,
             step_axis: None,
             rise_time_s: None,
             overshoot_pct: None,
@@ -230,120 +355,109 @@ impl Metrics {
             saturation_share: None,
             detection_time_s: None,
         };
-        m.step_response(s, r)?;
-        m.after_fault(s, r, &[px, py, pz], rz)?;
-        m.effort(r);
-        m.detection_time_s = r.column("detection_time").and_then(|d| d.last().copied()).filter(|&d| d >= 0.0);
-        m.outcome(s, r, pz, rz);
-        Some(m)
-    }
-
-    /// The [`Outcome`] (and the first fault's time and the altitude lost after it).
-    fn outcome(&mut self, s: &Scenario, r: &Record, z: &[f64], z_ref: &[f64]) {
-        let tf = first_fault_time(s);
-        let n = r.time.len();
-        let mut band_ok = true;
-        if tf.is_finite() {
-            let first = r.time.partition_point(|&t| t < tf - 1e-9);
-            let loss = (first..n).map(|k| z_ref[k] - z[k]).fold(0.0_f64, f64::max);
-            self.first_fault_s = Some(tf);
-            self.altitude_loss_m = Some(loss);
-            band_ok = loss <= OUTCOME_ALTITUDE_BAND_M;
+        if let Some(tracked) = &self.tracked {
+            m.step_response(s, time, tracked, self.target, self.last_change);
         }
-        self.outcome = if self.crashed {
+        if self.after_rotor_fault {
+            m.max_altitude_loss_after_fault_m = Some(self.rotor_loss.max(0.0));
+            m.error_5s_after_fault_m = Some(self.error_5s.unwrap_or(f64::NAN));
+        }
+        if let Some((sum, saturated)) = self.effort {
+            m.mean_motor_cmd = Some(sum / (4 * n) as f64);
+            m.saturation_share = Some(saturated as f64 / n as f64);
+        }
+        m.detection_time_s = self.detection.filter(|&d| d >= 0.0);
+        // The outcome (and the first fault's time and the altitude lost after it).
+        let mut band_ok = true;
+        if self.first_fault.is_finite() {
+            m.first_fault_s = Some(self.first_fault);
+            m.altitude_loss_m = Some(self.fault_loss);
+            band_ok = self.fault_loss <= OUTCOME_ALTITUDE_BAND_M;
+        }
+        m.outcome = if m.crashed {
             Outcome::Crashed
-        } else if r.stop_reason.is_empty() && band_ok && self.final_position_error_m < OUTCOME_FINAL_ERROR_M {
+        } else if stop_reason.is_empty() && band_ok && m.final_position_error_m < OUTCOME_FINAL_ERROR_M {
             Outcome::Survived
-        } else if z[n - 1] < OUTCOME_GROUND_Z_M {
+        } else if self.last_z < OUTCOME_GROUND_Z_M {
             Outcome::Landed
         } else {
             Outcome::Lost
         };
+        Some(m)
+    }
+}
+
+impl Metrics {
+    /// The metrics of a recorded run (a CSV file read back, say): the record's rows through a
+    /// [`Scorer`]. It must hold `position[1..3]`, `position_ref[1..3]`, `attitude[1..2]` and
+    /// `crashed` (for a "steps" reference also `attitude[3]` and `yaw_ref`); `motor_cmd[1..4]`
+    /// and `detection_time` where it has them.
+    pub fn of(s: &Scenario, r: &Record) -> Option<Self> {
+        let col = |n: &str| r.column(n);
+        let n = r.time.len();
+        let p = [col("position[1]")?, col("position[2]")?, col("position[3]")?];
+        let reference = [col("position_ref[1]")?, col("position_ref[2]")?, col("position_ref[3]")?];
+        let (roll, pitch, crashed) = (col("attitude[1]")?, col("attitude[2]")?, col("crashed")?);
+        let steps = matches!(s.reference, Reference::Steps { .. });
+        let nan = vec![f64::NAN; n];
+        let (yaw, yaw_ref) = match (col("attitude[3]"), col("yaw_ref")) {
+            (Some(y), Some(r)) => (y, r),
+            _ if steps => return None,
+            (y, r) => (y.unwrap_or(&nan), r.unwrap_or(&nan)),
+        };
+        let cmd: Vec<&[f64]> = (1..=4).filter_map(|i| col(&format!("motor_cmd[{i}]"))).collect();
+        let detection = col("detection_time");
+        let mut scorer = Scorer::new(s, n, cmd.len() == 4, detection.is_some());
+        for (k, &t) in r.time.iter().enumerate() {
+            let cmd_k = |i: usize| cmd.get(i).map_or(f64::NAN, |c| c[k]);
+            scorer.push(
+                t,
+                &Sample {
+                    position: [p[0][k], p[1][k], p[2][k]],
+                    reference: [reference[0][k], reference[1][k], reference[2][k], yaw_ref[k]],
+                    attitude: [roll[k], pitch[k], yaw[k]],
+                    crashed: crashed[k] != 0.0,
+                    motor_cmd: [cmd_k(0), cmd_k(1), cmd_k(2), cmd_k(3)],
+                    detection_time: detection.map_or(f64::NAN, |d| d[k]),
+                },
+            );
+        }
+        scorer.finish(s, &r.time, &r.stop_reason)
     }
 
-    /// Control effort and saturation, when the record has `motor_cmd[1..4]`.
-    fn effort(&mut self, r: &Record) {
-        let cols: Vec<&[f64]> = (1..=4).filter_map(|i| r.column(&format!("motor_cmd[{i}]"))).collect();
-        let n = r.time.len();
-        let [c1, c2, c3, c4] = cols.as_slice() else { return };
-        if n == 0 {
-            return;
-        }
-        // Cut to the record's length up front (no bounds check per value); the same sums in the
-        // same order.
-        let cols = [&c1[..n], &c2[..n], &c3[..n], &c4[..n]];
-        let (mut sum, mut saturated) = (0.0, 0_usize);
-        for k in 0..n {
-            let mut sat = false;
-            for c in &cols {
-                let x = c[k];
-                sum += x;
-                sat |= x <= SATURATION_TOLERANCE || x >= 1.0 - SATURATION_TOLERANCE;
-            }
-            saturated += usize::from(sat);
-        }
-        self.mean_motor_cmd = Some(sum / (4 * n) as f64);
-        self.saturation_share = Some(saturated as f64 / n as f64);
-    }
-
-    /// As `studies/scenario.py`'s `step_response`.
-    fn step_response(&mut self, s: &Scenario, r: &Record) -> Option<()> {
-        if !matches!(s.reference, Reference::Steps { .. }) {
-            return Some(());
-        }
-        let names = ["position_ref[1]", "position_ref[2]", "position_ref[3]", "yaw_ref"];
-        let target: Vec<&[f64]> = names.iter().map(|n| r.column(n)).collect::<Option<_>>()?;
-        let y: Vec<&[f64]> = ["position[1]", "position[2]", "position[3]", "attitude[3]"]
-            .iter()
-            .map(|n| r.column(n))
-            .collect::<Option<_>>()?;
-        let n = r.time.len();
+    /// As `studies/scenario.py`'s `step_response`: the axis whose set point moves most from the
+    /// start, its step after the last set-point change (`last_change`, the first point of the
+    /// last reference), over the tracked signals (x, y, z, yaw) at `time`; `target` is the last
+    /// reference.
+    fn step_response(
+        &mut self,
+        s: &Scenario,
+        time: &[f64],
+        tracked: &[Vec<f64>; 4],
+        target: [f64; 4],
+        last_change: Option<usize>,
+    ) {
         let start = [s.initial_position[0], s.initial_position[1], s.initial_position[2], 0.0];
-        let moves: Vec<f64> = (0..4).map(|a| (target[a][n - 1] - start[a]).abs()).collect();
+        let moves: [f64; 4] = std::array::from_fn(|a| (target[a] - start[a]).abs());
         // numpy.argmax: the first of equal maxima.
         let axis = (0..4).fold(0, |best, a| if moves[a] > moves[best] { a } else { best });
         if moves[axis] == 0.0 {
-            return Some(());
+            return;
         }
-        let last_change = (0..n - 1).rev().find(|&k| (0..4).any(|a| target[a][k + 1] != target[a][k]));
+        let y = &tracked[axis];
         let (t_step, y0) = match last_change {
             Some(k) => {
-                let t_step = r.time[k + 1];
-                (t_step, y[axis][r.time.partition_point(|&t| t < t_step)])
+                let t_step = time[k];
+                (t_step, y[time.partition_point(|&t| t < t_step)])
             }
             None => (0.0, start[axis]),
         };
-        let y1 = target[axis][n - 1];
-        let (rise, overshoot, settle) = step_metrics(&r.time, y[axis], t_step, y0, y1, 0.02 * (y1 - y0).abs());
+        let y1 = target[axis];
+        let (rise, overshoot, settle) = step_metrics(time, y, t_step, y0, y1, 0.02 * (y1 - y0).abs());
         self.step_axis = Some(["x", "y", "z", "yaw"][axis]);
         self.rise_time_s = Some(rise);
         self.overshoot_pct = Some(100.0 * overshoot);
         self.settling_time_2pct_s = Some(settle);
-        Some(())
-    }
-
-    /// As `studies/scenario.py`'s `after_fault`.
-    fn after_fault(&mut self, s: &Scenario, r: &Record, p: &[&[f64]; 3], z_ref: &[f64]) -> Option<()> {
-        let tf = rotor_fault_time(s);
-        if tf == f64::INFINITY {
-            return Some(());
-        }
-        let first = r.time.partition_point(|&t| t < tf - 1e-9);
-        if first == r.time.len() {
-            return Some(());
-        }
-        let loss = (first..r.time.len()).map(|k| z_ref[k] - p[2][k]).fold(f64::NEG_INFINITY, f64::max);
-        let refs = [r.column("position_ref[1]")?, r.column("position_ref[2]")?, z_ref];
-        let k5 = r.time.partition_point(|&t| t < tf + 5.0 - 1e-9);
-        let err5 = if k5 < r.time.len() {
-            ((p[0][k5] - refs[0][k5]).powi(2) + (p[1][k5] - refs[1][k5]).powi(2) + (p[2][k5] - refs[2][k5]).powi(2))
-                .sqrt()
-        } else {
-            f64::NAN
-        };
-        self.max_altitude_loss_after_fault_m = Some(loss.max(0.0));
-        self.error_5s_after_fault_m = Some(err5);
-        Some(())
     }
 }
 
@@ -377,5 +491,105 @@ mod tests {
         assert_eq!(first_fault_time(&scenario(bias)), 4.0);
         let healthy_scale = r#", "plant_parameters": {"gyro_scale[1]": 1, "gyro_fault_time": 4}"#;
         assert_eq!(first_fault_time(&scenario(healthy_scale)), f64::INFINITY);
+    }
+
+    /// A record of five points at t = 0..4 s, scored by hand: errors 0, 3, 4, 0.5, 0 m.
+    fn hand_record(crashed: [f64; 5]) -> Record {
+        let names = [
+            "position[1]",
+            "position[2]",
+            "position[3]",
+            "position_ref[1]",
+            "position_ref[2]",
+            "position_ref[3]",
+            "yaw_ref",
+            "attitude[1]",
+            "attitude[2]",
+            "attitude[3]",
+            "crashed",
+            "motor_cmd[1]",
+            "motor_cmd[2]",
+            "motor_cmd[3]",
+            "motor_cmd[4]",
+            "detection_time",
+        ];
+        let columns: Vec<Vec<f64>> = vec![
+            vec![0.0, 3.0, 0.0, 0.0, 0.0],
+            vec![0.0, 0.0, 4.0, 0.0, 0.0],
+            vec![10.0, 10.0, 10.0, 9.5, 10.0],
+            vec![0.0; 5],
+            vec![0.0; 5],
+            vec![10.0; 5],
+            vec![0.0; 5],
+            vec![0.0, 0.1, 0.0, 0.0, 0.0],
+            vec![0.0, 0.0, 0.2, 0.0, 0.0],
+            vec![0.0; 5],
+            crashed.to_vec(),
+            vec![0.5, 0.5, 1.0, 0.5, 0.5],
+            vec![0.5; 5],
+            vec![0.5; 5],
+            vec![0.5; 5],
+            vec![-1.0, -1.0, 2.5, 2.5, 2.5],
+        ];
+        let names = names.iter().map(|n| (*n).to_owned()).collect();
+        Record::from_columns("hand".into(), names, vec![0.0, 1.0, 2.0, 3.0, 4.0], &columns)
+    }
+
+    /// Every metric of a hold with a rotor fault at 1 s, against hand-worked numbers.
+    #[test]
+    fn a_hand_worked_record() {
+        let s = scenario(r#", "plant_parameters": {"fault_rotor": 1, "fault_time": 1.0}"#);
+        let m = Metrics::of(&s, &hand_record([0.0; 5])).unwrap();
+        assert_eq!(m.mean_position_error_m, 7.5 / 5.0);
+        assert_eq!(m.rms_position_error_m, (25.25_f64 / 5.0).sqrt());
+        assert_eq!(m.max_position_error_m, 4.0);
+        // The last min(10 s, half the run) = t >= 2 s: 4, 0.5, 0.
+        assert_eq!(m.mean_position_error_late_m, 4.5 / 3.0);
+        assert_eq!(m.final_position_error_m, 0.0);
+        assert!((m.peak_tilt_deg - 0.2_f64.to_degrees()).abs() < 1e-12, "{}", m.peak_tilt_deg);
+        assert_eq!((m.crashed, m.crashed_at_s), (false, None));
+        assert_eq!(m.max_altitude_loss_after_fault_m, Some(0.5));
+        assert!(m.error_5s_after_fault_m.unwrap().is_nan(), "no point 5 s after the fault");
+        assert_eq!((m.first_fault_s, m.altitude_loss_m), (Some(1.0), Some(0.5)));
+        assert_eq!(m.mean_motor_cmd, Some(10.5 / 20.0));
+        assert_eq!(m.saturation_share, Some(0.2));
+        assert_eq!(m.detection_time_s, Some(2.5));
+        assert_eq!(m.outcome, Outcome::Survived);
+        assert!(m.step_axis.is_none());
+
+        // Crashed from 3 s: the peak tilt only before.
+        let m = Metrics::of(&s, &hand_record([0.0, 0.0, 0.0, 1.0, 1.0])).unwrap();
+        assert_eq!((m.crashed, m.crashed_at_s, m.outcome), (true, Some(3.0), Outcome::Crashed));
+        // A fault 5 s later than the run: no after-fault numbers; no fault at all: no band.
+        let late = scenario(r#", "plant_parameters": {"fault_rotor": 1, "fault_time": 9.0}"#);
+        let m = Metrics::of(&late, &hand_record([0.0; 5])).unwrap();
+        assert_eq!((m.max_altitude_loss_after_fault_m, m.altitude_loss_m), (None, Some(0.0)));
+        let m = Metrics::of(&scenario(""), &hand_record([0.0; 5])).unwrap();
+        assert_eq!((m.first_fault_s, m.altitude_loss_m, m.outcome), (None, None, Outcome::Survived));
+    }
+
+    /// A step of x from 0 to 1 m at 2 s: x = 0, 0, 0.5, 1.2, 1.0 m; the step from 0.5 m (x at the
+    /// set-point change): rise 0 s (10 % and 90 % both first reached at 3 s), overshoot 40 %,
+    /// settled into 2 % of the 0.5 m step at 4 s, 2 s after the change.
+    #[test]
+    fn a_hand_worked_step() {
+        let text = r#"{"name": "t", "duration": 4, "step": 0.1, "initial_position": [0, 0, 10],
+            "reference": {"kind": "steps", "steps": [{"time": 0, "position": [0, 0, 10]}, {"time": 2, "position": [1, 0, 10]}]}}"#;
+        let s = Scenario::from_slice(text.as_bytes(), "t", Path::new(".")).unwrap();
+        let mut r = hand_record([0.0; 5]);
+        let mut columns: Vec<Vec<f64>> = r.columns().map(<[f64]>::to_vec).collect();
+        columns[0] = vec![0.0, 0.0, 0.5, 1.2, 1.0];
+        columns[1] = vec![0.0; 5];
+        columns[3] = vec![0.0, 0.0, 1.0, 1.0, 1.0];
+        r = Record::from_columns(r.controller, r.names, r.time, &columns);
+        let m = Metrics::of(&s, &r).unwrap();
+        assert_eq!(m.step_axis, Some("x"));
+        assert_eq!(m.rise_time_s, Some(0.0));
+        assert!((m.overshoot_pct.unwrap() - 40.0).abs() < 1e-9, "{:?}", m.overshoot_pct);
+        assert_eq!(m.settling_time_2pct_s, Some(2.0));
+        // Without yaw_ref a steps record cannot be scored.
+        let mut r2 = r.clone();
+        r2.names[6] = "other".into();
+        assert!(Metrics::of(&s, &r2).is_none());
     }
 }

@@ -1,8 +1,8 @@
 //! The runner's stepping loop allocates nothing: a run of 2 s and a run of 4 s of the same
 //! scenario make the same number of heap allocations (everything is reserved before the loop),
 //! with every controller of dist/fmus.json, for a held reference with a fault event inside the
-//! runs and for a steps reference (set points sorted once, before the loop), recording what the
-//! metrics need (the batch) and everything (`run`).
+//! runs and for a steps reference (set points sorted once, before the loop), recording nothing
+//! but the metrics (the batch, `run --no-csv`) and everything (`run`).
 
 use std::path::Path;
 
@@ -37,7 +37,7 @@ fn the_stepping_loop_allocates_nothing() {
         let id = &entry.identifier;
         let controller = Fmu::load(&dir.join(&entry.file)).unwrap();
         for (what, s) in [("hold", &mut hold), ("steps", &mut steps)] {
-            for (record_all, metrics_only) in [(false, false), (true, false), (true, true)] {
+            for record_all in [false, true] {
                 let mut count = |duration: f64| {
                     s.duration = duration;
                     let before = ALLOCATOR.allocations();
@@ -45,10 +45,11 @@ fn the_stepping_loop_allocates_nothing() {
                         s,
                         &plant,
                         &controller,
-                        Options { progress: false, record_all, metrics_only, ..Options::default() },
+                        Options { progress: false, record_all, ..Options::default() },
                     )
                     .unwrap();
                     assert_eq!(r.stop_reason, "");
+                    assert!(r.metrics.is_some(), "{id}, {what}: scored");
                     (ALLOCATOR.allocations() - before, r.steps)
                 };
                 let (short, short_steps) = count(2.0);
