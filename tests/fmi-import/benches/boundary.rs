@@ -5,7 +5,9 @@
 //! instance logic (no C boundary), and the memory of one instance (bytes of the instance
 //! value, heap it holds after initialization, allocations per doStep). Numbers only — run with
 //! `cargo bench -p fmi-import-test --bench boundary` after packaging; on a
-//! shared machine compare the ratios of one run.
+//! shared machine compare the ratios of one run. Last, issue 26's ratio in time: one closed-loop
+//! step of `quadsim run` (the 30 s rotor-loss job, plant + QuadPID at 1 ms, no record) against the
+//! two FMUs' own `fmi2DoStep` at 1 ms measured just before it in this process.
 
 use std::time::Instant;
 
@@ -122,10 +124,49 @@ fn main() {
         }
     }
     println!();
+    closed_loop_ratio();
+    println!();
     println!("{:<18} {:>16} {:>16} {:>24}", "FMU", "instance bytes", "heap bytes", "allocations / 1000 doSteps");
     for fmu in &fmus {
         let name = fmu.identifier;
         let (inline, heap, allocs) = memory(fmu);
         println!("{name:<18} {inline:>16} {heap:>16} {allocs:>24}");
     }
+}
+
+/// Issue 26's target in time: ns per closed-loop step of the native runner (`quadsim::run`, in
+/// this process, the FMUs of dist/: the best of 5 runs of the 30 000 steps less the best of 5 of
+/// the same job for 0.01 s, per step) over the sum of the plant's and QuadPID's own `fmi2DoStep`
+/// at 1 ms (best of 5 runs of 100 000 calls, interleaved with them).
+fn closed_loop_ratio() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dist = root.join("dist");
+    let scenario = quadsim::Scenario::load(&root.join("scenarios/rotor_loss_12s.json")).expect("the job's scenario");
+    let plant = quadsim::Fmu::load(&dist.join("QuadrotorPlant.fmu")).expect("dist/QuadrotorPlant.fmu");
+    let controller = quadsim::Fmu::load(&dist.join("QuadPID.fmu")).expect("dist/QuadPID.fmu");
+    // The run's wall_s includes instantiation and initialization: the same job for 0.01 s is
+    // subtracted (as benches/profile.py does with instructions).
+    let short = quadsim::Scenario { duration: 0.01, ..scenario.clone() };
+    let fly = |s: &quadsim::Scenario| {
+        let r = quadsim::run(s, &plant, &controller, quadsim::Options::default()).expect("the job runs");
+        (r.wall_s, r.steps)
+    };
+    let (mut long_s, mut short_s, mut plant_ns, mut ctrl_ns) =
+        (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let (mut long_n, mut short_n) = (0, 0);
+    for _ in 0..5 {
+        plant_ns = plant_ns.min(c_abi(packaging::plant().identifier, 0.001, 100_000).0);
+        ctrl_ns = ctrl_ns.min(c_abi("QuadPID", 0.001, 100_000).0);
+        let (w, n) = fly(&scenario);
+        (long_s, long_n) = (long_s.min(w), n);
+        let (w, n) = fly(&short);
+        (short_s, short_n) = (short_s.min(w), n);
+    }
+    let loop_ns = (long_s - short_s) / (long_n - short_n) as f64 * 1e9;
+    println!(
+        "closed loop (quadsim::run, rotor_loss_12s, plant + QuadPID, 1 ms): {loop_ns:.0} ns per step; plant doStep \
+         {plant_ns:.0} ns + QuadPID doStep {ctrl_ns:.0} ns = {:.0} ns; ratio {:.2} (issue 26: <= 1.5)",
+        plant_ns + ctrl_ns,
+        loop_ns / (plant_ns + ctrl_ns)
+    );
 }
