@@ -53,8 +53,14 @@ pub fn params(s: &Scenario) -> Result<Params, String> {
 /// The rotor effectiveness once every scheduled `rotor_effectiveness` fault has happened
 /// (later events overriding earlier ones, as the runner applies them).
 pub fn effectiveness(s: &Scenario) -> [f64; 4] {
+    effectiveness_until(s, f64::INFINITY)
+}
+
+/// [`effectiveness`] with only the faults at times `≤ until` (s).
+fn effectiveness_until(s: &Scenario, until: f64) -> [f64; 4] {
     let mut e = [1.0; 4];
-    let mut faults: Vec<_> = s.faults.iter().filter(|f| f.input == FaultInput::RotorEffectiveness).collect();
+    let mut faults: Vec<_> =
+        s.faults.iter().filter(|f| f.input == FaultInput::RotorEffectiveness && f.time <= until).collect();
     faults.sort_by(|a, b| a.time.total_cmp(&b.time));
     for f in faults {
         match (&f.value, f.index) {
@@ -71,21 +77,136 @@ pub fn effectiveness(s: &Scenario) -> [f64; 4] {
     e
 }
 
+/// The two rotor faults of a scenario with exactly two times of `rotor_effectiveness` events:
+/// `(effectiveness after the first, time between them)`; `None` otherwise.
+pub fn first_of_two_faults(s: &Scenario) -> Option<([f64; 4], f64)> {
+    let mut times: Vec<f64> =
+        s.faults.iter().filter(|f| f.input == FaultInput::RotorEffectiveness).map(|f| f.time).collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    if times.len() != 2 {
+        return None;
+    }
+    Some((effectiveness_until(s, times[0]), times[1] - times[0]))
+}
+
+/// The altitude band of the `transient` answer (m): a case stays within it if the transient bound
+/// loses no more.
+pub const TRANSIENT_BAND: f64 = 1.0;
+
+/// The `transient` object of a two-fault scenario: [`feasibility::double_fault_transient`] from the
+/// first fault's effectiveness to the final one, the gap between them (the bound's loss in m,
+/// `within_band` if it is at most [`TRANSIENT_BAND`] and the bound recovers, the spin and thrusts
+/// it started from; `slowest_start`: the same bound from the start whose spin is nearest 0, which
+/// is not a bound on every law but on one that holds the yaw as still as the first fault's steady
+/// states allow). `None` for another scenario or a non-symmetric airframe.
+pub fn transient(s: &Scenario, p: &Params, e: [f64; 4]) -> Option<serde_json::Value> {
+    let (e1, gap) = first_of_two_faults(s)?;
+    let d = feasibility::double_fault_transient(p, e1, e, Some(gap), &feasibility::DoubleFaultOptions::default())?;
+    let b = d.bound;
+    Some(serde_json::json!({
+        "loss_m": b.loss,
+        "recovered": b.recovered,
+        "band_m": TRANSIENT_BAND,
+        "within_band": b.recovered && b.loss <= TRANSIENT_BAND,
+        "effectiveness_before": e1,
+        "gap_s": gap,
+        "start": d.start,
+        "spin_before_rad_s": d.spin_before,
+        "spin_range_before_rad_s": d.spin_range_before,
+        "thrusts_before_n": d.thrusts_before,
+        "steady_spins_before_rad_s": d.steady_spins,
+        "steady_states_before": d.steady_states,
+        "steady_states_in_reach": d.steady_states_in_reach,
+        "reachable_spins_rad_s": d.reachable_spins,
+        "time_of_lowest_s": b.time_of_lowest,
+        "sink_speed_m_s": b.sink_speed,
+        "weight_carried_at_s": b.weight_carried_at,
+        "slowest_start": {"loss_m": d.slowest.loss, "recovered": d.slowest.recovered,
+            "spin_before_rad_s": d.slowest_spin_before},
+    }))
+}
+
 /// Grid levels per rotor of the descent bound ([`feasibility::most_steady_lift`]).
 pub const DESCENT_LEVELS: usize = 40;
 
 /// `{"effectiveness", "verdict"}` of a scenario; without a steady hover also `"descent"`: the most
 /// lift a steady state gives within the limits and the slowest steady sink it leaves (m/s), to hold
-/// against the plant's `crash_speed`.
+/// against the plant's `crash_speed`; with two rotor faults at two times also `"transient"`
+/// ([`transient`]): the altitude any law loses while the spin builds after the second.
 pub fn of(s: &Scenario) -> Result<serde_json::Value, String> {
     let e = effectiveness(s);
     let p = params(s)?;
     let v = feasibility::verdict(&p, e);
-    if v.feasible {
-        return Ok(serde_json::json!({"effectiveness": e, "verdict": v}));
+    let mut out = if v.feasible {
+        serde_json::json!({"effectiveness": e, "verdict": v})
+    } else {
+        let lift = feasibility::most_steady_lift(&p, e, DESCENT_LEVELS);
+        let sink = feasibility::steady_sink(&p, lift);
+        serde_json::json!({"effectiveness": e, "verdict": v,
+            "descent": {"most_steady_lift_n": lift, "slowest_sink_m_s": sink}})
+    };
+    if let Some(t) = transient(s, &p, e) {
+        out["transient"] = t;
     }
-    let lift = feasibility::most_steady_lift(&p, e, DESCENT_LEVELS);
-    let sink = feasibility::steady_sink(&p, lift);
-    Ok(serde_json::json!({"effectiveness": e, "verdict": v,
-        "descent": {"most_steady_lift_n": lift, "slowest_sink_m_s": sink}}))
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario(faults: &str) -> Scenario {
+        let text = format!(
+            r#"{{"name": "t", "duration": 8, "step": 0.01, "reference": {{"kind": "hold"}}, "faults": [{faults}]}}"#
+        );
+        Scenario::from_slice(text.as_bytes(), "test", std::path::Path::new(".")).unwrap()
+    }
+
+    /// Rotor 1 lost at 2 s, rotor 2 at 65 % at 3 s (PAPER_002): steady-feasible, and the
+    /// `transient` from the first fault's effectiveness 1 s later: no steady state of the single
+    /// loss within reach by then, so the start is any spin within reach, and the bound loses
+    /// 0.646 m (`feasibility::double_fault_transient`, crates/feasibility/tests/transient.rs);
+    /// 4 s apart, a steady spin of the single loss is within reach and nothing need be lost. The
+    /// existing fields are unchanged.
+    #[test]
+    fn two_rotor_faults_give_the_transient_bound() {
+        let two = |t2: f64| {
+            scenario(&format!(
+                r#"{{"time": 2, "input": "rotor_effectiveness", "index": 1, "value": 0}},
+                   {{"time": {t2}, "input": "rotor_effectiveness", "index": 2, "value": 0.65}}"#
+            ))
+        };
+        let s = two(3.0);
+        assert_eq!(first_of_two_faults(&s), Some(([0.0, 1.0, 1.0, 1.0], 1.0)));
+        let v = of(&s).unwrap();
+        assert_eq!(v["effectiveness"], serde_json::json!([0.0, 0.65, 1.0, 1.0]));
+        assert_eq!(
+            v["verdict"],
+            serde_json::to_value(feasibility::verdict(&params(&s).unwrap(), [0.0, 0.65, 1.0, 1.0])).unwrap()
+        );
+        assert_eq!(v["verdict"]["feasible"], true);
+        let t = &v["transient"];
+        assert_eq!(t["effectiveness_before"], serde_json::json!([0.0, 1.0, 1.0, 1.0]));
+        assert_eq!((t["gap_s"].as_f64(), t["band_m"].as_f64()), (Some(1.0), Some(TRANSIENT_BAND)));
+        assert_eq!(t["start"], "Reachable");
+        let loss = t["loss_m"].as_f64().unwrap();
+        assert!((loss - 0.646).abs() < 0.005 && t["within_band"] == true && t["recovered"] == true, "{t}");
+        let r0 = t["spin_before_rad_s"].as_f64().unwrap();
+        let reach = t["reachable_spins_rad_s"].as_array().unwrap();
+        assert!(r0 >= reach[0].as_f64().unwrap() && r0 <= reach[1].as_f64().unwrap(), "{t}");
+        let later = of(&two(6.0)).unwrap();
+        assert_eq!(
+            (later["transient"]["start"].as_str(), later["transient"]["loss_m"].as_f64()),
+            (Some("Steady"), Some(0.0))
+        );
+        // One fault, or both at one time: no `transient`.
+        let one = scenario(r#"{"time": 2, "input": "rotor_effectiveness", "index": 1, "value": 0}"#);
+        assert!(of(&one).unwrap().get("transient").is_none());
+        let together = scenario(
+            r#"{"time": 2, "input": "rotor_effectiveness", "index": 1, "value": 0.6},
+               {"time": 2, "input": "rotor_effectiveness", "index": 2, "value": 0}"#,
+        );
+        assert!(of(&together).unwrap().get("transient").is_none());
+    }
 }

@@ -56,7 +56,8 @@ usage:
       plant parameters) with the rotor effectiveness left after every scheduled rotor fault:
       {\"effectiveness\", \"verdict\": {\"feasible\", \"mode\", \"margin\", \"thrusts\", ...}}; --batch: one
       line {\"id\", \"effectiveness\", \"verdict\"} (or {\"id\", \"error\"}) per input line {\"id\", \"scenario\"},
-      in input order.
+      in input order. A scenario with rotor faults at two times also gets \"transient\": the lower bound
+      on the altitude any law loses through the spin-up after the second (\"loss_m\", \"within_band\").
 SCENARIO.json may be `-` (run, expand, metrics, feasible): the scenario on standard input, named NAME in
 errors, a table reference's CSV relative to DIR (default: the working directory).
 FMU arguments are paths, or file names in $QUAD_FMU_DIR (default: dist/).
@@ -136,7 +137,7 @@ fn run(args: &[String]) -> Result<(), String> {
     let out = f.values.get("--out").map(PathBuf::from).unwrap_or_else(|| Path::new("studies/out").join(&s.name));
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut table = serde_json::Map::new();
-    // Without the CSV only what the metrics read of the record is recorded.
+    // Without the CSV nothing is recorded but the times: the run scores itself as it flies.
     let csv = !f.switches.iter().any(|s| s == "--no-csv");
     for (label, run) in &runs {
         let controller_arg = run.controller.clone().unwrap_or_else(|| "QuadPID.fmu".into());
@@ -145,10 +146,10 @@ fn run(args: &[String]) -> Result<(), String> {
             run,
             &plant,
             &controller,
-            Options { progress: !quiet, record_all: true, metrics_only: !csv, mapping: mapping.as_ref() },
+            Options { progress: !quiet, record_all: csv, mapping: mapping.as_ref() },
         )
         .map_err(|e| e.to_string())?;
-        let metrics = Metrics::of(run, &record);
+        let metrics = record.metrics.clone();
         let label = if label.is_empty() { record.controller.clone() } else { label.clone() };
         if csv {
             let csv = out.join(format!("{}.csv", label.replace([' ', '/'], "_")));
@@ -488,7 +489,7 @@ fn case(
     };
     let options = Options { mapping: own.as_ref().or(mapping), ..Options::default() };
     let record = quadsim::run(&s, plant, &controller, options).map_err(|e| (id.clone(), e.to_string()))?;
-    let mut answer = summary(&s, &record, Metrics::of(&s, &record).as_ref(), timing);
+    let mut answer = summary(&s, &record, record.metrics.as_ref(), timing);
     answer["id"] = id;
     Ok(answer)
 }

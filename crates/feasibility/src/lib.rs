@@ -84,6 +84,11 @@
 //! | rotor 1 at 80 %, rotor 4 lost | yes | three, relaxed | 6.446, 3.942, 8.346, 0 | −2.21, −4.38, 12.40 | 0.376 | 0.1215 |
 //!
 //! A single complete loss stays feasible down to T_max = 7.34 N (7.13 N without rotor inertia).
+//! Reaching that hover from hover on four rotors is another matter: the spin has to build first,
+//! and [`transient`] bounds the altitude lost on the way (the 1 m band needs T_max ≥ 8.35 N).
+//! [`transient_loss_bound_from`] generalizes the bound to any effectiveness after a fault (partial
+//! rotors, complete losses) from any level flight (thrusts and spin), and [`double_fault_transient`]
+//! applies it to a second fault from the most favourable steady state of the first.
 //!
 //! What the search cannot guarantee: roots of the S scan closer together than the scan step can be missed,
 //! and the global optimum over d is found by grid plus local search (not proven global). The tests check
@@ -92,6 +97,13 @@
 
 use airframe::{Params, SPIN, Vec3};
 use serde::Serialize;
+
+pub mod transient;
+pub use transient::{
+    DoubleFaultOptions, DoubleFaultTransient, FaultStart, StartKind, TransientBound, TransientOptions,
+    double_fault_transient, greedy_transient_loss, lift_at_spin_bound, lift_at_spin_bound_with, spin_bound,
+    steady_states, transient_loss_bound, transient_loss_bound_from, transient_thrust_limit,
+};
 
 /// Bound on |r| (rad/s) of the scan for the yaw rate when J_x ≠ J_y (with J_x = J_y no scan is needed).
 pub const MAX_SPIN_RATE: f64 = 200.0;
