@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{785e6e91-6425-6872-33a4-77d2658156ff}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea, ICRA 2014 and IJRR 2016; Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021), holds position and lands on command. A second rotor fault is estimated jointly with the first and every rotor flown on its estimate (flight_mode: four, three, two opposite rotors, emergency landing); a gyro failure is not taken for a rotor loss. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadFaultTolerant" guid="{b5b95509-544a-5637-6ccb-131c60cb5a98}" description="Fault-tolerant quadrotor controller: the cascaded PID in healthy flight; after the complete loss of any one rotor (told through rotor_health, or detected and isolated from the measurements), or of two opposite rotors (told), it gives up yaw and controls the thrust direction while spinning (reduced-attitude dynamic inversion with the full rigid-body model, allocation over the three remaining rotors; Mueller &amp; D&apos;Andrea, ICRA 2014 and IJRR 2016; Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021), holds position and lands on command. A second rotor fault is estimated jointly with the first and every rotor flown on its estimate (flight_mode: four, three, two opposite rotors, emergency landing); a gyro failure is not taken for a rotor loss. Shares the project&apos;s common controller interface." version="0.1.0" generationTool="fmi2-cs 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0" license="MIT OR Apache-2.0">
   <CoSimulation modelIdentifier="QuadFaultTolerant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -404,187 +404,195 @@
       <Real min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="inner_loop" valueReference="94" description="Rotational inner loop, healthy flight and three-rotor law alike: 1 = model inversion (the default) (the torque from the full rigid-body model: inertia, Coriolis, rotor gyroscopic momentum, damping), 2 = incremental NDI (the torque increment that turns the measured angular acceleration into the desired one; needs only the inertia as control effectiveness; Smeur, Chu &amp; de Croon 2016, Sun, Wang, Chu &amp; de Visser 2021)" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="reflex_collective" valueReference="94" description="Not told, rotors small for the airframe only (as small_rotor_thrust_priority): while the reflex acts, the thrust the failing rotor no longer makes (1 - e times its command) and the thrust the reflex takes off its opposite rotor are put, this many times over and shared equally, on the two rotors next to it (the loss&apos;s lift at once, before the detection is confirmed; their yaw torque is the way the loss spins the body anyway). 0 = off (the law before)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="2.0" start="1.5"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="indi_filter_frequency" valueReference="95" description="INDI: natural frequency of the second-order filter on the gyro (its derivative is the measured angular acceleration) and, synchronized, on the rotor-model torque" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="1.0" max="1000.0" start="50.0"/>
+    <ScalarVariable name="inner_loop" valueReference="95" description="Rotational inner loop, healthy flight and three-rotor law alike: 1 = model inversion (the default) (the torque from the full rigid-body model: inertia, Coriolis, rotor gyroscopic momentum, damping), 2 = incremental NDI (the torque increment that turns the measured angular acceleration into the desired one; needs only the inertia as control effectiveness; Smeur, Chu &amp; de Croon 2016, Sun, Wang, Chu &amp; de Visser 2021)" causality="parameter" variability="fixed">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="indi_filter_damping" valueReference="96" description="INDI: damping ratio of that filter" causality="parameter" variability="fixed">
-      <Real min="0.1" max="2.0" start="0.55"/>
+    <ScalarVariable name="indi_filter_frequency" valueReference="96" description="INDI: natural frequency of the second-order filter on the gyro (its derivative is the measured angular acceleration) and, synchronized, on the rotor-model torque" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="1.0" max="1000.0" start="50.0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="ft_attitude_frequency" valueReference="97" description="Three-rotor law: natural frequency of the reduced-attitude (thrust-direction) loop" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.1" max="100.0" start="7.0"/>
+    <ScalarVariable name="indi_filter_damping" valueReference="97" description="INDI: damping ratio of that filter" causality="parameter" variability="fixed">
+      <Real min="0.1" max="2.0" start="0.55"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="ft_attitude_damping" valueReference="98" description="Three-rotor law: damping ratio of the reduced-attitude loop" causality="parameter" variability="fixed">
-      <Real min="0.05" max="5.0" start="0.5"/>
+    <ScalarVariable name="ft_attitude_frequency" valueReference="98" description="Three-rotor law: natural frequency of the reduced-attitude (thrust-direction) loop" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.1" max="100.0" start="7.0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="ft_position_kp" valueReference="99" description="Three-rotor law: horizontal position P gain (acceleration per metre)" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" max="100.0" start="2.0"/>
+    <ScalarVariable name="ft_attitude_damping" valueReference="99" description="Three-rotor law: damping ratio of the reduced-attitude loop" causality="parameter" variability="fixed">
+      <Real min="0.05" max="5.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="ft_position_ki" valueReference="100" description="Three-rotor law: horizontal position I gain" causality="parameter" variability="fixed">
-      <Real unit="1/s3" min="0.0" max="100.0" start="0.3"/>
+    <ScalarVariable name="ft_position_kp" valueReference="100" description="Three-rotor law: horizontal position P gain (acceleration per metre)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="ft_position_kd" valueReference="101" description="Three-rotor law: horizontal velocity gain" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="100.0" start="2.5"/>
+    <ScalarVariable name="ft_position_ki" valueReference="101" description="Three-rotor law: horizontal position I gain" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" max="100.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="ft_altitude_kp" valueReference="102" description="Three-rotor law: altitude P gain" causality="parameter" variability="fixed">
-      <Real unit="1/s2" min="0.0" max="100.0" start="6.0"/>
+    <ScalarVariable name="ft_position_kd" valueReference="102" description="Three-rotor law: horizontal velocity gain" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="100.0" start="2.5"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="ft_altitude_ki" valueReference="103" description="Three-rotor law: altitude I gain" causality="parameter" variability="fixed">
-      <Real unit="1/s3" min="0.0" max="100.0" start="3.0"/>
+    <ScalarVariable name="ft_altitude_kp" valueReference="103" description="Three-rotor law: altitude P gain" causality="parameter" variability="fixed">
+      <Real unit="1/s2" min="0.0" max="100.0" start="6.0"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="ft_altitude_kd" valueReference="104" description="Three-rotor law: vertical velocity gain (also the descent-rate gain while landing)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" max="100.0" start="5.0"/>
+    <ScalarVariable name="ft_altitude_ki" valueReference="104" description="Three-rotor law: altitude I gain" causality="parameter" variability="fixed">
+      <Real unit="1/s3" min="0.0" max="100.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="ft_max_tilt" valueReference="105" description="Three-rotor law: largest tilt of the desired thrust direction" causality="parameter" variability="fixed">
-      <Real unit="rad" min="0.0" max="1.2" start="0.35"/>
-    </ScalarVariable>
-    <!-- index 107 -->
-    <ScalarVariable name="ft_max_vertical_accel" valueReference="106" description="Three-rotor law: limit on the vertical acceleration command" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
-    </ScalarVariable>
-    <!-- index 108 -->
-    <ScalarVariable name="ft_integral_limit" valueReference="107" description="Three-rotor law: clamp on the position and altitude integrators (m s)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="100.0" start="2.0"/>
-    </ScalarVariable>
-    <!-- index 109 -->
-    <ScalarVariable name="opposite_rotor_thrust" valueReference="108" description="Three-rotor law: thrust of the rotor opposite the lost one at the relaxed-hover equilibrium it steers to (its torque acts one way only; the bias makes it usable both ways). Used fully above 10 rad/s of spin, faded in from 5 rad/s" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" max="100.0" start="1.0"/>
-    </ScalarVariable>
-    <!-- index 110 -->
-    <ScalarVariable name="prediction_time" valueReference="109" description="Three-rotor law: the attitude is predicted this far ahead along the measured rate (sampling, input hold and rotor lag delay the torque while the body spins)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" max="0.1" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 111 -->
-    <ScalarVariable name="lag_compensation" valueReference="110" description="Three-rotor law: fraction of the dead-beat inverse of the rotor lag added to the thrust commands (0 off, 1 dead-beat)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 112 -->
-    <ScalarVariable name="landing_speed" valueReference="111" description="Three-rotor law: with position_ref[3] &lt;= 0 the vehicle descends at this rate down to 1 m, slowing to 30 % of it at 0.3 m, and cuts the motors below 0.02 m (touch-down)" causality="parameter" variability="fixed">
-      <Real unit="m/s" min="0.05" max="3.0" start="0.5"/>
-    </ScalarVariable>
-    <!-- index 113 -->
-    <ScalarVariable name="position_fade_rate" valueReference="112" description="Three-rotor law: level first, then position. Below this spin rate the horizontal position loop&apos;s output is scaled by (|r|/position_fade_rate)^2 (while the spin builds up the thrust direction is barely controllable); 0 = full gain always" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100.0" start="10.0"/>
-    </ScalarVariable>
-    <!-- index 114 -->
-    <ScalarVariable name="two_rotor_output_angle" valueReference="113" description="Two opposite rotors lost (told): the angle, from the remaining pair&apos;s single torque axis in the sense of the spin, of the one reduced-attitude output that axis controls, y = cos(chi) n_x + sin(chi) n_y (the output redefinition of Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021); the other combination is internal dynamics" causality="parameter" variability="fixed">
-      <Real unit="rad" min="-3.15" max="3.15" start="0.95"/>
-    </ScalarVariable>
-    <!-- index 115 -->
-    <ScalarVariable name="coupling_steering" valueReference="114" description="Three-rotor law: while the rotor opposite the lost one would have to pull (its torque acts one way) and the rotors&apos; gyroscopic momentum still dominates the coupling (before the spin builds up), the rate about the remaining pair&apos;s torque axis is steered (at this gain) to the value whose gyroscopic coupling gives the wanted acceleration instead; takes out the rate the loss builds up during the command delay. 0 = off (the law without it)" causality="parameter" variability="fixed">
+    <ScalarVariable name="ft_altitude_kd" valueReference="105" description="Three-rotor law: vertical velocity gain (also the descent-rate gain while landing)" causality="parameter" variability="fixed">
       <Real unit="1/s" min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="ft_max_tilt" valueReference="106" description="Three-rotor law: largest tilt of the desired thrust direction" causality="parameter" variability="fixed">
+      <Real unit="rad" min="0.0" max="1.2" start="0.35"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="ft_max_vertical_accel" valueReference="107" description="Three-rotor law: limit on the vertical acceleration command" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="ft_integral_limit" valueReference="108" description="Three-rotor law: clamp on the position and altitude integrators (m s)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="100.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="opposite_rotor_thrust" valueReference="109" description="Three-rotor law: thrust of the rotor opposite the lost one at the relaxed-hover equilibrium it steers to (its torque acts one way only; the bias makes it usable both ways). Used fully above 10 rad/s of spin, faded in from 5 rad/s" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="prediction_time" valueReference="110" description="Three-rotor law: the attitude is predicted this far ahead along the measured rate (sampling, input hold and rotor lag delay the torque while the body spins)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="lag_compensation" valueReference="111" description="Three-rotor law: fraction of the dead-beat inverse of the rotor lag added to the thrust commands (0 off, 1 dead-beat)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="landing_speed" valueReference="112" description="Three-rotor law: with position_ref[3] &lt;= 0 the vehicle descends at this rate down to 1 m, slowing to 30 % of it at 0.3 m, and cuts the motors below 0.02 m (touch-down)" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.05" max="3.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="position_fade_rate" valueReference="113" description="Three-rotor law: level first, then position. Below this spin rate the horizontal position loop&apos;s output is scaled by (|r|/position_fade_rate)^2 (while the spin builds up the thrust direction is barely controllable); 0 = full gain always" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="two_rotor_output_angle" valueReference="114" description="Two opposite rotors lost (told): the angle, from the remaining pair&apos;s single torque axis in the sense of the spin, of the one reduced-attitude output that axis controls, y = cos(chi) n_x + sin(chi) n_y (the output redefinition of Sun, Wang, Chu &amp; de Visser, IEEE T-RO 2021); the other combination is internal dynamics" causality="parameter" variability="fixed">
+      <Real unit="rad" min="-3.15" max="3.15" start="0.95"/>
+    </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="equilibrium_switch_share" valueReference="115" description="Three-rotor law: when the opposite_rotor_thrust equilibrium would ask a rotor next to the lost one for more than this share of the thrust it can make (max_rotor_thrust, or its estimate), the target is instead the relaxed hover with the largest margin on every rotor&apos;s limit (the feasibility oracle&apos;s equilibrium, Mueller &amp; D&apos;Andrea 2014/2016): small rotors fly the equilibrium that needs least of them. A weakened neighbour switches at 0.9 regardless; 10 = only then (the law before)" causality="parameter" variability="fixed">
-      <Real min="0.0" max="10.0" start="0.9"/>
+    <ScalarVariable name="coupling_steering" valueReference="115" description="Three-rotor law: while the rotor opposite the lost one would have to pull (its torque acts one way) and the rotors&apos; gyroscopic momentum still dominates the coupling (before the spin builds up), the rate about the remaining pair&apos;s torque axis is steered (at this gain) to the value whose gyroscopic coupling gives the wanted acceleration instead; takes out the rate the loss builds up during the command delay. 0 = off (the law without it)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="coupling_estimation" valueReference="116" description="Three-rotor law: 1 = estimate the roll/pitch rate coupling r (J_z - J_x) + h_r online (least squares on the measured angular acceleration, the assumed inertia and rotor inertia as the prior) and fly on the estimate; 0 = the assumed airframe&apos;s. With the yaw inertia or rotor_inertia off the assumption the model&apos;s coupling has the wrong size and, during the spin-up, the wrong sign" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="1"/>
+    <ScalarVariable name="equilibrium_switch_share" valueReference="116" description="Three-rotor law: when the opposite_rotor_thrust equilibrium would ask a rotor next to the lost one for more than this share of the thrust it can make (max_rotor_thrust, or its estimate), the target is instead the relaxed hover with the largest margin on every rotor&apos;s limit (the feasibility oracle&apos;s equilibrium, Mueller &amp; D&apos;Andrea 2014/2016): small rotors fly the equilibrium that needs least of them. A weakened neighbour switches at 0.9 regardless; 10 = only then (the law before)" causality="parameter" variability="fixed">
+      <Real min="0.0" max="10.0" start="0.9"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="rotor_time_constant" valueReference="117" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
-    </ScalarVariable>
-    <!-- index 119 -->
-    <ScalarVariable name="rotational_damping[1]" valueReference="118" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
-    </ScalarVariable>
-    <!-- index 120 -->
-    <ScalarVariable name="rotational_damping[2]" valueReference="119" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
-    </ScalarVariable>
-    <!-- index 121 -->
-    <ScalarVariable name="rotational_damping[3]" valueReference="120" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
-    </ScalarVariable>
-    <!-- index 122 -->
-    <ScalarVariable name="rotor_inertia" valueReference="121" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
-    </ScalarVariable>
-    <!-- index 123 -->
-    <ScalarVariable name="max_rotor_speed" valueReference="122" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
-    </ScalarVariable>
-    <!-- index 124 -->
-    <ScalarVariable name="detection_threshold" valueReference="123" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
-      <Real min="0.0" max="1.0" start="0.6"/>
-    </ScalarVariable>
-    <!-- index 125 -->
-    <ScalarVariable name="detection_persistence" valueReference="124" description="Not told: ... for this long" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
-    </ScalarVariable>
-    <!-- index 126 -->
-    <ScalarVariable name="detection_filter" valueReference="125" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
-      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
-    </ScalarVariable>
-    <!-- index 127 -->
-    <ScalarVariable name="detection_min_thrust" valueReference="126" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
-    </ScalarVariable>
-    <!-- index 128 -->
-    <ScalarVariable name="detection_thrust_consistency" valueReference="127" description="Not told: a rotor is judged weakened (the reflex, the estimate, the declaration) only when the thrust residual (accelerometer z) shows at least this share of the thrust the torque/thrust fit says it lost (a rotor loss takes thrust; a failed gyro axis makes a torque residual without a thrust deficit); 0 = off" causality="parameter" variability="fixed">
+    <ScalarVariable name="small_rotor_thrust_priority" valueReference="117" description="Three-rotor law, rotors small for the airframe only (the single-loss bias equilibrium would ask a neighbour of the lost rotor more than equilibrium_switch_share of max_rotor_thrust): when the total thrust asked cannot be made with the torque asked, this share of the torque about the remaining pair&apos;s axis (the one that costs the pair&apos;s lift) is given up before the thrust is cut (altitude priority while the spin builds; the transient bound of crates/feasibility). 0 = torque first always (the law before)" causality="parameter" variability="fixed">
       <Real min="0.0" max="1.0" start="0.3"/>
     </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="coupling_estimation" valueReference="118" description="Three-rotor law: 1 = estimate the roll/pitch rate coupling r (J_z - J_x) + h_r online (least squares on the measured angular acceleration, the assumed inertia and rotor inertia as the prior) and fly on the estimate; 0 = the assumed airframe&apos;s. With the yaw inertia or rotor_inertia off the assumption the model&apos;s coupling has the wrong size and, during the spin-up, the wrong sign" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="rotor_time_constant" valueReference="119" description="Assumed motor lag time constant (the plant&apos;s rotor_time_constant)" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="rotational_damping[1]" valueReference="120" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="rotational_damping[2]" valueReference="121" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="rotational_damping[3]" valueReference="122" description="Assumed rotational damping per body axis (the plant&apos;s rotational_damping)" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" max="10.0" start="0.014"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="rotor_inertia" valueReference="123" description="Assumed moment of inertia of one rotor (gyroscopic term)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" max="1.0" start="6e-5"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="max_rotor_speed" valueReference="124" description="Assumed rotor speed at max_rotor_thrust" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" max="100000.0" start="1000.0"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="detection_threshold" valueReference="125" description="Not told: a rotor is declared faulty (and the three-rotor law takes over without it) when its effectiveness estimate stays below this" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.6"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="detection_persistence" valueReference="126" description="Not told: ... for this long" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.0" max="1.0" start="0.015"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="detection_filter" valueReference="127" description="Not told: time constant of the low-pass filter on the torque/thrust residual" causality="parameter" variability="fixed">
+      <Real unit="s" min="0.001" max="1.0" start="0.005"/>
+    </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="rotor_health_estimate[1]" valueReference="128" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
-      <Real/>
+    <ScalarVariable name="detection_min_thrust" valueReference="128" description="Not told: rotors expected to make less thrust than this are not judged" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" max="100.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="rotor_health_estimate[2]" valueReference="129" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
-      <Real/>
+    <ScalarVariable name="detection_thrust_consistency" valueReference="129" description="Not told: a rotor is judged weakened (the reflex, the estimate, the declaration) only when the thrust residual (accelerometer z) shows at least this share of the thrust the torque/thrust fit says it lost (a rotor loss takes thrust; a failed gyro axis makes a torque residual without a thrust deficit); 0 = off" causality="parameter" variability="fixed">
+      <Real min="0.0" max="1.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="rotor_health_estimate[3]" valueReference="130" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[1]" valueReference="130" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="rotor_health_estimate[4]" valueReference="131" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+    <ScalarVariable name="rotor_health_estimate[2]" valueReference="131" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
       <Real/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="detected_rotor" valueReference="132" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
-      <Integer/>
+    <ScalarVariable name="rotor_health_estimate[3]" valueReference="132" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+      <Real/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="detection_time" valueReference="133" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
-      <Real unit="s"/>
+    <ScalarVariable name="rotor_health_estimate[4]" valueReference="133" description="Estimated effectiveness of each rotor from the torque/thrust residual (1 for rotors not isolated); latched once the isolated rotor is no longer driven" causality="output" variability="discrete">
+      <Real/>
     </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="lost_rotor" valueReference="134" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies and while the spinning law still flies a rotor weakened below the four-rotor limit (not told: commanded to a share of its estimated thrust, counted on in the allocation and the relaxed-hover equilibrium)" causality="output" variability="discrete">
+    <ScalarVariable name="detected_rotor" valueReference="134" description="Rotor declared faulty by the detector (1..4), 0 while none" causality="output" variability="discrete">
       <Integer/>
     </ScalarVariable>
     <!-- index 136 -->
-    <ScalarVariable name="flight_mode" valueReference="135" description="Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 spinning (three rotors, one lost; or, not told, four with one weakened below the four-rotor limit flown at a share of its estimate, lost_rotor 0), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)" causality="output" variability="discrete">
-      <Integer/>
+    <ScalarVariable name="detection_time" valueReference="135" description="Time since initialization at which the detector declared the fault (-1 before)" causality="output" variability="discrete">
+      <Real unit="s"/>
     </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="residual[1]" valueReference="136" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
-      <Real unit="N"/>
+    <ScalarVariable name="lost_rotor" valueReference="136" description="Rotor the three-rotor law treats as lost (1..4; from rotor_health when told, from the detector when not), 0 while the cascaded PID flies and while the spinning law still flies a rotor weakened below the four-rotor limit (not told: commanded to a share of its estimated thrust, counted on in the allocation and the relaxed-hover equilibrium)" causality="output" variability="discrete">
+      <Integer/>
     </ScalarVariable>
     <!-- index 138 -->
-    <ScalarVariable name="residual[2]" valueReference="137" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
-      <Real unit="N"/>
+    <ScalarVariable name="flight_mode" valueReference="137" description="Mode the law flies: 0 four rotors (the cascaded PID, weakened rotors compensated), 1 spinning (three rotors, one lost; or, not told, four with one weakened below the four-rotor limit flown at a share of its estimate, lost_rotor 0), 2 two opposite rotors, 3 emergency landing (no steady state on what is left: a controlled descent to touch-down)" causality="output" variability="discrete">
+      <Integer/>
     </ScalarVariable>
     <!-- index 139 -->
-    <ScalarVariable name="residual[3]" valueReference="138" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[1]" valueReference="138" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 140 -->
-    <ScalarVariable name="thrust_direction_error" valueReference="139" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
+    <ScalarVariable name="residual[2]" valueReference="139" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable name="residual[3]" valueReference="140" description="Filtered detection residual: roll and pitch torque residual divided by the arm length, and thrust residual (all in N)" causality="output" variability="discrete">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable name="thrust_direction_error" valueReference="141" description="Three-rotor law: distance of the desired thrust direction in body axes from the target spin axis (about the angle)" causality="output" variability="discrete">
       <Real unit="rad"/>
     </ScalarVariable>
   </ModelVariables>
@@ -615,8 +623,6 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="129" dependencies=""/>
-      <Unknown index="130" dependencies=""/>
       <Unknown index="131" dependencies=""/>
       <Unknown index="132" dependencies=""/>
       <Unknown index="133" dependencies=""/>
@@ -627,6 +633,8 @@
       <Unknown index="138" dependencies=""/>
       <Unknown index="139" dependencies=""/>
       <Unknown index="140" dependencies=""/>
+      <Unknown index="141" dependencies=""/>
+      <Unknown index="142" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -654,8 +662,6 @@
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
-      <Unknown index="129"/>
-      <Unknown index="130"/>
       <Unknown index="131"/>
       <Unknown index="132"/>
       <Unknown index="133"/>
@@ -666,6 +672,8 @@
       <Unknown index="138"/>
       <Unknown index="139"/>
       <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

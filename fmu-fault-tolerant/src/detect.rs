@@ -81,8 +81,13 @@ pub const REFINE_SLACK: f64 = 0.2;
 /// (on the plus layout the pair on that axis: roll 2 and 4, pitch 1 and 3): they are told apart
 /// by the sign of that axis' torque residual taken from the gyro FDI's attitude-derived rate and
 /// low-passed over SLOW_FILTER (s), once it exceeds SLOW_MIN (N); until then neither is judged
-/// (chosen on the DEV sample of tests/double_faults.rs, dev_gyro_rotor_cases).
-pub const SLOW_FILTER: f64 = 0.2;
+/// (chosen on the DEV sample of tests/double_faults.rs, dev_gyro_rotor_cases). SLOW_FILTER 0.1 s
+/// (was 0.2; 0.05, 0.1, 0.15 measured the same on every DEV list but the one case below): until
+/// the pair is told apart no reflex acts, while the rate loop of the failed axis flies on the
+/// FDI's attitude-derived rate, which lags (its Kalman filter's known input is the commanded
+/// torque, not the loss's): a dead roll gyro, rotor 2 at 0.42 in a step (DEV gyro), isolated at
+/// 0.085 s instead of 0.11 s, enters the spin at a smaller roll rate, 0.46 m low instead of 1.10 m.
+pub const SLOW_FILTER: f64 = 0.1;
 pub const SLOW_MIN: f64 = 0.3;
 
 /// Time constant of the pre-declaration estimate of each rotor (s; chosen on the DEV sample).

@@ -69,7 +69,12 @@
 //!    inverse per lost rotor; yaw is free). Torque before thrust (Sun et
 //!    al.'s priority): the total thrust is moved into the interval where the
 //!    rotors that carry it stay within [0, T_max]; if there is none the
-//!    torque is scaled down.
+//!    torque is scaled down. Rotors small for the airframe
+//!    ([`ThreeRotorControl::small_rotors`]): when the thrust is short, a share
+//!    `small_rotor_thrust_priority` of the torque about the remaining pair's axis
+//!    is given up first (altitude priority while the spin builds: the transient
+//!    bound of `crates/feasibility` says the pair's lift is what holds altitude
+//!    until the spin lets the opposite rotor carry).
 //! 5. Rotor lag: a fraction `lag_compensation` of the dead-beat inverse of
 //!    the first-order lag (internal model of the rotor thrusts).
 //! 6. While the rotor opposite the lost one would have to pull, the rates are steered through
@@ -153,6 +158,12 @@ pub struct FtGains {
     /// Three-rotor law: when the opposite_rotor_thrust equilibrium would ask a rotor next to the lost one for more than this share of the thrust it can make (max_rotor_thrust, or its estimate), the target is instead the relaxed hover with the largest margin on every rotor's limit (the feasibility oracle's equilibrium, Mueller & D'Andrea 2014/2016): small rotors fly the equilibrium that needs least of them. A weakened neighbour switches at 0.9 regardless; 10 = only then (the law before)
     #[fmi(start = 0.9, range = (0.0, 10.0))]
     pub equilibrium_switch_share: f64,
+    // Chosen on issue 27's DEV set (tests/transient_dev.rs: rotors 2, 3, 4 lost in hover, told
+    // and not told, 8.25–8.75 N): 0.2, 0.3, 0.4, 0.5 sum 62.3, 61.1, 60.9, 61.4 m of altitude
+    // loss over its 42 flights (with reflex_collective 1.5); 1 crashes not told.
+    /// Three-rotor law, rotors small for the airframe only (the single-loss bias equilibrium would ask a neighbour of the lost rotor more than equilibrium_switch_share of max_rotor_thrust): when the total thrust asked cannot be made with the torque asked, this share of the torque about the remaining pair's axis (the one that costs the pair's lift) is given up before the thrust is cut (altitude priority while the spin builds; the transient bound of crates/feasibility). 0 = torque first always (the law before)
+    #[fmi(start = 0.3, range = (0.0, 1.0))]
+    pub small_rotor_thrust_priority: f64,
 }
 
 /// Spin rate below which the opposite-rotor bias is not used, and above
@@ -824,13 +835,29 @@ impl ThreeRotorControl {
         h_t
     }
 
+    /// Whether the rotors are small for the airframe: the single-loss bias equilibrium would ask
+    /// a neighbour of the lost rotor, `(m g − opposite_rotor_thrust) / 2`, more than
+    /// `equilibrium_switch_share` of `max_rotor_thrust` (a property of the airframe, not of the
+    /// faults; 8.2 N against 0.9 × 9.5 N = 8.55 N on PAPER_002: not small, 8.75 N and below: small).
+    pub fn small_rotors(&self) -> bool {
+        let p = &self.airframe;
+        self.gains.equilibrium_switch_share * p.max_rotor_thrust < self.neighbour_share(p.max_rotor_thrust)
+    }
+
+    /// What the single-loss bias equilibrium asks of each neighbour of the lost rotor,
+    /// `(m g − opposite_rotor_thrust) / 2`, the opposite rotor capped at `opposite_limit`.
+    fn neighbour_share(&self, opposite_limit: f64) -> f64 {
+        let p = &self.airframe;
+        0.5 * (p.mass * p.gravity - self.gains.opposite_rotor_thrust.min(opposite_limit))
+    }
+
     /// Whether a neighbour of the lost rotor is weakened so far that the single-loss equilibrium
     /// (the neighbours sharing the weight) would ask more than EQUILIBRIUM_SHARE of what it can
     /// make.
     fn weakened_neighbour(&self, lost: usize) -> bool {
         let p = &self.airframe;
         let o = (lost + 2) % 4;
-        let share = 0.5 * (p.mass * p.gravity - self.gains.opposite_rotor_thrust.min(self.rotor_limit[o]));
+        let share = self.neighbour_share(self.rotor_limit[o]);
         let switch = self.gains.equilibrium_switch_share;
         self.remaining[lost].iter().any(|&i| {
             i != o
@@ -984,6 +1011,29 @@ impl ThreeRotorControl {
     /// thrust is moved into the interval where the rotors that carry it stay in [0, T_max], and
     /// the torque is scaled down when there is none.
     fn allocate(&self, lost: usize, total: f64, tau: [f64; 2]) -> Allocation {
+        let first = self.allocate_core(lost, total, tau);
+        let w = if self.small_rotors() { self.gains.small_rotor_thrust_priority } else { 0.0 };
+        if w <= 0.0 || first.total_thrust >= total - 1e-9 {
+            return first;
+        }
+        // Altitude priority (rotors small for the airframe, the thrust short): the pair's torque
+        // `τ_a = τ · u_a` costs the pair `|τ_a| / l` of lift (T = ΣT/2 ± τ_a/(2l) within
+        // [0, T_max]); give up the share w of it and allocate again. While the spin builds the
+        // opposite rotor cannot carry (Mueller & D'Andrea, IJRR 2016: its torque is one-sided
+        // until the spin's coupling turns it round), so the pair's lift is what holds altitude
+        // (crates/feasibility, `transient`).
+        let p = &self.airframe;
+        let pos = p.layout.rotor_positions(p.arm_length);
+        let o = (lost + 2) % 4;
+        let lever = [pos[o][1], -pos[o][0]];
+        let len = (lever[0] * lever[0] + lever[1] * lever[1]).sqrt().max(1e-9);
+        let ua = [-lever[1] / len, lever[0] / len];
+        let ta = tau[0] * ua[0] + tau[1] * ua[1];
+        self.allocate_core(lost, total, [tau[0] - w * ta * ua[0], tau[1] - w * ta * ua[1]])
+    }
+
+    /// [`ThreeRotorControl::allocate`] for one torque.
+    fn allocate_core(&self, lost: usize, total: f64, tau: [f64; 2]) -> Allocation {
         let p = &self.airframe;
         let t_max = p.max_rotor_thrust;
         let pos = p.layout.rotor_positions(p.arm_length);

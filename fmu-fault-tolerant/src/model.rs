@@ -70,6 +70,14 @@ pub struct FaultSettings {
     /// Not told, the reflex: the opposite rotor is capped at (1 - reflex_gain*(1 - e)) times its thrust, e the failing rotor's effectiveness estimate (1 = the thrust the failing rotor still makes; larger anticipates the rest of a loss still in the rotor lag)
     #[fmi(start = 5.0, range = (0.0, 100.0))]
     pub reflex_gain: f64,
+    // Chosen on issue 27's DEV set (tests/transient_dev.rs, with small_rotor_thrust_priority
+    // 0.3): 1, 1.5, 2 sum 41.8, 40.8, 40.7 m of altitude loss over its 28 flights of rotors 2 and
+    // 3 (44.9 without it). Gated to small rotors: on 9.5 N rotors (the rotor-loss campaign's
+    // cases, this harness) it raised the not-told partial losses' horizontal error at +5 s
+    // (effectiveness 0.5 at 2 m/s: 0.07 to 0.32 m); with the gate those cases fly as before.
+    /// Not told, rotors small for the airframe only (as small_rotor_thrust_priority): while the reflex acts, the thrust the failing rotor no longer makes (1 - e times its command) and the thrust the reflex takes off its opposite rotor are put, this many times over and shared equally, on the two rotors next to it (the loss's lift at once, before the detection is confirmed; their yaw torque is the way the loss spins the body anyway). 0 = off (the law before)
+    #[fmi(start = 1.5, range = (0.0, 2.0))]
+    pub reflex_collective: f64,
     /// Rotational inner loop, healthy flight and three-rotor law alike: 1 = model inversion (the default) (the torque from the full rigid-body model: inertia, Coriolis, rotor gyroscopic momentum, damping), 2 = incremental NDI (the torque increment that turns the measured angular acceleration into the desired one; needs only the inertia as control effectiveness; Smeur, Chu & de Croon 2016, Sun, Wang, Chu & de Visser 2021)
     #[fmi(start = 1, range = (1.0, 2.0))]
     pub inner_loop: i32,
@@ -132,7 +140,8 @@ pub const WEAK_SHARE: f64 = 0.15;
 pub const WEAK_CONFIRM: f64 = 0.03;
 /// Not told: the share of loss_threshold below which that rotor is given up at once (a complete
 /// loss reads 0 within DECISION_WINDOW; a partial one at 0.45 dipped to 0.25 when the law
-/// switched; chosen on the DEV sample of tests/double_faults.rs).
+/// switched; chosen on the DEV sample of tests/double_faults.rs). Applied with a gyro axis declared
+/// failed only within DECISION_WINDOW of the spinning law engaging ([`FtLaw::weakened_rotor_thrust`]).
 pub const WEAK_FLOOR: f64 = 0.5;
 
 /// The FMI model.
@@ -154,6 +163,7 @@ pub struct FtLaw {
     loss_threshold: f64,
     reflex_threshold: f64,
     reflex_gain: f64,
+    reflex_collective: f64,
     /// Effectiveness below which a detected rotor leaves four-rotor hover infeasible.
     four_rotor_limit: f64,
     /// Not told: since when a rotor has been seen weakened without being declared.
@@ -206,6 +216,7 @@ impl ControlLaw for FtLaw {
             loss_threshold: 0.35,
             reflex_threshold: 0.8,
             reflex_gain: 5.0,
+            reflex_collective: 1.5,
             four_rotor_limit: 0.5,
             weakened_since: None,
             lost: None,
@@ -260,6 +271,7 @@ impl ControlLaw for FtLaw {
         self.loss_threshold = settings.loss_threshold;
         self.reflex_threshold = settings.reflex_threshold;
         self.reflex_gain = settings.reflex_gain;
+        self.reflex_collective = settings.reflex_collective;
         self.lost = None;
         self.second_lost = None;
         self.emergency = false;
@@ -597,9 +609,19 @@ impl FtLaw {
                 if est[i] < self.reflex_threshold {
                     let o = (i + 2) % 4;
                     let cap = (1.0 - self.reflex_gain * (1.0 - est[i])).max(0.0) * thrust[i];
+                    let mut deficit = thrust[i] * (1.0 - est[i].clamp(0.0, 1.0));
                     if thrust[o] > cap {
+                        deficit += thrust[o] - cap;
                         thrust[o] = cap;
                         d.motor_cmd[o] = p.command_for_thrust(cap);
+                    }
+                    // Rotors small for the airframe: the lift the loss takes is put on the
+                    // neighbours at once (reflex_collective).
+                    if self.reflex_collective > 0.0 && parts.ftc.small_rotors() {
+                        for n in [(i + 1) % 4, (i + 3) % 4] {
+                            thrust[n] = (thrust[n] + 0.5 * self.reflex_collective * deficit).min(p.max_rotor_thrust);
+                            d.motor_cmd[n] = p.command_for_thrust(thrust[n]);
+                        }
                     }
                 }
             }
@@ -673,7 +695,18 @@ impl FtLaw {
     /// without, `lost_rotor`) once its estimate has stayed below loss_threshold for WEAK_CONFIRM
     /// (a complete loss); until then it is asked for WEAK_SHARE of loss_threshold at least (the
     /// estimate dips for a few samples when the law switches), at once below WEAK_FLOOR of it. While a gyro axis is declared
-    /// failed the estimate rests on a failed sensor and does not give the rotor up.
+    /// failed the estimate rests on a failed sensor and does not give the rotor up: not through
+    /// WEAK_CONFIRM, and not through WEAK_FLOOR once DECISION_WINDOW has passed since the spinning
+    /// law engaged (a complete loss reads below the floor within it, as without a gyro failure).
+    /// The residual is INDI's (Smeur, Chu & de Croon, J. Guidance 2016: the measured angular
+    /// acceleration against the modelled torque, through the Euler equations), and with a roll or
+    /// pitch axis failed none of its parts is free of the failed rate in the spin: the other torque
+    /// axis carries it through the gyroscopic term, `(ω × (J ω + h_r e_z))_y = −p ((J_z − J_x) r +
+    /// h_r)` (the coupling of Sun et al., T-RO 2021, large at 9-12 rad/s: a roll gyro stuck at
+    /// -0.22 rad/s against a true -0.8 read a rotor at 0.42 as 0.17), and the thrust residual
+    /// alone (all that is left for the pair on the failed axis) takes the transient's unmodelled
+    /// force (0.3 N at a 0.75 rad tilt: 0.42 read 0.1-0.35, 0.15 at the lowest). Measured on the
+    /// DEV gyro sample of tests/double_faults.rs, 40 -> 41/42.
     fn weakened_rotor_thrust(&mut self, parts: &Parts, lost: usize, gyro_failed: [bool; 3], dt: f64) -> f64 {
         let det = &parts.detector;
         // The detector's estimate itself (also inside DECISION_WINDOW, where the flight's health is
@@ -683,12 +716,15 @@ impl FtLaw {
         if self.told || self.emergency || self.weak_given_up || det.detected != Some(lost) || h >= 1.0 {
             return 0.0;
         }
+        let gyro_failed = gyro_failed.iter().any(|&f| f);
         if h >= self.loss_threshold {
             self.weak_below_for = 0.0;
-        } else if !gyro_failed.iter().any(|&f| f) {
+        } else if !gyro_failed {
             self.weak_below_for += dt;
         }
-        if self.weak_below_for >= WEAK_CONFIRM || h < WEAK_FLOOR * self.loss_threshold {
+        let settled = self.weak_since.is_some_and(|t0| self.clock - t0 >= DECISION_WINDOW);
+        let floor = h < WEAK_FLOOR * self.loss_threshold && !(settled && gyro_failed);
+        if self.weak_below_for >= WEAK_CONFIRM || floor {
             self.weak_given_up = true;
             return 0.0;
         }

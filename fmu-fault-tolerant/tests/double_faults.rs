@@ -27,7 +27,7 @@
 //! oracle, ftc's unit test).
 //! A failed roll or pitch gyro axis and a partial loss of a rotor on that axis (the DEV list
 //! [`dev_gyro_rotor_cases`], own noise seeds from [`DEV_GYRO_ROTOR_SEED`]): `detect::SLOW_FILTER`
-//! (0.2 s; 0.05 s measured the same), `detect::SLOW_MIN` (0.3 N; 0.6 the same) and
+//! (0.2 s; 0.05 s measured the same; later 0.1 s, for the DEV gyro case below), `detect::SLOW_MIN` (0.3 N; 0.6 the same) and
 //! `model::SUSPECT_ANGLE` (0.04 rad; 0.02 the same, 0.01 cost DEV random 15 -> 13 of 27),
 //! `SUSPECT_HOLD` (0.3 s, set once). With a failed axis and a rotor already seen weakened (prior
 //! below `PAIR_ESTIMATE`), the isolation moves to another rotor only when the thrust residual
@@ -200,10 +200,26 @@
 //!   rotor 1 weakens 1.06 s later; the thrust direction then diverges (0.66 rad in 0.4 s) and
 //!   rotor 4's estimate falls below WEAK_FLOOR: given up, a crash (the spin-up, not the steady
 //!   state, binds). `WEAK_CONFIRM` 0.1 s measured the same on every DEV list.
-//!   The two DEV gyro failures left: rotor 1 at 0.42, a roll gyro stuck 2.85 s later (once the
-//!   axis is declared failed the estimate falls to 0.17, below WEAK_FLOOR: given up; the floor is
-//!   kept with a failed gyro, so that a complete loss is not flown on then), and a dead roll gyro,
-//!   rotor 2 at 0.42 2 s later, in a step (flown on the two-rotor law, 2.1 m low).
+//!   The two DEV gyro failures left then: rotor 1 at 0.42, a roll gyro stuck 2.85 s later (once the
+//!   axis is declared failed the estimate falls to 0.17, below WEAK_FLOOR: given up), and a dead
+//!   roll gyro, rotor 2 at 0.42 2 s later, in a step (the estimate 0.15: given up, then rotor 4
+//!   declared: the two-rotor law, 2.1 m low). Cause: with the roll axis out of the fit, the
+//!   pitch torque residual still carries the failed roll rate through the gyroscopic term
+//!   `−p ((J_z − J_x) r + h_r)` in the spin (the first), and rotor 2's estimate rests on the
+//!   thrust residual alone, biased by 0.3 N in the tilted transient (the second). Now, with a
+//!   gyro axis declared failed, WEAK_FLOOR gives the rotor up only within DECISION_WINDOW of the
+//!   spinning law engaging (`model::FtLaw::weakened_rotor_thrust`): DEV gyro 40 -> 41/42, no
+//!   rotor declared lost in any; the other DEV lists, partial_loss, beyond_design_point,
+//!   two_rotors and close_to_the_limit unchanged. That left the dead roll gyro with rotor 2 at
+//!   0.42 in a step flown on four rotors in the spin (mode 1, no rotor declared) but 1.10 m low:
+//!   the pair 2/4 told apart only 0.11 s after the loss, meanwhile no reflex and the roll loop on
+//!   the FDI's attitude-derived rate, which lags (true 1.66 rad/s, estimate 0.57), so the spin
+//!   starts at 2 rad/s of roll and the tilt reaches 0.75 rad (with the gyro healthy: isolated at
+//!   0.08 s, within 0.05 m). `detect::SLOW_FILTER` 0.2 -> 0.1 s: isolated at 0.085 s, 0.46 m;
+//!   DEV gyro 41 -> 42/42 (0.05 and 0.15 s the same 42/42; DEV gyro + rotor 35/35 at all three),
+//!   the other lists unchanged. TEST gyro with both, measured once after them: 42/42 (42/42
+//!   without a crash; before, 41/42, the roll gyro stuck at 0.2 rad/s then rotor 4 at 0.43 flown
+//!   on two rotors); TEST double rotor 14/21 (16/21 without a crash), 0/15, as before.
 //!
 //! Survival: no crash, altitude within 1 m of the reference from the first fault on, horizontal
 //! error < 1 m at the end. Feasibility: the oracle `crates/feasibility` ([`feasible`]): a steady
@@ -741,7 +757,7 @@ fn dev_sample_gyro_rotor() {
 }
 
 /// Survivors measured on [`dev_gyro_cases`].
-const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (40, 42, 0, 0);
+const DEV_GYRO_MEASURED: (usize, usize, usize, usize) = (42, 42, 0, 0);
 
 #[test]
 #[ignore = "about a minute in release"]
@@ -754,7 +770,7 @@ fn dev_sample_gyro_faults() {
 /// Survivors measured on [`test_double_rotor_cases`].
 const TEST_DOUBLE_MEASURED: (usize, usize, usize, usize) = (14, 21, 0, 15);
 /// Survivors measured on [`test_gyro_cases`].
-const TEST_GYRO_MEASURED: (usize, usize, usize, usize) = (41, 42, 0, 0);
+const TEST_GYRO_MEASURED: (usize, usize, usize, usize) = (42, 42, 0, 0);
 
 #[test]
 #[ignore = "about a minute in release: scripts/test.sh runs it"]
@@ -876,12 +892,14 @@ fn debug_trace() {
             .chain(c.gyro.map(|g| g.0))
             .chain(c.step)
             .any(|tf| t >= tf - 0.01 && t < tf + 0.4);
-        if (near && n % 2 == 0) || n % 100 == 0 {
+        let all = std::env::var("ALL").is_ok();
+        if (near && n % 2 == 0) || n % 100 == 0 || all {
             let p = l.plant.get_array::<3>("position");
             println!(
-                "{t:.3} z {:.2} w {:.2?} thr {:.2?} de {:.2} h {:.2?} res {:.2?} det {} lost {} mode {} gfd {:?} att {:.2?} cmd {:.2?} k {:.2?}",
+                "{t:.3} z {:.2} w {:.2?} west {:.2?} thr {:.2?} de {:.2} h {:.2?} res {:.2?} det {} lost {} mode {} gfd {:?} att {:.2?} cmd {:.2?} k {:.2?}",
                 p[2],
                 l.plant.get_array::<3>("body_rate"),
+                l.ctrl.get_array::<3>("gyro_rate_estimate"),
                 l.plant.get_array::<4>("rotor_thrust"),
                 l.ctrl.get("thrust_direction_error"),
                 l.ctrl.get_array::<4>("rotor_health_estimate"),
