@@ -12,10 +12,11 @@ every shipped controller flies every case through ``quadsim batch``, and each ru
 quadsim's (the one definition, README "Outcome"). The score: survived among the feasible cases,
 landed (or survived) among the infeasible ones.
 
-Two samples, each drawn from its own seed fixed here: DEV (for choosing parameters) and TEST
-(reported below; no parameter was chosen on it). QuadFaultTolerant's double-fault parameters were
-chosen on `fmu-fault-tolerant/tests/double_faults.rs`'s DEV sample, another draw; neither sample
-of this study was used to choose anything.
+Three samples, each drawn from its own seed fixed here: DEV and DEV-LARGE (200 rotor cases; for
+choosing parameters) and TEST (reported below; no parameter was chosen on it). QuadFaultTolerant's
+double-fault parameters were chosen on `fmu-fault-tolerant/tests/double_faults.rs`'s DEV sample,
+another draw, and, since the four-rotor hold (`model::four_rotors_hold`, `FOUR_ROTOR_SPARE`), on
+this study's DEV and DEV-LARGE samples as well.
 
 For the cases with a steady hover the oracle also bounds the spin-up transient after the second
 fault (``quadsim feasible``'s ``transient``, ``feasibility::double_fault_transient``): the altitude
@@ -25,8 +26,8 @@ none, any spin within reach), the altitude lost before counted as 0. A case is f
 the transient if that bound stays within the 1 m band.
 
     cargo run --release -p packaging && cargo build --release -p quadsim
-    .venv/bin/python studies/double_faults.py [--docs DIR] [--sample dev|test]   # about 30 s
-    .venv/bin/python studies/double_faults.py --oracle-only [--sample dev|test]  # the oracle's counts, no flying
+    .venv/bin/python studies/double_faults.py [--docs DIR] [--sample dev|dev-large|test]   # about 30 s (dev-large: 200 cases, about 2 min)
+    .venv/bin/python studies/double_faults.py --oracle-only [--sample ...]  # the oracle's counts, no flying
 """
 
 from __future__ import annotations
@@ -44,8 +45,10 @@ from quadfmu import bench
 from quadfmu import scenario
 
 ROOT = Path(__file__).resolve().parents[1]
-SAMPLES = {"dev": 0x27DE7, "test": 0x27E57}
-CASES = 60
+SAMPLES = {"dev": 0x27DE7, "dev-large": 0x27DE8, "test": 0x27E57}
+# Rotor cases per sample: dev-large, a larger DEV draw for choices the 60 cases cannot tell apart
+# (model::FOUR_ROTOR_SPARE was chosen on it).
+CASES_OF = {"dev": 60, "dev-large": 200, "test": 60}
 CONTROLLERS = bench.SHIPPED
 ALTITUDE = 10.0
 DURATION = 20.0
@@ -62,7 +65,7 @@ def cases(sample: str) -> list[dict]:
     rng = np.random.default_rng(SAMPLES[sample])
     noise = bench.load_suite()["noise"]
     out = []
-    for k in range(CASES):
+    for k in range(CASES_OF[sample]):
         kind = KINDS[int(rng.integers(0, len(KINDS)))]
         r1 = int(rng.integers(1, 5))
         r2 = int(rng.choice([r for r in (1, 2, 3, 4) if r != r1]))
@@ -174,7 +177,7 @@ MARK = {"survived": "S", "landed": "L", "lost": "-", "crashed": "X"}
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--docs", type=Path, default=ROOT / "docs" / "studies",
-                    help="folder of double_faults.md (default docs/studies; the dev sample: double_faults_dev.md)")
+                    help="folder of double_faults.md (default docs/studies; a dev sample: double_faults_<sample>.md)")
     ap.add_argument("--sample", choices=sorted(SAMPLES), default="test",
                     help="the sample to fly (default test, the one the docs report)")
     ap.add_argument("--oracle-only", action="store_true",
@@ -306,7 +309,7 @@ def main(argv: list[str] | None = None) -> int:
         lines.append(f"| {c['id']} | {c['base']} | {c['what']} | {marks} |")
     args.docs.mkdir(parents=True, exist_ok=True)
     # The DEV sample's table beside it, never in place of the reported one.
-    out = args.docs / ("double_faults.md" if args.sample == "test" else "double_faults_dev.md")
+    out = args.docs / ("double_faults.md" if args.sample == "test" else f"double_faults_{args.sample}.md")
     out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines[:20]))
     print(f"wrote {out}")

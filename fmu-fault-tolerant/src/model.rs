@@ -370,6 +370,27 @@ impl ControlLaw for FtLaw {
     }
 }
 
+/// Not told: a rotor below the four-rotor limit is still flown on four rotors when a rotor next to
+/// it is weakened too (its estimate below `detect::PAIR_ESTIMATE`: the three-rotor law would fly
+/// on a weakened neighbour) and level four-rotor hover leaves FOUR_ROTOR_SPARE of headroom on the
+/// estimates. Level hover on four rotors: opposite rotors equal (no roll or pitch torque, any
+/// layout), the two pairs' shares of m g split for the largest least headroom, `(A + B − m g/2)/2`
+/// with A and B the weaker rotor's limit in each pair; the yaw torque an unequal split leaves is
+/// settled by the damping as a spin (the oracle's four-rotor mode, crates/feasibility).
+fn four_rotors_hold(p: &airframe::Params, health: &[f64; 4], worst: usize) -> bool {
+    if ![(worst + 1) % 4, (worst + 3) % 4].iter().any(|&n| health[n] < crate::detect::PAIR_ESTIMATE) {
+        return false;
+    }
+    let t = p.max_rotor_thrust;
+    let (a, b) = (health[0].min(health[2]) * t, health[1].min(health[3]) * t);
+    let w = 0.5 * p.mass * p.gravity;
+    let x = (0.5 * (a - b + w)).clamp(0.0, w);
+    (a - x).min(b - (w - x)) >= FOUR_ROTOR_SPARE
+}
+
+/// See [`four_rotors_hold`] (N).
+pub const FOUR_ROTOR_SPARE: f64 = 0.0;
+
 /// What one update flies on, from the detector (not told) or `rotor_health` (told).
 struct Flight {
     /// The effectiveness each rotor's command is compensated for.
@@ -478,7 +499,9 @@ impl FtLaw {
             // infeasible — a complete loss within a few milliseconds of the declaration —
             // while a partial loss the other rotors can still balance (yaw included) is
             // flown on four rotors, without the spin.
-            if parts.detector.health[i] < self.four_rotor_limit - self.hysteresis(parts) {
+            if parts.detector.health[i] < self.four_rotor_limit - self.hysteresis(parts)
+                && !four_rotors_hold(&parts.pid.mixer.airframe, &parts.detector.health, i)
+            {
                 self.lost = Some(i);
             }
         }
@@ -505,7 +528,7 @@ impl FtLaw {
         match (self.lost, self.second_lost) {
             (None, _) => {
                 let worst = (0..4).min_by(|&a, &b| health[a].total_cmp(&health[b])).unwrap_or(0);
-                if weak(worst) {
+                if weak(worst) && !four_rotors_hold(p, health, worst) {
                     self.lost = Some(worst);
                     parts.ftc.engage(parts.ftc.thrust_estimate);
                 }

@@ -54,13 +54,23 @@
 //!   `SLOW_MIN`, and the estimates held until it tells). The DEV sample of
 //!   studies/double_faults.py (native runner; circle and forward flight as well) flies its 48
 //!   gyro cases 48/48 with this law (survived; the lost_rotor criterion is not in that study).
-//! * DEV random double rotor faults (classified by the oracle): 15/27 feasible (17/27 without a
-//!   crash), 0/9 infeasible touched down without a crash. (Before the weakened-neighbour
+//! * DEV random double rotor faults (classified by the oracle): 16/27 feasible (18/27 without a
+//!   crash), 0/9 infeasible touched down without a crash; 15/27 (17/27) before the four-rotor
+//!   hold (`model::four_rotors_hold`: a rotor below the four-rotor limit with a weakened
+//!   neighbour stays on four rotors while level four-rotor hover has headroom on the estimates;
+//!   `FOUR_ROTOR_SPARE` 0 N chosen on studies/double_faults.py's dev-large sample, 200 cases of
+//!   which 156 feasible: survived 106 before, 114 with 0 N, 110 with 0.3 N, none lost by it; its
+//!   dev sample 29 -> 33 of 47; the cases, gyro + rotor, DEV gyro and landable lists
+//!   unchanged). Tried in the same round and not kept: before any declaration, a rotor seen
+//!   weakened judged with a second one by the pair's least squares (two opposite rotors both
+//!   weakened leave a thrust residual no single column explains): dev 29 -> 31 of 47, but
+//!   dev-large 106 -> 105 of 156 and, measured once afterwards, TEST below 14 -> 12 of 21 (a
+//!   partial loss, then its opposite lost). (Before the weakened-neighbour
 //!   equilibrium and its integral: 13/27 (16/27), 0/9; with the interim thrust-sum rule that
 //!   preceded the oracle: 13/35, 0/1.)
 //! * TEST random double rotor faults (classified by the oracle): 14/21 feasible (16/21 without a
-//!   crash), 0/15 infeasible touched down without a crash — the targets (95 % and 90 %)
-//!   are not met. (Before the weakened-neighbour equilibrium: 12/21 (15/21), 0/15; with the
+//!   crash), 0/15 infeasible touched down without a crash, with and without the four-rotor hold
+//!   — the targets (95 % and 90 %) are not met. (Before the weakened-neighbour equilibrium: 12/21 (15/21), 0/15; with the
 //!   interim rule: 12/35, 0/1; the oracle moves 14 cases to infeasible: a neighbour of a lost
 //!   rotor weakened to about 0.6 or less; 0.64 and above stay feasible.) The seven feasible
 //!   failures are all a weakened neighbour of a lost rotor. Three are partial first (rotor 4 at
@@ -646,7 +656,7 @@ fn dev_sample() {
 
 /// Survivors measured on [`dev_double_rotor_cases`]: (feasible scored, feasible, infeasible
 /// scored, infeasible).
-const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (15, 27, 0, 9);
+const DEV_DOUBLE_MEASURED: (usize, usize, usize, usize) = (16, 27, 0, 9);
 
 #[test]
 #[ignore = "about 20 s in release: scripts/test.sh runs it"]
