@@ -15,7 +15,7 @@ landed (or survived) among the infeasible ones.
 Three samples, each drawn from its own seed fixed here: DEV and DEV-LARGE (200 rotor cases; for
 choosing parameters) and TEST (reported below; no parameter was chosen on it). QuadFaultTolerant's
 double-fault parameters were chosen on `fmu-fault-tolerant/tests/double_faults.rs`'s DEV sample,
-another draw, and, since the four-rotor hold (`model::four_rotors_hold`, `FOUR_ROTOR_SPARE`), on
+another draw, and, since the four-rotor hold (`model::four_rotors_hold`, `HOLD_MAX_SPIN`), on
 this study's DEV and DEV-LARGE samples as well.
 
 For the cases with a steady hover the oracle also bounds the spin-up transient after the second
@@ -47,7 +47,7 @@ from quadfmu import scenario
 ROOT = Path(__file__).resolve().parents[1]
 SAMPLES = {"dev": 0x27DE7, "dev-large": 0x27DE8, "test": 0x27E57}
 # Rotor cases per sample: dev-large, a larger DEV draw for choices the 60 cases cannot tell apart
-# (model::FOUR_ROTOR_SPARE was chosen on it).
+# (model::four_rotors_hold was chosen on it).
 CASES_OF = {"dev": 60, "dev-large": 200, "test": 60}
 CONTROLLERS = bench.SHIPPED
 ALTITUDE = 10.0

@@ -372,11 +372,13 @@ impl ControlLaw for FtLaw {
 
 /// Not told: a rotor below the four-rotor limit is still flown on four rotors when a rotor next to
 /// it is weakened too (its estimate below `detect::PAIR_ESTIMATE`: the three-rotor law would fly
-/// on a weakened neighbour) and level four-rotor hover leaves FOUR_ROTOR_SPARE of headroom on the
-/// estimates. Level hover on four rotors: opposite rotors equal (no roll or pitch torque, any
-/// layout), the two pairs' shares of m g split for the largest least headroom, `(A + B − m g/2)/2`
-/// with A and B the weaker rotor's limit in each pair; the yaw torque an unequal split leaves is
-/// settled by the damping as a spin (the oracle's four-rotor mode, crates/feasibility).
+/// on a weakened neighbour) and level four-rotor hover exists on the estimates with a spin the
+/// four-rotor law can fly. Level hover on four rotors: opposite rotors equal (no roll or pitch
+/// torque, any layout), T₁ = T₃ = x and T₂ = T₄ = m g/2 − x, each within its rotor's limit (A
+/// and B the weaker rotor's limit in each pair: m g/2 − B ≤ x ≤ A); the split nearest the
+/// balanced one (x = m g/4) leaves the yaw torque 2 k (2x − m g/2), which the damping settles as a
+/// spin r = |τ_z| / D_z (the oracle's four-rotor mode, crates/feasibility); held only while
+/// r ≤ HOLD_MAX_SPIN.
 fn four_rotors_hold(p: &airframe::Params, health: &[f64; 4], worst: usize) -> bool {
     if ![(worst + 1) % 4, (worst + 3) % 4].iter().any(|&n| health[n] < crate::detect::PAIR_ESTIMATE) {
         return false;
@@ -384,12 +386,20 @@ fn four_rotors_hold(p: &airframe::Params, health: &[f64; 4], worst: usize) -> bo
     let t = p.max_rotor_thrust;
     let (a, b) = (health[0].min(health[2]) * t, health[1].min(health[3]) * t);
     let w = 0.5 * p.mass * p.gravity;
-    let x = (0.5 * (a - b + w)).clamp(0.0, w);
-    (a - x).min(b - (w - x)) >= FOUR_ROTOR_SPARE
+    if a + b < w || p.rotational_damping[2] <= 0.0 {
+        return false;
+    }
+    let x = (0.5 * w).clamp(w - b, a);
+    let spin = 2.0 * p.yaw_moment_coefficient * (2.0 * x - w).abs() / p.rotational_damping[2];
+    spin <= HOLD_MAX_SPIN
 }
 
-/// See [`four_rotors_hold`] (N).
-pub const FOUR_ROTOR_SPARE: f64 = 0.0;
+/// See [`four_rotors_hold`] (rad/s). Chosen on DEV: rotors weakened in turn, a neighbour at
+/// 0.7-0.9 and then a rotor at 0.1-0.33 (constructed cases, the hover of studies/double_faults.py's
+/// dev-large-197): held at the spins 5.6 and 6.9 rad/s they survived (landed and crashed on three
+/// rotors); at 9.1 and 11.2 rad/s they crashed (lost and landed on three rotors). Without a bound
+/// (any spin), studies/double_faults.py dev-large flew 114 of its 156 feasible cases.
+pub const HOLD_MAX_SPIN: f64 = 8.0;
 
 /// What one update flies on, from the detector (not told) or `rotor_health` (told).
 struct Flight {
@@ -800,5 +810,30 @@ impl FtLaw {
         };
         self.last_ft = out;
         d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::four_rotors_hold;
+    use airframe::PAPER_002;
+
+    /// Hand-worked on paper 002's airframe: m g / 2 = 1.776 * 9.81 / 2 = 8.7113 N, T_max 9.5 N,
+    /// k = 0.016 m, D_z = 0.014 N m s/rad; A and B the weaker rotor's limit of pairs 1-3 and 2-4.
+    #[test]
+    fn the_four_rotor_hold_is_level_hover_with_a_bounded_spin() {
+        let p = PAPER_002;
+        // A = 3.99, B = 5.2725, A + B >= 8.7113; x = clamp(4.3556, 3.4388, 3.99) = 3.99:
+        // spin 2 k |2x - m g/2| / D_z = 0.032 * 0.7313 / 0.014 = 1.67 rad/s.
+        assert!(four_rotors_hold(&p, &[0.42, 0.555, 1.0, 1.0], 0));
+        // A = 2.85, B = 6.65: x = 2.85, spin 0.032 * 3.0113 / 0.014 = 6.88 rad/s <= 8.
+        assert!(four_rotors_hold(&p, &[0.3, 0.7, 1.0, 1.0], 0));
+        // A = 1.9, B = 8.075: x = 1.9, spin 0.032 * 4.9113 / 0.014 = 11.23 rad/s > 8.
+        assert!(!four_rotors_hold(&p, &[0.2, 0.85, 1.0, 1.0], 0));
+        // A = 3.61, B = 4.75: A + B = 8.36 < 8.7113, no level hover.
+        assert!(!four_rotors_hold(&p, &[0.38, 0.5, 1.0, 1.0], 0));
+        // No weakened neighbour (a single partial loss; the opposite rotor weakened is not one).
+        assert!(!four_rotors_hold(&p, &[0.42, 1.0, 1.0, 1.0], 0));
+        assert!(!four_rotors_hold(&p, &[0.42, 1.0, 0.8, 1.0], 0));
     }
 }

@@ -57,11 +57,13 @@
 //! * DEV random double rotor faults (classified by the oracle): 16/27 feasible (18/27 without a
 //!   crash), 0/9 infeasible touched down without a crash; 15/27 (17/27) before the four-rotor
 //!   hold (`model::four_rotors_hold`: a rotor below the four-rotor limit with a weakened
-//!   neighbour stays on four rotors while level four-rotor hover has headroom on the estimates;
-//!   `FOUR_ROTOR_SPARE` 0 N chosen on studies/double_faults.py's dev-large sample, 200 cases of
-//!   which 156 feasible: survived 106 before, 114 with 0 N, 110 with 0.3 N, none lost by it; its
-//!   dev sample 29 -> 33 of 47; the cases, gyro + rotor, DEV gyro and landable lists
-//!   unchanged). Tried in the same round and not kept: before any declaration, a rotor seen
+//!   neighbour stays on four rotors while level four-rotor hover exists on the estimates with a
+//!   spin of at most `HOLD_MAX_SPIN`, 8 rad/s; chosen on studies/double_faults.py's dev-large
+//!   sample, 200 cases of which 156 feasible: survived 106 before, 114 with the hold whenever level
+//!   hover exists, 110 when it had to leave 0.3 N of headroom, 114 with the spin bound, no case
+//!   lost by it; on constructed DEV cases, a rotor at 0.1-0.25 after a neighbour at 0.75-0.9, the
+//!   hold without the bound crashed two the three-rotor law had landed or kept up; its dev sample
+//!   29 -> 33 of 47; the cases, gyro + rotor, DEV gyro and landable lists unchanged). Tried in the same round and not kept: before any declaration, a rotor seen
 //!   weakened judged with a second one by the pair's least squares (two opposite rotors both
 //!   weakened leave a thrust residual no single column explains): dev 29 -> 31 of 47, but
 //!   dev-large 106 -> 105 of 156 and, measured once afterwards, TEST below 14 -> 12 of 21 (a
