@@ -386,10 +386,13 @@ fn four_rotors_hold(p: &airframe::Params, health: &[f64; 4], worst: usize) -> bo
     let t = p.max_rotor_thrust;
     let (a, b) = (health[0].min(health[2]) * t, health[1].min(health[3]) * t);
     let w = 0.5 * p.mass * p.gravity;
-    if a + b < w || p.rotational_damping[2] <= 0.0 {
+    // (an estimate that is not a number holds nothing)
+    let level = (a + b).partial_cmp(&w).is_some_and(|o| o.is_ge());
+    if !level || p.rotational_damping[2].partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return false;
     }
-    let x = (0.5 * w).clamp(w - b, a);
+    // The balanced split moved into [m g/2 - B, A] (max, then min: no panic at a rounding edge).
+    let x = (0.5 * w).max(w - b).min(a);
     let spin = 2.0 * p.yaw_moment_coefficient * (2.0 * x - w).abs() / p.rotational_damping[2];
     spin <= HOLD_MAX_SPIN
 }
@@ -835,5 +838,8 @@ mod tests {
         // No weakened neighbour (a single partial loss; the opposite rotor weakened is not one).
         assert!(!four_rotors_hold(&p, &[0.42, 1.0, 1.0, 1.0], 0));
         assert!(!four_rotors_hold(&p, &[0.42, 1.0, 0.8, 1.0], 0));
+        // A pair whose estimates are not numbers (A is NaN; f64::min drops one NaN, not two),
+        // with a weakened neighbour: holds nothing, and does not panic.
+        assert!(!four_rotors_hold(&p, &[f64::NAN, 0.555, f64::NAN, 1.0], 0));
     }
 }
