@@ -593,6 +593,18 @@ impl ThreeRotorControl {
     /// N m s on the default airframe), a gyroscope the pair can steer (the pair `(ω_a, ω_b)` is
     /// controllable from `τ_a` whenever c ≠ 0). This is the law's own addition. `coupling_steering` is
     /// k (1/s; 0 = off, the law before it).
+    /// The unit torque axes of the rotor opposite `lost`: `u_b` along its torque lever (the axis
+    /// its one-sided torque acts on) and `u_a = (u_b,y, −u_b,x)`, the pair's axis.
+    fn opposite_axes(&self, lost: usize) -> ([f64; 2], [f64; 2]) {
+        let p = &self.airframe;
+        let pos = p.layout.rotor_positions(p.arm_length);
+        let o = (lost + 2) % 4;
+        let lever = [pos[o][1], -pos[o][0]];
+        let len = (lever[0] * lever[0] + lever[1] * lever[1]).sqrt().max(1e-9);
+        let ub = [lever[0] / len, lever[1] / len];
+        (ub, [ub[1], -ub[0]])
+    }
+
     fn steer_through_coupling(&self, lost: usize, w: Vec3, nu: [f64; 2], c: f64, h_r: f64) -> [f64; 2] {
         let k = self.gains.coupling_steering;
         // Only while the rotors' momentum dominates the coupling (before the spin r (J_z − J)
@@ -603,12 +615,7 @@ impl ThreeRotorControl {
             return nu;
         }
         let p = &self.airframe;
-        let pos = p.layout.rotor_positions(p.arm_length);
-        let o = (lost + 2) % 4;
-        let lever = [pos[o][1], -pos[o][0]];
-        let len = (lever[0] * lever[0] + lever[1] * lever[1]).sqrt().max(1e-9);
-        let ub = [lever[0] / len, lever[1] / len];
-        let ua = [ub[1], -ub[0]];
+        let (ub, ua) = self.opposite_axes(lost);
         let (j, d) = (0.5 * (p.inertia[0] + p.inertia[1]), 0.5 * (p.rotational_damping[0] + p.rotational_damping[1]));
         let (wa, wb) = (w[0] * ua[0] + w[1] * ua[1], w[0] * ub[0] + w[1] * ub[1]);
         let nu_b = nu[0] * ub[0] + nu[1] * ub[1];
@@ -1022,12 +1029,8 @@ impl ThreeRotorControl {
         // opposite rotor cannot carry (Mueller & D'Andrea, IJRR 2016: its torque is one-sided
         // until the spin's coupling turns it round), so the pair's lift is what holds altitude
         // (crates/feasibility, `transient`).
-        let p = &self.airframe;
-        let pos = p.layout.rotor_positions(p.arm_length);
-        let o = (lost + 2) % 4;
-        let lever = [pos[o][1], -pos[o][0]];
-        let len = (lever[0] * lever[0] + lever[1] * lever[1]).sqrt().max(1e-9);
-        let ua = [-lever[1] / len, lever[0] / len];
+        // (ta ua is the same for either sense of the axis)
+        let (_, ua) = self.opposite_axes(lost);
         let ta = tau[0] * ua[0] + tau[1] * ua[1];
         self.allocate_core(lost, total, [tau[0] - w * ta * ua[0], tau[1] - w * ta * ua[1]])
     }
